@@ -1,0 +1,11 @@
+//! Voxel grids, connected-component labeling of the pore and solid phases, pore-network
+//! extraction and the Darcy solve.
+//!
+//! Data flows one way: a segmented [`Grid<bool>`](grid::Grid) (`true` = pore) becomes
+//! [`Labels`](labeling::Labels), then a pore network, then a per-axis permeability.
+//! The crate knows nothing of file formats; `poresph` (the root crate) reads CT volumes
+//! and segments them.
+#![warn(missing_docs)]
+
+pub mod grid;
+pub mod labeling;

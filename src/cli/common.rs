@@ -1,0 +1,68 @@
+//! Options shared by every subcommand and the volume-input flags.
+
+use anyhow::Context;
+use clap::Args as ClapArgs;
+use std::io::IsTerminal;
+use std::path::Path;
+
+/// Global flags.
+#[derive(ClapArgs, Debug, Clone)]
+pub struct Global {
+    /// No progress bars or informational messages.
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    /// Worker threads (default: all cores). Results are deterministic for a given count.
+    #[arg(long, global = true)]
+    pub threads: Option<usize>,
+}
+
+impl Global {
+    /// Sets up the rayon pool once.
+    pub fn install_thread_pool(&self) -> anyhow::Result<()> {
+        if let Some(n) = self.threads {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n.max(1))
+                .build_global()
+                .context("setting up the thread pool")?;
+        }
+        Ok(())
+    }
+
+    /// Whether progress bars should be drawn: not quiet and stderr is a terminal.
+    pub fn show_progress(&self) -> bool {
+        !self.quiet && std::io::stderr().is_terminal()
+    }
+}
+
+/// Flags that say how to read an input volume; each overrides the sidecar or file tags.
+#[derive(ClapArgs, Debug, Clone, Default)]
+pub struct InputArgs {
+    /// Raw volume shape as NZ,NY,NX (voxels; x varies fastest on disk).
+    #[arg(long, value_delimiter = ',', num_args = 3)]
+    pub dims: Option<Vec<usize>>,
+    /// Raw element type: uint8, uint16 or float32.
+    #[arg(long)]
+    pub dtype: Option<String>,
+    /// Voxel edge length in metres (e.g. 2.25e-6).
+    #[arg(long)]
+    pub voxel_size: Option<f64>,
+    /// Sample value that marks pore voxels in a binary image.
+    #[arg(long)]
+    pub pore_value: Option<f64>,
+}
+
+impl InputArgs {
+    /// Reads `path` with these overrides.
+    pub fn read(&self, path: &Path) -> anyhow::Result<crate::volume::Volume> {
+        if let Some(v) = self.voxel_size {
+            anyhow::ensure!(v.is_finite() && v > 0.0, "--voxel-size must be a positive length in metres, got {v}");
+        }
+        let opts = crate::io::ReadOptions {
+            dims: self.dims.as_ref().map(|d| [d[0], d[1], d[2]]),
+            dtype: self.dtype.clone(),
+            voxel_size_m: self.voxel_size,
+            pore_value: self.pore_value,
+        };
+        Ok(crate::io::read_volume(path, &opts)?)
+    }
+}

@@ -1,0 +1,53 @@
+//! Command-line interface: turns arguments into library calls and results into text, JSON or
+//! files. No physics here.
+
+mod common;
+mod generate;
+mod info;
+mod network;
+mod pores;
+mod segment;
+mod sph;
+
+pub use common::Global;
+use clap::{Parser, Subcommand};
+
+/// Flow and solute transport in the pore space of micro-CT images.
+#[derive(Parser, Debug)]
+#[command(name = "poresph", version, about, propagate_version = true)]
+struct Cli {
+    #[command(flatten)]
+    global: Global,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Dims, dtype, voxel size, intensity histogram and porosity of a volume.
+    Info(info::Args),
+    /// Segment a grayscale volume into pore (1) and solid (0).
+    Segment(segment::Args),
+    /// Label pore components (6/18/26-connected) and classify them.
+    Pores(pores::Args),
+    /// Write synthetic samples with analytic permeability in the sidecar.
+    Generate(generate::Args),
+    /// Extract a pore network and solve for permeability.
+    Network(network::Args),
+    /// SPH particle simulations.
+    Sph(sph::Args),
+}
+
+/// Parses `std::env::args` and runs the chosen subcommand.
+pub fn run() -> anyhow::Result<()> {
+    let cli = Cli::parse();
+    cli.global.install_thread_pool()?;
+    match cli.command {
+        Command::Info(a) => info::run(a, &cli.global),
+        Command::Segment(a) => segment::run(a, &cli.global),
+        Command::Pores(a) => pores::run(a, &cli.global),
+        Command::Generate(a) => generate::run(a, &cli.global),
+        Command::Network(a) => network::run(a, &cli.global),
+        Command::Sph(a) => sph::run(a, &cli.global),
+    }
+}
