@@ -1,9 +1,26 @@
-//! Reading and writing CT volumes: raw (+ JSON sidecar), and later TIFF stacks.
+//! Reading and writing CT volumes.
+//!
+//! One entry point, [`read_volume`], picks the format from the path:
+//!
+//! | path | format | module |
+//! |---|---|---|
+//! | `*.tif`, `*.tiff` | multi-page TIFF stack, page = z | [`tiff`] |
+//! | a directory | 2-D TIFF slices, natural sort of names | [`slices`] |
+//! | `*.raw` | headerless C-order samples + `<stem>.json` sidecar | [`raw`] |
+//! | `*.raw.gz` | the same, gzip-compressed | [`raw`] |
+//!
+//! Every reader allocates the output buffer once, at its final size, and decodes straight into
+//! it (no second copy of the volume). Float volumes are checked for NaN / infinity on the way in.
+//! Writers: [`tiff::write_stack`] (u8/u16/u32/f32 stacks for Fiji/ImageJ and ParaView) and
+//! [`raw::write_raw`] (+ [`sidecar::write_sidecar`]).
 
+pub mod dtype;
 pub mod raw;
 pub mod sidecar;
+pub mod slices;
+pub mod tiff;
 
-use crate::volume::Volume;
+use crate::volume::{Samples, Volume};
 use std::path::{Path, PathBuf};
 
 /// Why a volume could not be read or written. Every variant names the file.
@@ -41,17 +58,79 @@ impl IoError {
 /// Overrides from the command line; each wins over what the file or sidecar says.
 #[derive(Clone, Debug, Default)]
 pub struct ReadOptions {
-    /// `[nz, ny, nx]`.
+    /// `[nz, ny, nx]` (raw only).
     pub dims: Option<[usize; 3]>,
-    /// `uint8`, `uint16` or `float32`.
+    /// `uint8`, `uint16` or `float32` (raw only).
     pub dtype: Option<String>,
-    /// Voxel edge in metres.
+    /// Voxel edge in metres; wins over sidecar and TIFF resolution tags.
     pub voxel_size_m: Option<f64>,
     /// Sample value of pore voxels in a binary image.
     pub pore_value: Option<f64>,
 }
 
-/// Reads a volume, choosing the format from the path.
+/// The on-disk formats [`read_volume`] understands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// One multi-page TIFF file.
+    TiffStack,
+    /// A directory of 2-D TIFF slices.
+    TiffSlices,
+    /// Headerless raw samples.
+    Raw,
+    /// Gzip-compressed raw samples.
+    RawGz,
+}
+
+impl Format {
+    /// Format of `path` from its extension (or from being a directory).
+    pub fn of(path: &Path) -> Result<Format, IoError> {
+        if path.is_dir() {
+            return Ok(Format::TiffSlices);
+        }
+        let name = path.file_name().map(|n| n.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
+        if name.ends_with(".tif") || name.ends_with(".tiff") {
+            Ok(Format::TiffStack)
+        } else if name.ends_with(".raw.gz") {
+            Ok(Format::RawGz)
+        } else if name.ends_with(".raw") {
+            Ok(Format::Raw)
+        } else {
+            Err(IoError::format(
+                path,
+                "unknown volume format: expected a .tif/.tiff stack, a directory of TIFF slices, .raw or .raw.gz",
+            ))
+        }
+    }
+}
+
+/// Reads a volume, choosing the format from the path (see the module table).
+///
+/// Errors name the file and say what is wrong: missing or inconsistent sidecar, byte count not
+/// matching dims × dtype, unsupported TIFF sample format, truncated data, NaN in float data.
 pub fn read_volume(path: &Path, opts: &ReadOptions) -> Result<Volume, IoError> {
-    raw::read_raw(path, opts)
+    if !path.exists() {
+        return Err(IoError::os(path, std::io::Error::new(std::io::ErrorKind::NotFound, "no such file or directory")));
+    }
+    let volume = match Format::of(path)? {
+        Format::TiffStack => tiff::read_stack(path, opts)?,
+        Format::TiffSlices => slices::read_slices(path, opts)?,
+        Format::Raw | Format::RawGz => raw::read_raw(path, opts)?,
+    };
+    check_finite(&volume)?;
+    Ok(volume)
+}
+
+/// Rejects float volumes holding NaN or ±∞: no threshold or histogram means anything with them.
+fn check_finite(volume: &Volume) -> Result<(), IoError> {
+    use rayon::prelude::*;
+    let Samples::F32(grid) = &volume.samples else { return Ok(()) };
+    let data = grid.as_slice();
+    let Some(first) = data.par_iter().position_first(|v| !v.is_finite()) else { return Ok(()) };
+    let nan = data.par_iter().filter(|v| v.is_nan()).count();
+    let inf = data.par_iter().filter(|v| v.is_infinite()).count();
+    let (z, y, x) = grid.dims().coords(first);
+    Err(IoError::format(
+        &volume.source,
+        format!("float data contains {nan} NaN and {inf} infinite values (first at voxel z={z}, y={y}, x={x}); mask or replace them first"),
+    ))
 }
