@@ -6,6 +6,7 @@
 
 pub mod cli;
 pub mod io;
+pub mod segment;
 pub mod volume;
 
 pub use poresph_network as network;
