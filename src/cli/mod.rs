@@ -2,10 +2,12 @@
 //! files. No physics here.
 
 mod common;
+mod format;
 mod generate;
 mod info;
 mod network;
 mod pores;
+mod progress;
 mod segment;
 mod sph;
 

@@ -7,7 +7,7 @@
 use super::dtype::{bytes, bytes_mut, le_to_native, Dtype};
 use super::{sidecar::read_sidecar, sidecar::sidecar_path, IoError, ReadOptions};
 use crate::volume::{Samples, Volume};
-use poresph_network::grid::Dims;
+use poresph_network::grid::{Dims, Grid};
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::Path;
 
@@ -90,14 +90,23 @@ fn read_full(reader: &mut dyn Read, buf: &mut [u8]) -> Result<(), ReadFull> {
 /// Writes `samples` as little-endian raw bytes (gzip-compressed if `path` ends in `.gz`).
 /// The sidecar is separate: [`super::sidecar::write_sidecar`].
 pub fn write_raw(path: &Path, samples: &Samples) -> Result<(), IoError> {
+    write_with(path, |w| write_le(w, samples))
+}
+
+/// Writes a u8 grid (e.g. a segmentation) as raw bytes, without wrapping it in [`Samples`].
+pub fn write_raw_u8(path: &Path, grid: &Grid<u8>) -> Result<(), IoError> {
+    write_with(path, |w| w.write_all(grid.as_slice()))
+}
+
+fn write_with(path: &Path, body: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), IoError> {
     let file = std::fs::File::create(path).map_err(|e| IoError::os(path, e))?;
     let gz = path.to_string_lossy().to_ascii_lowercase().ends_with(".gz");
     let result = if gz {
         let mut enc = flate2::write::GzEncoder::new(BufWriter::new(file), flate2::Compression::default());
-        write_le(&mut enc, samples).and_then(|_| enc.finish()).and_then(|mut w| w.flush())
+        body(&mut enc).and_then(|_| enc.finish()).and_then(|mut w| w.flush())
     } else {
         let mut w = BufWriter::new(file);
-        write_le(&mut w, samples).and_then(|_| w.flush())
+        body(&mut w).and_then(|_| w.flush())
     };
     result.map_err(|e| IoError::os(path, e))
 }

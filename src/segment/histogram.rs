@@ -132,6 +132,15 @@ pub fn min_max(samples: &Samples) -> (f64, f64) {
     }
 }
 
+/// One percentile of the intensities.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Percentile {
+    /// Percent, in [0, 100].
+    pub p: f64,
+    /// Intensity at that percentile.
+    pub value: f64,
+}
+
 /// Summary statistics of a volume's intensities (intensity units of the file).
 #[derive(Clone, Debug, Serialize)]
 pub struct Summary {
@@ -143,8 +152,8 @@ pub struct Summary {
     pub mean: f64,
     /// Population standard deviation.
     pub std: f64,
-    /// Percentiles 1, 5, 25, 50, 75, 95, 99 as `(p, value)`.
-    pub percentiles: Vec<(f64, f64)>,
+    /// Percentiles 1, 5, 25, 50, 75, 95, 99.
+    pub percentiles: Vec<Percentile>,
     /// Histogram bin width used for the percentiles (1 = exact for integer data).
     pub bin_width: f64,
 }
@@ -172,7 +181,7 @@ impl Summary {
             max,
             mean,
             std: (q / n - mean * mean).max(0.0).sqrt(),
-            percentiles: [1.0, 5.0, 25.0, 50.0, 75.0, 95.0, 99.0].iter().map(|&p| (p, hist.percentile(p))).collect(),
+            percentiles: [1.0, 5.0, 25.0, 50.0, 75.0, 95.0, 99.0].iter().map(|&p| Percentile { p, value: hist.percentile(p) }).collect(),
             bin_width: hist.width,
         }
     }

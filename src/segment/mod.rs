@@ -10,7 +10,8 @@
 //!    hysteresis, giving the pore-wall voxels (solid voxels on the pore–solid interface).
 //! 6. [`agreement`]: how well two wall sets coincide (precision/recall/F1 within a tolerance).
 //!
-//! [`calibration`] maps intensity to density for the SPH particle masses.
+//! [`pipeline::segment`] runs 1–6 in one call; [`inspect`] summarises a volume for `poresph
+//! info`; [`calibration`] maps intensity to density for the SPH particle masses.
 
 pub mod agreement;
 pub mod calibration;
@@ -18,8 +19,10 @@ pub mod denoise;
 pub mod deriche;
 pub mod edges;
 pub mod histogram;
+pub mod inspect;
 mod lines;
 pub mod otsu;
+pub mod pipeline;
 pub mod threshold;
 
 pub use threshold::{PoreIs, Segmentation};

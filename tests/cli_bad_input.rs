@@ -1,0 +1,202 @@
+//! Every bad input gets a one-line error naming the file and the problem, exit code 2, and no
+//! panic — checked through the library and through the `poresph` binary.
+
+use assert_cmd::Command;
+use poresph::io::raw::write_raw;
+use poresph::io::sidecar::{write_sidecar, Sidecar};
+use poresph::io::tiff::{write_stack, Compression, WriteOptions};
+use poresph::io::{read_volume, ReadOptions};
+use poresph::network::grid::{Dims, Grid};
+use poresph::volume::Samples;
+use std::fs::File;
+use std::path::Path;
+use tiff::encoder::{colortype, TiffEncoder};
+
+/// Runs `poresph <args>` and checks: exit 2, one line `poresph: error: ...` on stderr that
+/// contains every string of `expect`, nothing that looks like a panic.
+fn fails(args: &[&str], expect: &[&str]) {
+    let out = Command::cargo_bin("poresph").unwrap().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: stderr {err}");
+    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{args:?}: {err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
+    assert!(lines[0].starts_with("poresph: error: "), "{err}");
+    for e in expect {
+        assert!(lines[0].contains(e), "{args:?}: '{e}' missing from: {err}");
+    }
+}
+
+/// Library-level: `read_volume` fails with a message containing every string of `expect`.
+fn read_fails(path: &Path, opts: &ReadOptions, expect: &[&str]) {
+    let msg = read_volume(path, opts).unwrap_err().to_string();
+    for e in expect {
+        assert!(msg.contains(e), "'{e}' missing from: {msg}");
+    }
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A minimal little-endian TIFF with the given (tag, value) SHORT/LONG entries and strip data.
+fn handmade_tiff(path: &Path, entries: &[(u16, u32)], data: &[u8]) {
+    let n = entries.len() + 2; // + StripOffsets, StripByteCounts
+    let data_at = 8 + 2 + 12 * n as u32 + 4;
+    let mut all: Vec<(u16, u32)> = entries.to_vec();
+    all.push((273, data_at));
+    all.push((279, data.len() as u32));
+    all.sort();
+    let mut b = b"II*\0".to_vec();
+    b.extend(8u32.to_le_bytes());
+    b.extend((n as u16).to_le_bytes());
+    for (tag, v) in all {
+        b.extend(tag.to_le_bytes());
+        b.extend(4u16.to_le_bytes()); // LONG
+        b.extend(1u32.to_le_bytes());
+        b.extend(v.to_le_bytes());
+    }
+    b.extend(0u32.to_le_bytes());
+    b.extend(data);
+    std::fs::write(path, b).unwrap();
+}
+
+#[test]
+fn truncated_tiff() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("cut.tif");
+    let g = Grid::from_fn(Dims::new(4, 32, 32).unwrap(), |z, y, x| (z + y + x) as u8);
+    write_stack(&p, &g, &WriteOptions { compression: Compression::None, voxel_size_m: None }).unwrap();
+    let bytes = std::fs::read(&p).unwrap();
+    // Cut inside the pixel data of a later page (the IFDs of the tiff crate's writer follow
+    // their page's data, so this also loses the later IFDs).
+    std::fs::write(&p, &bytes[..bytes.len() * 3 / 5]).unwrap();
+    read_fails(&p, &ReadOptions::default(), &["cut.tif", "TIFF"]);
+    fails(&["info", s(&p)], &["cut.tif", "TIFF"]);
+}
+
+#[test]
+fn garbage_with_tif_extension() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("junk.tif");
+    std::fs::write(&p, b"definitely not a tiff file").unwrap();
+    read_fails(&p, &ReadOptions::default(), &["junk.tif", "corrupt"]);
+    fails(&["info", s(&p)], &["junk.tif", "corrupt"]);
+}
+
+#[test]
+fn thirty_two_bit_int_tiff() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("i32.tif");
+    let mut enc = TiffEncoder::new(File::create(&p).unwrap()).unwrap();
+    enc.write_image::<colortype::GrayI32>(2, 2, &[1, -2, 3, 4]).unwrap();
+    read_fails(&p, &ReadOptions::default(), &["i32.tif", "unsupported sample format", "32-bit signed integer"]);
+    fails(&["info", s(&p)], &["i32.tif", "32-bit signed integer"]);
+}
+
+#[test]
+fn rgb_tiff() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("colour.tif");
+    let mut enc = TiffEncoder::new(File::create(&p).unwrap()).unwrap();
+    enc.write_image::<colortype::RGB8>(2, 1, &[1, 2, 3, 4, 5, 6]).unwrap();
+    read_fails(&p, &ReadOptions::default(), &["colour.tif", "RGB"]);
+    fails(&["segment", s(&p), "-o", s(&dir.path().join("o.tif"))], &["colour.tif", "RGB", "grayscale"]);
+}
+
+#[test]
+fn one_bit_tiff() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bilevel.tif");
+    // 8×2 pixels, 1 bit each: one byte per row.
+    handmade_tiff(&p, &[(256, 8), (257, 2), (258, 1), (259, 1), (262, 1), (277, 1), (278, 2)], &[0b1010_1010, 0xFF]);
+    read_fails(&p, &ReadOptions::default(), &["bilevel.tif", "1-bit"]);
+    fails(&["info", s(&p)], &["bilevel.tif", "1-bit"]);
+}
+
+#[test]
+fn sidecar_byte_count_mismatch() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("odd.raw");
+    std::fs::write(&p, vec![0u8; 999]).unwrap();
+    let sc = Sidecar { dims: Some([10, 10, 10]), dtype: Some("uint8".into()), ..Default::default() };
+    write_sidecar(&p, &sc).unwrap();
+    read_fails(&p, &ReadOptions::default(), &["odd.raw", "999 bytes", "need 1000"]);
+    fails(&["info", s(&p)], &["odd.raw", "999 bytes", "need 1000"]);
+}
+
+#[test]
+fn zero_dims() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("flat.raw");
+    std::fs::write(&p, vec![0u8; 16]).unwrap();
+    let opts = ReadOptions { dims: Some([4, 0, 4]), ..Default::default() };
+    read_fails(&p, &opts, &["flat.raw", "invalid dims"]);
+    fails(&["info", s(&p), "--dims", "4,0,4"], &["flat.raw", "invalid dims [4, 0, 4]"]);
+}
+
+#[test]
+fn missing_sidecar() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("alone.raw");
+    std::fs::write(&p, vec![0u8; 8]).unwrap();
+    read_fails(&p, &ReadOptions::default(), &["alone.raw", "alone.json", "--dims"]);
+    fails(&["info", s(&p)], &["alone.raw", "alone.json", "--dims"]);
+}
+
+#[test]
+fn missing_file() {
+    fails(&["info", "/nonexistent/dir/none.tif"], &["none.tif", "no such file"]);
+}
+
+#[test]
+fn nan_in_float_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("holes.raw");
+    let mut g = Grid::filled(Dims::new(2, 3, 4).unwrap(), 0.5f32);
+    *g.get_mut(0, 1, 2) = f32::NAN;
+    *g.get_mut(1, 2, 3) = f32::NAN;
+    write_raw(&p, &Samples::F32(g)).unwrap();
+    let sc = Sidecar { dims: Some([2, 3, 4]), dtype: Some("float32".into()), ..Default::default() };
+    write_sidecar(&p, &sc).unwrap();
+    read_fails(&p, &ReadOptions::default(), &["holes.raw", "2 NaN"]);
+    fails(&["segment", s(&p), "-o", s(&dir.path().join("o.tif"))], &["holes.raw", "2 NaN", "z=0, y=1, x=2"]);
+}
+
+#[test]
+fn all_solid_and_all_pore_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("gray.raw");
+    let g = Grid::from_fn(Dims::new(4, 4, 4).unwrap(), |_, _, x| 100 + x as u8);
+    write_raw(&p, &Samples::U8(g)).unwrap();
+    write_sidecar(&p, &Sidecar { dims: Some([4, 4, 4]), ..Default::default() }).unwrap();
+    let out = dir.path().join("o.tif");
+    fails(&["segment", s(&p), "-o", s(&out), "--threshold", "10"], &["gray.raw", "all solid", "64 voxels"]);
+    fails(&["segment", s(&p), "-o", s(&out), "--threshold", "250"], &["gray.raw", "all pore"]);
+    assert!(!out.exists(), "no output written for a one-phase segmentation");
+}
+
+#[test]
+fn constant_image_cannot_be_segmented_but_info_reports_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("blank.raw");
+    write_raw(&p, &Samples::U8(Grid::filled(Dims::new(3, 3, 3).unwrap(), 0))).unwrap();
+    write_sidecar(&p, &Sidecar { dims: Some([3, 3, 3]), pore_value: Some(1.0), ..Default::default() }).unwrap();
+    fails(&["segment", s(&p), "-o", s(&dir.path().join("o.tif"))], &["blank.raw", "constant"]);
+    let out = Command::cargo_bin("poresph").unwrap().args(["info", s(&p)]).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("porosity     0.000000") && text.contains("all solid"), "{text}");
+    assert!(text.contains("otsu         undefined"), "{text}");
+}
+
+#[test]
+fn bad_flags_are_errors_not_panics() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("v.raw");
+    std::fs::write(&p, vec![0u8; 8]).unwrap();
+    fails(&["info", s(&p), "--dims", "2,2,2", "--dtype", "int64"], &["v.raw", "unsupported dtype 'int64'"]);
+    fails(&["info", s(&p), "--dims", "2,2,2", "--voxel-size", "0"], &["--voxel-size must be a positive length"]);
+    fails(&["segment", s(&p), "--dims", "2,2,2", "-o", "out.png"], &["out.png", ".tif"]);
+    fails(&["segment", s(&p), "--dims", "2,2,2", "-o", "o.tif", "--method", "threshold"], &["--threshold"]);
+}
