@@ -5,7 +5,7 @@ use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
 use crate::io::sidecar::{write_sidecar, Sidecar};
-use crate::io::tiff::{write_stack, WriteOptions};
+use crate::io::tiff::{write_stack, Compression, WriteOptions};
 use crate::segment::denoise::Denoise;
 use crate::segment::edges::EdgeParams;
 use crate::segment::pipeline::{segment, Method, Params};
@@ -81,6 +81,9 @@ pub struct Args {
     /// Write the wall voxels (u8, 1 = wall) as a TIFF stack; implies --edges.
     #[arg(long, value_name = "WALLS.tif")]
     pub edges_out: Option<PathBuf>,
+    /// TIFF compression of the written stacks.
+    #[arg(long, value_enum, default_value_t = Compression::Deflate)]
+    pub compression: Compression,
     /// Write the report as JSON to PATH ("-" = stdout instead of the text).
     #[arg(long, value_name = "PATH|-")]
     pub json: Option<PathBuf>,
@@ -112,9 +115,10 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let outcome = segment(&volume.samples, &params).with_context(|| format!("{}", args.image.display()))?;
     let summary = outcome.summary();
     spinner.stage(format!("writing {}", args.output.display()));
-    write_mask(&args.output, &outcome.segmentation.mask, volume.voxel_size_m, &summary, &args.image)?;
+    let tiff_opts = WriteOptions { compression: args.compression, voxel_size_m: volume.voxel_size_m };
+    write_mask(&args.output, &outcome.segmentation.mask, &tiff_opts, &summary, &args.image)?;
     if let (Some(path), Some(walls)) = (&args.edges_out, &outcome.walls) {
-        write_stack(path, &walls.walls.map(|&w| w as u8), &WriteOptions { voxel_size_m: volume.voxel_size_m, ..Default::default() })?;
+        write_stack(path, &walls.walls.map(|&w| w as u8), &tiff_opts)?;
     }
     drop(spinner);
     if args.json.as_ref().is_some_and(|p| p.as_os_str() == "-") {
@@ -157,13 +161,13 @@ fn check_output_name(out: &Path) -> anyhow::Result<()> {
 fn write_mask(
     out: &Path,
     mask: &Grid<u8>,
-    voxel_size_m: Option<f64>,
+    tiff_opts: &WriteOptions,
     summary: &crate::segment::pipeline::Summary,
     source: &Path,
 ) -> anyhow::Result<()> {
     let name = out.to_string_lossy().to_ascii_lowercase();
     if name.ends_with(".tif") || name.ends_with(".tiff") {
-        write_stack(out, mask, &WriteOptions { voxel_size_m, ..Default::default() })?;
+        write_stack(out, mask, tiff_opts)?;
         return Ok(());
     }
     crate::io::raw::write_raw_u8(out, mask)?;
@@ -175,7 +179,7 @@ fn write_mask(
     let sidecar = Sidecar {
         dims: Some(mask.dims().zyx()),
         dtype: Some("uint8".into()),
-        voxel_size_m,
+        voxel_size_m: tiff_opts.voxel_size_m,
         pore_value: Some(1.0),
         extra,
     };

@@ -237,13 +237,14 @@ pub(crate) fn tiff_error(path: &Path, e: TiffError, page: usize) -> IoError {
 }
 
 /// Compression of written pages. All four are read back by tifffile, Fiji and ParaView.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum Compression {
     /// Uncompressed strips (fastest; largest).
     None,
     /// LZW.
     Lzw,
-    /// Deflate (zlib), default level: the usual best size for segmentations and labels.
+    /// Deflate (zlib) at its fast level: small files for segmentations and labels at a
+    /// fraction of the time of the balanced level.
     #[default]
     Deflate,
     /// PackBits run-length coding (one strip per row).
@@ -255,7 +256,7 @@ impl Compression {
         match self {
             Compression::None => tiff::encoder::Compression::Uncompressed,
             Compression::Lzw => tiff::encoder::Compression::Lzw,
-            Compression::Deflate => tiff::encoder::Compression::Deflate(tiff::encoder::DeflateLevel::default()),
+            Compression::Deflate => tiff::encoder::Compression::Deflate(tiff::encoder::DeflateLevel::Fast),
             Compression::PackBits => tiff::encoder::Compression::Packbits,
         }
     }

@@ -146,7 +146,7 @@ mod tests {
     #[test]
     fn impulse_responses_match_the_closed_forms() {
         let alpha = 0.8;
-        let r = (-alpha as f64).exp();
+        let r = (-alpha).exp();
         let n = 81;
         let mut x = vec![0.0f32; n];
         x[40] = 1.0;
