@@ -145,7 +145,7 @@ mod tests {
 
     #[test]
     fn impulse_responses_match_the_closed_forms() {
-        let alpha = 0.8;
+        let alpha: f64 = 0.8;
         let r = (-alpha).exp();
         let n = 81;
         let mut x = vec![0.0f32; n];
