@@ -1,0 +1,3 @@
+//! Writers for files other programs open: VTK for ParaView.
+
+pub mod vtk;
