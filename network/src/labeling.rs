@@ -3,8 +3,26 @@
 //! Output labels are compact `u32`: 0 = not in the phase, 1..=count = component id, numbered
 //! in order of each component's first voxel in C order (so the result does not depend on the
 //! thread count).
+//!
+//! Algorithm: slab-parallel two-pass union-find over x-runs.
+//! 1. The z axis is cut into slabs, one rayon task each. A slab is scanned plane by plane, row by
+//!    row; every maximal run of phase voxels along x gets a provisional label from the runs it
+//!    touches in the already-scanned neighbour rows (which rows and how far the touch reaches
+//!    depends on the connectivity, see [`NeighbourRow`]). Touching runs with different labels are
+//!    merged in a slab-local union-find whose root is always the smallest label, so local
+//!    components come out numbered in C order of their first voxel.
+//! 2. The slabs are stitched: each voxel of a slab's first plane is united (global union-find,
+//!    root = smallest id) with its neighbours in the previous slab's last plane.
+//! 3. Roots are numbered in increasing global id, which is the C order of first voxels because
+//!    slabs follow z and local ids follow C order within a slab. A per-slab lookup table then
+//!    rewrites the provisional labels in place, in parallel.
+//!
+//! Memory: the 4-byte label per voxel, the runs of two planes per slab and the union-find arrays
+//! (one `u32` per provisional label). No per-voxel graph nodes. Time: O(N) plus a near-constant
+//! union-find factor; the x-run formulation visits each run, not each voxel, in the merge logic.
 
 use crate::grid::{Dims, Grid};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Voxel neighbourhood: faces (6), faces + edges (18), faces + edges + corners (26).
@@ -39,25 +57,44 @@ impl Connectivity {
         }
     }
 
+    /// Whether the offset `(dz, dy, dx)` (each in -1..=1, not all zero) is a neighbour.
+    pub fn contains(self, dz: i32, dy: i32, dx: i32) -> bool {
+        let manhattan = dz.abs() + dy.abs() + dx.abs();
+        match self {
+            Connectivity::Six => manhattan == 1,
+            Connectivity::Eighteen => manhattan == 1 || manhattan == 2,
+            Connectivity::TwentySix => manhattan >= 1,
+        }
+    }
+
     /// Neighbour offsets `(dz, dy, dx)` of this connectivity.
     pub fn offsets(self) -> Vec<(i32, i32, i32)> {
         let mut out = Vec::with_capacity(26);
         for dz in -1i32..=1 {
             for dy in -1i32..=1 {
                 for dx in -1i32..=1 {
-                    let manhattan = dz.abs() + dy.abs() + dx.abs();
-                    let keep = match self {
-                        Connectivity::Six => manhattan == 1,
-                        Connectivity::Eighteen => manhattan == 1 || manhattan == 2,
-                        Connectivity::TwentySix => manhattan >= 1,
-                    };
-                    if keep {
+                    if self.contains(dz, dy, dx) {
                         out.push((dz, dy, dx));
                     }
                 }
             }
         }
         out
+    }
+
+    /// The already-scanned rows a run in row `(z, y)` can touch, for a C-order scan.
+    fn backward_rows(self) -> &'static [NeighbourRow] {
+        const fn row(dz: i32, dy: i32, reach: u32) -> NeighbourRow {
+            NeighbourRow { dz, dy, reach }
+        }
+        const SIX: [NeighbourRow; 2] = [row(0, -1, 0), row(-1, 0, 0)];
+        const EIGHTEEN: [NeighbourRow; 4] = [row(0, -1, 1), row(-1, -1, 0), row(-1, 0, 1), row(-1, 1, 0)];
+        const TWENTY_SIX: [NeighbourRow; 4] = [row(0, -1, 1), row(-1, -1, 1), row(-1, 0, 1), row(-1, 1, 1)];
+        match self {
+            Connectivity::Six => &SIX,
+            Connectivity::Eighteen => &EIGHTEEN,
+            Connectivity::TwentySix => &TWENTY_SIX,
+        }
     }
 }
 
@@ -70,39 +107,251 @@ pub struct Labels {
     pub count: u32,
 }
 
+/// A row `(z + dz, y + dy)` scanned before row `(z, y)`: a run `[x0, x1]` touches the runs of
+/// that row that overlap `[x0 − reach, x1 + reach]`.
+#[derive(Clone, Copy, Debug)]
+struct NeighbourRow {
+    dz: i32,
+    dy: i32,
+    reach: u32,
+}
+
+/// A maximal x-run of phase voxels `x0..=x1` with its provisional label.
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    x0: u32,
+    x1: u32,
+    label: u32,
+}
+
+/// The runs of one plane, row by row: row `y` is `runs[row_start[y]..row_start[y + 1]]`.
+#[derive(Default)]
+struct PlaneRuns {
+    runs: Vec<Run>,
+    row_start: Vec<usize>,
+}
+
+impl PlaneRuns {
+    fn row(&self, y: usize) -> &[Run] {
+        &self.runs[self.row_start[y]..self.row_start[y + 1]]
+    }
+}
+
+/// Union-find over ids `1..parent.len()`, root = smallest id of the set (index 0 unused).
+struct UnionFind {
+    parent: Vec<u32>,
+}
+
+impl UnionFind {
+    fn new(len: usize) -> Self {
+        UnionFind { parent: (0..len as u32).collect() }
+    }
+
+    /// Adds a singleton set and returns its id.
+    fn push(&mut self) -> u32 {
+        let id = self.parent.len() as u32;
+        self.parent.push(id);
+        id
+    }
+
+    #[inline]
+    fn find(&mut self, mut i: u32) -> u32 {
+        // Path halving.
+        while self.parent[i as usize] != i {
+            let grand = self.parent[self.parent[i as usize] as usize];
+            self.parent[i as usize] = grand;
+            i = grand;
+        }
+        i
+    }
+
+    /// Merges the sets of roots `a` and `b`, returns the new root (the smaller).
+    #[inline]
+    fn union_roots(&mut self, a: u32, b: u32) -> u32 {
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        self.parent[hi as usize] = lo;
+        lo
+    }
+
+    /// Numbers the sets 1, 2, ... in increasing order of their root: `out[i]` for every id.
+    fn number_sets(&mut self) -> (Vec<u32>, u32) {
+        let mut out = vec![0u32; self.parent.len()];
+        let mut next = 0u32;
+        for i in 1..self.parent.len() as u32 {
+            let r = self.find(i);
+            out[i as usize] = if r == i {
+                next += 1;
+                next
+            } else {
+                // r < i, already numbered.
+                out[r as usize]
+            };
+        }
+        (out, next)
+    }
+}
+
+/// Result of scanning one slab: provisional label → slab-local component number (1-based).
+struct SlabScan {
+    local: Vec<u32>,
+    components: u32,
+}
+
 /// Labels the `true` voxels of `mask`.
 ///
-/// Reference implementation: breadth-first flood fill, O(N · connectivity). The fast parallel
-/// labeling replaces the body, not the contract.
+/// Exact for the given connectivity; parallel over z-slabs (rayon). Component ids are 1..=count
+/// in C order of each component's first voxel, whatever the thread count.
 pub fn label(mask: &Grid<bool>, connectivity: Connectivity) -> Labels {
-    let dims: Dims = mask.dims();
-    let offsets = connectivity.offsets();
-    let m = mask.as_slice();
+    let dims = mask.dims();
+    let plane = dims.slice_len();
+    let slabs = slab_bounds(dims.nz, rayon::current_num_threads());
     let mut labels = vec![0u32; dims.len()];
-    let mut count = 0u32;
-    let mut queue = Vec::new();
-    for start in 0..dims.len() {
-        if !m[start] || labels[start] != 0 {
-            continue;
-        }
-        count += 1;
-        labels[start] = count;
-        queue.clear();
-        queue.push(start);
-        while let Some(i) = queue.pop() {
-            let (z, y, x) = dims.coords(i);
-            for &(dz, dy, dx) in &offsets {
-                let (nz, ny, nx) = (z as i64 + dz as i64, y as i64 + dy as i64, x as i64 + dx as i64);
-                if nz < 0 || ny < 0 || nx < 0 || nz >= dims.nz as i64 || ny >= dims.ny as i64 || nx >= dims.nx as i64 {
+
+    // Pass 1: each slab on its own.
+    let mut chunks: Vec<&mut [u32]> = Vec::with_capacity(slabs.len());
+    let mut rest = labels.as_mut_slice();
+    for &(z0, z1) in &slabs {
+        let (head, tail) = rest.split_at_mut((z1 - z0) * plane);
+        chunks.push(head);
+        rest = tail;
+    }
+    let m = mask.as_slice();
+    let scans: Vec<SlabScan> = chunks
+        .into_par_iter()
+        .zip(slabs.par_iter())
+        .map(|(out, &(z0, z1))| scan_slab(&m[z0 * plane..z1 * plane], out, dims, z1 - z0, connectivity))
+        .collect();
+
+    // Pass 2: stitch slab boundaries in a global union-find over slab-local components.
+    let mut offset = Vec::with_capacity(scans.len());
+    let mut total = 0u32;
+    for s in &scans {
+        offset.push(total);
+        total += s.components;
+    }
+    let mut global = UnionFind::new(total as usize + 1);
+    for s in 1..slabs.len() {
+        let z = slabs[s].0;
+        let below = |i: usize| offset[s - 1] + scans[s - 1].local[labels[i] as usize];
+        let here = |i: usize| offset[s] + scans[s].local[labels[i] as usize];
+        for y in 0..dims.ny {
+            for x in 0..dims.nx {
+                let i = dims.index(z, y, x);
+                if !m[i] {
                     continue;
                 }
-                let j = dims.index(nz as usize, ny as usize, nx as usize);
-                if m[j] && labels[j] == 0 {
-                    labels[j] = count;
-                    queue.push(j);
+                let mut a = global.find(here(i));
+                for dy in -1i32..=1 {
+                    for dx in -1i32..=1 {
+                        if !connectivity.contains(-1, dy, dx) {
+                            continue;
+                        }
+                        let (ny, nx) = (y as i64 + dy as i64, x as i64 + dx as i64);
+                        if ny < 0 || nx < 0 || ny >= dims.ny as i64 || nx >= dims.nx as i64 {
+                            continue;
+                        }
+                        let j = dims.index(z - 1, ny as usize, nx as usize);
+                        if m[j] {
+                            let b = global.find(below(j));
+                            if b != a {
+                                a = global.union_roots(a, b);
+                            }
+                        }
+                    }
                 }
             }
         }
     }
+
+    // Pass 3: final ids in C order of first voxel, rewritten in place per slab.
+    let (final_id, count) = global.number_sets();
+    let tables: Vec<Vec<u32>> = scans
+        .iter()
+        .zip(&offset)
+        .map(|(s, &off)| s.local.iter().map(|&c| if c == 0 { 0 } else { final_id[(off + c) as usize] }).collect())
+        .collect();
+    labels
+        .par_chunks_mut(plane)
+        .enumerate()
+        .for_each(|(z, out)| {
+            let s = slabs.partition_point(|&(_, z1)| z1 <= z);
+            let table = &tables[s];
+            for v in out.iter_mut() {
+                *v = table[*v as usize];
+            }
+        });
     Labels { grid: Grid::from_vec(dims, labels).expect("length matches dims"), count }
+}
+
+/// Cuts `0..nz` into contiguous slabs, a few per thread so work stealing evens out a busy machine.
+fn slab_bounds(nz: usize, threads: usize) -> Vec<(usize, usize)> {
+    let n = (4 * threads.max(1)).min(nz).max(1);
+    (0..n).map(|s| (s * nz / n, (s + 1) * nz / n)).collect()
+}
+
+/// Scans slab `mask` (`nzs` planes of `dims`) into provisional labels in `out`.
+fn scan_slab(mask: &[bool], out: &mut [u32], dims: Dims, nzs: usize, connectivity: Connectivity) -> SlabScan {
+    let (ny, nx) = (dims.ny, dims.nx);
+    let plane = dims.slice_len();
+    let neighbour_rows = connectivity.backward_rows();
+    let mut uf = UnionFind::new(1);
+    let mut prev = PlaneRuns::default();
+    let mut cur = PlaneRuns::default();
+    let mut cursor = [0usize; 4];
+    for z in 0..nzs {
+        cur.runs.clear();
+        cur.row_start.clear();
+        for y in 0..ny {
+            cur.row_start.push(cur.runs.len());
+            let row_off = z * plane + y * nx;
+            let row = &mask[row_off..row_off + nx];
+            cursor.iter_mut().for_each(|c| *c = 0);
+            let mut x = 0usize;
+            while let Some((x0, x1)) = next_run(row, x) {
+                x = x1 + 1;
+                let (rx0, rx1) = (x0 as u32, x1 as u32);
+                let mut lab = 0u32;
+                for (k, nr) in neighbour_rows.iter().enumerate() {
+                    let yy = y as i64 + nr.dy as i64;
+                    if yy < 0 || yy >= ny as i64 || (nr.dz < 0 && z == 0) {
+                        continue;
+                    }
+                    let runs = if nr.dz == 0 {
+                        // Row y−1 of the current plane: already complete.
+                        &cur.runs[cur.row_start[yy as usize]..cur.row_start[yy as usize + 1]]
+                    } else {
+                        prev.row(yy as usize)
+                    };
+                    let p = &mut cursor[k];
+                    while *p < runs.len() && runs[*p].x1 + nr.reach < rx0 {
+                        *p += 1;
+                    }
+                    for r in &runs[*p..] {
+                        if r.x0 > rx1 + nr.reach {
+                            break;
+                        }
+                        let root = uf.find(r.label);
+                        lab = if lab == 0 || lab == root { root } else { uf.union_roots(lab, root) };
+                    }
+                }
+                if lab == 0 {
+                    lab = uf.push();
+                }
+                cur.runs.push(Run { x0: rx0, x1: rx1, label: lab });
+                out[row_off + x0..=row_off + x1].fill(lab);
+            }
+        }
+        cur.row_start.push(cur.runs.len());
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    let (local, components) = uf.number_sets();
+    SlabScan { local, components }
+}
+
+/// The first run of `true` at or after `start`: `(x0, x1)` inclusive.
+#[inline]
+fn next_run(row: &[bool], start: usize) -> Option<(usize, usize)> {
+    let x0 = start + row.get(start..)?.iter().position(|&b| b)?;
+    let len = row[x0..].iter().position(|&b| !b).unwrap_or(row.len() - x0);
+    Some((x0, x0 + len - 1))
 }

@@ -9,3 +9,4 @@
 
 pub mod grid;
 pub mod labeling;
+pub mod classify;
