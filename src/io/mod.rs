@@ -1,6 +1,7 @@
 //! Reading and writing CT volumes: raw (+ JSON sidecar), and later TIFF stacks.
 
 pub mod raw;
+pub mod raw_write;
 pub mod sidecar;
 
 use crate::volume::Volume;
