@@ -10,3 +10,4 @@
 pub mod grid;
 pub mod labeling;
 pub mod classify;
+pub mod analytic;

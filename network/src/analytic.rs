@@ -1,0 +1,282 @@
+//! Exact and tabulated permeabilities of simple periodic geometries, for checking the network
+//! and SPH solvers and for the `analytic` block of generated samples.
+//!
+//! Pure geometry math, no units of their own: lengths in any unit ℓ give permeability in ℓ²
+//! (voxel units in, voxel² out; metres in, m² out). "Box" means the periodic cell cross-section,
+//! solid included, so every value is a Darcy (superficial-velocity) permeability.
+//! Formulas and tables: `../shared/reference/ground-truth.md` (sections 1–3), whose values are
+//! embedded below with their provenance; nothing here reads files.
+
+/// Hagen–Poiseuille tube of radius `r` in a periodic box of cross-section `box_area`:
+/// k = π r⁴ / (8 A_box) along the tube axis (Q = π r⁴ G / (8 μ); k = Q μ / (G A_box)). Exact.
+pub fn tube(r: f64, box_area: f64) -> f64 {
+    std::f64::consts::PI * r.powi(4) / (8.0 * box_area)
+}
+
+/// Flow rate coefficient of a square duct, Q = C s⁴ G / μ (ground-truth.md §3, V2: series and
+/// Richardson-extrapolated finite differences agree to 1.4e-8).
+pub const SQUARE_DUCT_Q_COEFF: f64 = 0.035_144_253_7;
+
+/// Square duct of side `s` in a periodic box of cross-section `box_area`:
+/// k = 0.0351442537 s⁴ / A_box along the duct axis. Exact (series solution).
+pub fn square_duct(s: f64, box_area: f64) -> f64 {
+    SQUARE_DUCT_Q_COEFF * s.powi(4) / box_area
+}
+
+/// Stack of parallel plates, gap `h`, period `period` (gap plus solid layer):
+/// k = h³ / (12 P) along the plates, 0 across. Exact (plane Poiseuille flow).
+pub fn parallel_plates(h: f64, period: f64) -> f64 {
+    h.powi(3) / (12.0 * period)
+}
+
+/// Monotone piecewise-cubic Hermite interpolation (PCHIP, Fritsch & Carlson 1980, with the
+/// Fritsch–Butland harmonic-mean slopes) through `(xs[i], ys[i])`, `xs` strictly increasing;
+/// `None` outside `[xs[0], xs[n−1]]`. Shape preserving: no overshoot between table values.
+fn pchip(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
+    let n = xs.len();
+    if n < 2 || !(x >= xs[0] && x <= xs[n - 1]) {
+        return None;
+    }
+    let h = |i: usize| xs[i + 1] - xs[i];
+    let d = |i: usize| (ys[i + 1] - ys[i]) / h(i);
+    let slope = |i: usize| {
+        if i == 0 {
+            d(0)
+        } else if i == n - 1 {
+            d(n - 2)
+        } else if d(i - 1) * d(i) <= 0.0 {
+            0.0
+        } else {
+            let (w1, w2) = (2.0 * h(i) + h(i - 1), h(i) + 2.0 * h(i - 1));
+            (w1 + w2) / (w1 / d(i - 1) + w2 / d(i))
+        }
+    };
+    let i = xs.partition_point(|&xi| xi <= x).clamp(1, n - 1) - 1;
+    let s = (x - xs[i]) / h(i);
+    let (s2, s3) = (s * s, s * s * s);
+    Some(
+        (2.0 * s3 - 3.0 * s2 + 1.0) * ys[i]
+            + (s3 - 2.0 * s2 + s) * h(i) * slope(i)
+            + (-2.0 * s3 + 3.0 * s2) * ys[i + 1]
+            + (s3 - s2) * h(i) * slope(i + 1),
+    )
+}
+
+/// Interpolates `table` of `(c, k/L²)` after mapping each point to `(X(c), Y(c, k))`, where the
+/// curve is smooth and close to linear; `unmap` turns the interpolated `Y` back into k/L².
+fn interpolate(
+    table: &[(f64, f64)],
+    c: f64,
+    x_of: impl Fn(f64) -> f64,
+    y_of: impl Fn(f64, f64) -> f64,
+    unmap: impl Fn(f64, f64) -> f64,
+) -> Option<f64> {
+    let xs: Vec<f64> = table.iter().map(|&(c, _)| x_of(c)).collect();
+    let ys: Vec<f64> = table.iter().map(|&(c, k)| y_of(c, k)).collect();
+    pchip(&xs, &ys, x_of(c)).map(|y| unmap(c, y))
+}
+
+/// Radius over cell side of `n` spheres per cubic cell at solid fraction `c`: (3c/(4πn))^{1/3}.
+pub fn sphere_radius_over_cell(c: f64, spheres_per_cell: u32) -> f64 {
+    (3.0 * c / (4.0 * std::f64::consts::PI * spheres_per_cell as f64)).cbrt()
+}
+
+/// SC arrays: k/L² = 1/(6π (a/L) K) (ground-truth.md §1.1), so 1/K = 6π (a/L) k/L².
+fn sc_inverse_drag(c: f64, k_over_l2: f64) -> f64 {
+    6.0 * std::f64::consts::PI * sphere_radius_over_cell(c, 1) * k_over_l2
+}
+
+/// Simple cubic sphere array, k/L² against solid fraction c (L = cell side).
+///
+/// c ≤ 0.3: Sangani & Acrivos 1982 (IJMF 8:343) 31-term series, column `k_over_L2` of
+/// `truth/spheres_sc_sangani_acrivos_series.csv` (agrees with Zick & Homsy 1982 Table 2 to
+/// ≤ 0.02 % for c ≤ 0.216). c ≥ 0.343: Zick & Homsy 1982 (JFM 115:13) Table 2, k/L² = 1/(6π (a/L) K)
+/// from `truth/spheres_sc_zick_homsy.csv` (series not converged there). Status V2 for c ≤ 0.343,
+/// S1 above (use ≥ 1 % tolerance there).
+const SC_SPHERES_K_OVER_L2: [(f64, f64); 17] = [
+    (0.001, 0.705_518_9),
+    (0.005, 0.352_076_3),
+    (0.01, 0.250_334_5),
+    (0.02, 0.170_670_2),
+    (0.027, 0.141_981_4),
+    (0.05, 0.092_592_59),
+    (0.064, 0.076_079),
+    (0.1, 0.050_582_66),
+    (0.125, 0.039_854_11),
+    (0.15, 0.032_068_55),
+    (0.2, 0.021_579_71),
+    (0.216, 0.019_149_11),
+    (0.25, 0.014_970_75),
+    (0.3, 0.010_558_54),
+    (0.343, 0.007_933_101),
+    (0.45, 0.003_971_47),
+    (0.5236, 0.002_520_266),
+];
+
+/// Permeability over L² of a simple cubic array of spheres at solid fraction `c`
+/// (0.001 ≤ c ≤ π/6, touching), isotropic; `None` outside the table.
+///
+/// Interpolated by PCHIP in (c^{1/3}, ln 1/K), the variables of the Hasimoto expansion
+/// 1/K = 1 − 1.7601 c^{1/3} + c + …, in which the curve is nearly linear. Interpolation error,
+/// estimated by leaving each interior node out (doubled spacing, so pessimistic): ≤ 0.4 % for
+/// c ≤ 0.3, 0.7 % at 0.343, 1.8 % at 0.45 (test `interpolation_error_by_leave_one_out`).
+pub fn sc_spheres_k_over_l2(c: f64) -> Option<f64> {
+    // The table's last node is c = 0.5236; touching is π/6 = 0.523599: accept the rounding.
+    if c > std::f64::consts::PI / 6.0 {
+        return None;
+    }
+    sc_interpolate(&SC_SPHERES_K_OVER_L2, c.min(0.5236))
+}
+
+fn sc_interpolate(table: &[(f64, f64)], c: f64) -> Option<f64> {
+    interpolate(table, c, f64::cbrt, |c, k| sc_inverse_drag(c, k).ln(), |c, y| y.exp() / sc_inverse_drag(c, 1.0))
+}
+
+/// Square array of parallel cylinders, flow across the axes: k/L² against solid fraction c.
+/// Sangani & Acrivos 1982 (IJMF 8:193) Table 1, checked by our collocation (≤ 2e-4) in
+/// `truth/cylinders_square_transverse.csv` (column `k_over_L2`, collocation values). V2 for
+/// c ≤ 0.7; the c = 0.75 row is uncertain to ±1 %.
+const SQUARE_CYLINDERS_TRANSVERSE_K_OVER_L2: [(f64, f64); 9] = [
+    (0.05, 0.064_276_35),
+    (0.1, 0.040_271_15),
+    (0.2, 0.019_407_32),
+    (0.3, 0.009_719_939),
+    (0.4, 0.004_589_381),
+    (0.5, 0.001_877_765),
+    (0.6, 0.000_567_030_6),
+    (0.7, 0.000_073_969_15),
+    (0.75, 0.000_007_845_183),
+];
+
+/// Square array of parallel cylinders, flow along the axes: k/L² against solid fraction c.
+/// Sparrow–Loeffler-type collocation (C1, 6+ digits; dilute constants V2 against Drummond &
+/// Tahir 1984), `truth/cylinders_square_parallel.csv` column `k_over_L2`.
+const SQUARE_CYLINDERS_PARALLEL_K_OVER_L2: [(f64, f64); 11] = [
+    (0.01, 0.250_572_29),
+    (0.05, 0.128_767_97),
+    (0.1, 0.081_268_018),
+    (0.2, 0.040_824_881),
+    (0.3, 0.022_459_07),
+    (0.4, 0.012_628_855),
+    (0.5, 0.007_074_680_5),
+    (0.6, 0.003_897_406_4),
+    (0.7, 0.002_098_713_9),
+    (0.75, 0.001_526_140_1),
+    (0.78, 0.001_256_349_3),
+];
+
+/// Permeability over L² (L = cell side) of a square array of cylinders at solid fraction `c`,
+/// flow perpendicular to the axes (0.05 ≤ c ≤ 0.75); `None` outside the table.
+///
+/// PCHIP in (c, ln k); leave-one-out error (doubled spacing) ≤ 1 % for 0.2 ≤ c ≤ 0.5, 6 % at
+/// c = 0.1 and 0.6, and 50 % at 0.7 where k falls steeply towards touching (c = π/4): treat
+/// values between nodes above c = 0.6 as rough.
+pub fn square_cylinders_transverse_k_over_l2(c: f64) -> Option<f64> {
+    transverse_interpolate(&SQUARE_CYLINDERS_TRANSVERSE_K_OVER_L2, c)
+}
+
+fn transverse_interpolate(table: &[(f64, f64)], c: f64) -> Option<f64> {
+    interpolate(table, c, |c| c, |_, k| k.ln(), |_, y| y.exp())
+}
+
+/// Permeability over L² (L = cell side) of a square array of cylinders at solid fraction `c`,
+/// flow parallel to the axes (0.01 ≤ c ≤ 0.78); `None` outside the table.
+///
+/// PCHIP in (ln c, ln k); leave-one-out error (doubled spacing) ≤ 3 % (5 % at c = 0.05).
+pub fn square_cylinders_parallel_k_over_l2(c: f64) -> Option<f64> {
+    parallel_interpolate(&SQUARE_CYLINDERS_PARALLEL_K_OVER_L2, c)
+}
+
+fn parallel_interpolate(table: &[(f64, f64)], c: f64) -> Option<f64> {
+    interpolate(table, c, f64::ln, |_, k| k.ln(), |_, y| y.exp())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs()
+    }
+
+    /// ground-truth.md §3 "duct embedded in a box" table (EX).
+    #[test]
+    fn embedded_duct_examples() {
+        assert!(rel(tube(8.0, 32.0 * 32.0), 1.570_796_3) < 1e-7);
+        assert!(rel(square_duct(16.0, 32.0 * 32.0), 2.249_232_2) < 1e-7);
+        assert!(rel(parallel_plates(8.0, 10.0), 4.266_666_7) < 1e-7);
+    }
+
+    /// Table nodes are returned exactly; ground-truth.md §7 values #1, #2, #4, #5.
+    #[test]
+    fn table_nodes_reproduce_reference_values() {
+        assert!(rel(sc_spheres_k_over_l2(0.125).unwrap(), 0.039_850_3) < 2e-4); // ZH K = 4.292 vs SA series node
+        assert!(rel(sc_spheres_k_over_l2(0.216).unwrap(), 0.019_152_3) < 2e-4);
+        assert!(rel(square_cylinders_transverse_k_over_l2(0.4).unwrap(), 0.004_589_38) < 1e-6);
+        assert!(rel(square_cylinders_parallel_k_over_l2(0.4).unwrap(), 0.012_628_86) < 1e-6);
+        assert!(sc_spheres_k_over_l2(std::f64::consts::PI / 6.0).is_some());
+        assert!(sc_spheres_k_over_l2(0.6).is_none());
+        assert!(square_cylinders_transverse_k_over_l2(0.01).is_none());
+    }
+
+    /// Interpolation error estimated by leaving each interior node out of the table and
+    /// predicting it from the rest (pessimistic: the local spacing doubles). The bounds are the
+    /// ones stated in the function docs.
+    #[test]
+    fn interpolation_error_by_leave_one_out() {
+        type Interp = fn(&[(f64, f64)], f64) -> Option<f64>;
+        let cases: [(&[(f64, f64)], Interp, &[(f64, f64)]); 3] = [
+            (&SC_SPHERES_K_OVER_L2, sc_interpolate, &[(0.3, 0.004), (0.343, 0.008), (0.45, 0.02)]),
+            (&SQUARE_CYLINDERS_TRANSVERSE_K_OVER_L2, transverse_interpolate, &[(0.1, 0.07), (0.5, 0.01), (0.6, 0.07), (0.7, 0.55)]),
+            (&SQUARE_CYLINDERS_PARALLEL_K_OVER_L2, parallel_interpolate, &[(0.05, 0.05), (0.1, 0.02), (0.75, 0.03)]),
+        ];
+        for (table, f, bounds) in cases {
+            for i in 1..table.len() - 1 {
+                let c = table[i].0;
+                let Some(&(_, bound)) = bounds.iter().find(|&&(upto, _)| c <= upto) else { continue };
+                let reduced: Vec<(f64, f64)> = table.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &v)| v).collect();
+                let e = rel(f(&reduced, c).unwrap(), table[i].1);
+                assert!(e < bound, "leave-one-out error {e:.2e} at c = {c} (bound {bound})");
+            }
+        }
+    }
+
+    #[test]
+    fn pchip_is_exact_on_nodes_and_monotone() {
+        let xs = [0.0, 1.0, 2.0, 4.0];
+        let ys = [0.0, 1.0, 1.5, 1.6];
+        for (x, y) in xs.iter().zip(&ys) {
+            assert_eq!(pchip(&xs, &ys, *x), Some(*y));
+        }
+        let mut last = -1.0;
+        for k in 0..=400 {
+            let v = pchip(&xs, &ys, k as f64 / 100.0).unwrap();
+            assert!(v >= last);
+            last = v;
+        }
+        assert_eq!(pchip(&xs, &ys, 4.1), None);
+    }
+
+    /// Dilute limits: Drummond & Tahir (1984) forms, within 0.1 % of the tables for c ≤ 0.1
+    /// (ground-truth.md §2.2–2.3), an independent check of the transcribed values.
+    #[test]
+    fn cylinder_tables_match_dilute_series() {
+        let c: f64 = 0.05;
+        let a2_over_l2 = c / std::f64::consts::PI;
+        let perp = (1.0 / (8.0 * c)) * (-c.ln() - 1.476_336 + 2.0 * c - 1.774 * c * c + 4.076 * c.powi(3)) * a2_over_l2;
+        let par = (1.0 / (4.0 * c)) * (-c.ln() - 1.476_336 + 2.0 * c - c * c / 2.0) * a2_over_l2;
+        assert!(rel(square_cylinders_transverse_k_over_l2(c).unwrap(), perp) < 1e-3);
+        assert!(rel(square_cylinders_parallel_k_over_l2(c).unwrap(), par) < 1e-3);
+    }
+
+    /// Hasimoto (1959) dilute limit for SC spheres: 1/K = 1 − 1.7601189 c^{1/3} + c, within
+    /// 0.2 % of the table at c = 0.001 (the O(c²) remainder is ~1e-6 there).
+    #[test]
+    fn sc_table_matches_hasimoto_limit() {
+        let c: f64 = 0.001;
+        let k_drag = 1.0 / (1.0 - 1.760_118_9 * c.cbrt() + c);
+        let a_over_l = (3.0 * c / (4.0 * std::f64::consts::PI)).cbrt();
+        let k_over_l2 = 1.0 / (6.0 * std::f64::consts::PI * a_over_l * k_drag);
+        assert!(rel(sc_spheres_k_over_l2(c).unwrap(), k_over_l2) < 2e-3);
+    }
+}
