@@ -9,3 +9,5 @@
 
 pub mod grid;
 pub mod labeling;
+pub mod classify;
+pub mod analytic;
