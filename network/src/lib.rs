@@ -5,7 +5,20 @@
 //! [`Labels`](labeling::Labels), then a pore network, then a per-axis permeability.
 //! The crate knows nothing of file formats; `poresph` (the root crate) reads CT volumes
 //! and segments them.
+//!
+//! Network pipeline: [`distance_transform`](distance_transform::distance_transform) →
+//! [`watershed`](watershed::watershed) → [`extract`](extract::extract) →
+//! [`permeability`](permeability::permeability) (which trims, assembles with
+//! [`conductance`] and solves with [`solve`]).
 #![warn(missing_docs)]
 
 pub mod grid;
 pub mod labeling;
+pub mod conductance;
+pub mod distance_transform;
+pub mod error;
+pub mod extract;
+pub mod permeability;
+pub mod solve;
+pub mod trim;
+pub mod watershed;

@@ -1,0 +1,196 @@
+//! Exact Euclidean distance transform of the pore phase.
+//!
+//! Input: a pore mask (`true` = pore). Output: for every pore voxel the Euclidean distance, in
+//! voxels, from its centre to the centre of the nearest solid voxel (0 on solid). Voxels
+//! outside the image are *not* solid: the image faces are open (a tube running out of the box
+//! keeps its full radius up to the face). An image with no solid voxel gets `f32::INFINITY` on
+//! every pore voxel.
+//!
+//! Method: Felzenszwalb & Huttenlocher (2012), "Distance transforms of sampled functions",
+//! lower envelope of parabolas, applied separably along x, then y, then z on squared distances
+//! (exact, O(N)). Each pass is parallel over lines with rayon; the result does not depend on
+//! the thread count. Squared distances are kept in f64 during the passes (exact integers) and
+//! the output is f32 to halve memory at 2000³.
+
+use crate::grid::{Dims, Grid};
+use rayon::prelude::*;
+
+/// Exact Euclidean distance (voxels) from each pore voxel to the nearest solid voxel centre.
+pub fn distance_transform(mask: &Grid<bool>) -> Grid<f32> {
+    let dims = mask.dims();
+    let big = f64::INFINITY;
+    let mut d2: Vec<f64> = mask.as_slice().par_iter().map(|&p| if p { big } else { 0.0 }).collect();
+    let [nz, ny, nx] = dims.zyx();
+    // x pass: contiguous rows.
+    d2.par_chunks_mut(nx).for_each_init(
+        || Scratch::new(nx),
+        |s, row| s.transform_strided(row, 0, 1, nx),
+    );
+    // y pass: for each slice, columns of stride nx.
+    d2.par_chunks_mut(nx * ny).for_each_init(
+        || Scratch::new(ny),
+        |s, slice| {
+            for x in 0..nx {
+                s.transform_strided(slice, x, nx, ny);
+            }
+        },
+    );
+    // z pass: lines of stride nx*ny; parallel over blocks of x-rows (y index).
+    let slice = nx * ny;
+    let out = transform_z(&d2, dims, slice, nz);
+    Grid::from_vec(dims, out).expect("length matches dims")
+}
+
+fn transform_z(d2: &[f64], dims: Dims, slice: usize, nz: usize) -> Vec<f32> {
+    let mut out = vec![0f32; dims.len()];
+    // Each task owns one (y) row of every slice: gather the z lines of that row, transform, scatter.
+    let nx = dims.nx;
+    let results: Vec<(usize, Vec<f32>)> = (0..dims.ny)
+        .into_par_iter()
+        .map(|y| {
+            let mut s = Scratch::new(nz);
+            let mut line = vec![0f64; nz];
+            let mut res = vec![0f32; nz * nx];
+            for x in 0..nx {
+                let base = y * nx + x;
+                for z in 0..nz {
+                    line[z] = d2[z * slice + base];
+                }
+                s.transform_strided(&mut line, 0, 1, nz);
+                for z in 0..nz {
+                    res[z * nx + x] = line[z].sqrt() as f32;
+                }
+            }
+            (y, res)
+        })
+        .collect();
+    for (y, res) in results {
+        for z in 0..nz {
+            let dst = z * slice + y * nx;
+            out[dst..dst + nx].copy_from_slice(&res[z * nx..(z + 1) * nx]);
+        }
+    }
+    out
+}
+
+/// Work arrays of the 1-D lower-envelope transform, reused across lines.
+struct Scratch {
+    f: Vec<f64>,
+    v: Vec<usize>,
+    zb: Vec<f64>,
+}
+
+impl Scratch {
+    fn new(n: usize) -> Self {
+        Scratch { f: vec![0.0; n], v: vec![0; n], zb: vec![0.0; n + 1] }
+    }
+
+    /// In-place 1-D squared-distance transform of `data[start + k*stride]`, k < n:
+    /// out[q] = min_p ((q − p)² + f[p]). Infinite f (no site) is skipped.
+    fn transform_strided(&mut self, data: &mut [f64], start: usize, stride: usize, n: usize) {
+        for k in 0..n {
+            self.f[k] = data[start + k * stride];
+        }
+        let f = &self.f;
+        let (v, zb) = (&mut self.v, &mut self.zb);
+        let mut k: isize = -1;
+        for q in 0..n {
+            if !f[q].is_finite() {
+                continue;
+            }
+            let qf = q as f64;
+            loop {
+                if k < 0 {
+                    k = 0;
+                    v[0] = q;
+                    zb[0] = f64::NEG_INFINITY;
+                    zb[1] = f64::INFINITY;
+                    break;
+                }
+                let p = v[k as usize];
+                let pf = p as f64;
+                let s = ((f[q] + qf * qf) - (f[p] + pf * pf)) / (2.0 * (qf - pf));
+                if s <= zb[k as usize] {
+                    k -= 1;
+                    continue;
+                }
+                k += 1;
+                v[k as usize] = q;
+                zb[k as usize] = s;
+                zb[k as usize + 1] = f64::INFINITY;
+                break;
+            }
+        }
+        if k < 0 {
+            return; // no finite site on this line: leave it infinite
+        }
+        let mut j = 0usize;
+        for q in 0..n {
+            let qf = q as f64;
+            while zb[j + 1] < qf {
+                j += 1;
+            }
+            let p = v[j] as f64;
+            data[start + q * stride] = (qf - p) * (qf - p) + f[v[j]];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn brute(mask: &Grid<bool>) -> Vec<f32> {
+        let d = mask.dims();
+        let solids: Vec<(usize, usize, usize)> =
+            (0..d.len()).filter(|&i| !mask.as_slice()[i]).map(|i| d.coords(i)).collect();
+        (0..d.len())
+            .map(|i| {
+                if !mask.as_slice()[i] {
+                    return 0.0;
+                }
+                let (z, y, x) = d.coords(i);
+                solids
+                    .iter()
+                    .map(|&(a, b, c)| {
+                        let (dz, dy, dx) = (z as f64 - a as f64, y as f64 - b as f64, x as f64 - c as f64);
+                        (dz * dz + dy * dy + dx * dx).sqrt()
+                    })
+                    .fold(f64::INFINITY, f64::min) as f32
+            })
+            .collect()
+    }
+
+    #[test]
+    fn single_solid_voxel_gives_euclidean_distance() {
+        let d = Dims::new(5, 6, 7).unwrap();
+        let m = Grid::from_fn(d, |z, y, x| !(z == 2 && y == 3 && x == 1));
+        let dt = distance_transform(&m);
+        assert_eq!(*dt.get(2, 3, 1), 0.0);
+        let want = ((2f32).powi(2) + 3f32.powi(2) + 5f32.powi(2)).sqrt();
+        assert!((dt.get(0, 0, 6) - want).abs() < 1e-6);
+    }
+
+    #[test]
+    fn all_pore_is_infinite() {
+        let d = Dims::new(2, 3, 4).unwrap();
+        let dt = distance_transform(&Grid::filled(d, true));
+        assert!(dt.as_slice().iter().all(|v| v.is_infinite()));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(40))]
+        #[test]
+        fn matches_brute_force(nz in 1usize..7, ny in 1usize..7, nx in 1usize..7, seed in any::<u64>()) {
+            let d = Dims::new(nz, ny, nx).unwrap();
+            let mut s = seed | 1;
+            let m = Grid::from_fn(d, |_, _, _| { s ^= s << 13; s ^= s >> 7; s ^= s << 17; s % 3 != 0 });
+            let got = distance_transform(&m);
+            let want = brute(&m);
+            for (g, w) in got.as_slice().iter().zip(&want) {
+                prop_assert!((g == w) || (g - w).abs() < 1e-5, "{g} vs {w}");
+            }
+        }
+    }
+}

@@ -1,0 +1,25 @@
+//! Errors of the network crate.
+
+use crate::grid::Axis;
+
+/// Why extraction or a solve could not produce a result.
+#[derive(Debug, thiserror::Error)]
+pub enum NetworkError {
+    /// The image has no pore voxel.
+    #[error("the image has no pore voxels (all solid): there is no pore space to extract")]
+    AllSolid,
+    /// Voxel size not positive and finite.
+    #[error("voxel size must be a positive length in metres, got {0}")]
+    InvalidVoxelSize(f64),
+    /// Viscosity not positive and finite.
+    #[error("viscosity must be a positive value in Pa·s, got {0}")]
+    InvalidViscosity(f64),
+    /// The linear solve failed or did not balance.
+    #[error("flow solve along {axis} failed: {reason}")]
+    Solve {
+        /// Flow axis.
+        axis: Axis,
+        /// What went wrong.
+        reason: String,
+    },
+}

@@ -1,0 +1,224 @@
+//! Pore-network extraction: watershed regions → pores (nodes) and throats (edges) with their
+//! geometry, in compact arrays (structure of arrays) indexed by pore and throat id.
+//!
+//! Units: everything here is in voxels (lengths in voxel edges, areas in voxel², volumes in
+//! voxel³, section conductances in voxel⁴); the solve turns them into SI with the voxel size.
+//! Coordinates are `[x, y, z]` with voxel centres at integers, so the image box spans
+//! −0.5 … n − 0.5 along each axis.
+//!
+//! Throats are region interfaces across voxel *faces* (6-connectivity): Stokes flow in the
+//! voxelised pore space passes through faces only; two regions meeting at an edge or a corner
+//! share no open area and carry no flow. (The regions themselves are 26-connected, as the
+//! labeling is, so such a pair can be one component yet two unconnected pores; trimming then
+//! treats them as separate clusters, which is what the flow sees.)
+
+mod pores;
+pub mod section;
+mod throats;
+
+use crate::grid::{Axis, Dims, Grid};
+use crate::watershed::Regions;
+use section::Section;
+
+/// A face of the image box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Face {
+    /// Axis normal to the face.
+    pub axis: Axis,
+    /// `false` = the low face (coordinate −0.5), `true` = the high face (n − 0.5).
+    pub high: bool,
+}
+
+impl Face {
+    /// Bit of this face in [`Pores::faces`]: x−, x+, y−, y+, z−, z+ = bits 0..6.
+    pub fn bit(self) -> u8 {
+        let a = match self.axis {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        };
+        1 << (2 * a + self.high as u8)
+    }
+
+    /// Name such as `x-` or `z+`.
+    pub fn name(self) -> String {
+        format!("{}{}", self.axis, if self.high { '+' } else { '-' })
+    }
+}
+
+/// Per-pore properties (index = region id − 1).
+#[derive(Clone, Debug, Default)]
+pub struct Pores {
+    /// Voxel count (voxel³).
+    pub volume: Vec<f64>,
+    /// Centroid `[x, y, z]` (voxels).
+    pub centroid: Vec<[f64; 3]>,
+    /// Largest distance-map value in the pore (voxels): radius of the largest inscribed sphere.
+    pub inscribed_radius: Vec<f64>,
+    /// Radius of the sphere of equal volume, (3V/4π)^(1/3) (voxels).
+    pub equivalent_radius: Vec<f64>,
+    /// Pore–solid voxel faces (voxel²); face counting overestimates smooth surfaces by ~3/2.
+    pub surface_area: Vec<f64>,
+    /// Image faces touched, bit set of [`Face::bit`].
+    pub faces: Vec<u8>,
+    /// Extent `[x, y, z]` of the pore's bounding box (voxels).
+    pub extent: Vec<[f64; 3]>,
+}
+
+impl Pores {
+    /// Number of pores.
+    pub fn len(&self) -> usize {
+        self.volume.len()
+    }
+    /// True when there are no pores.
+    pub fn is_empty(&self) -> bool {
+        self.volume.is_empty()
+    }
+    /// Mean cross-section of pore `p` normal to `axis`: volume / extent (voxel²).
+    pub fn mean_section(&self, p: usize, axis: Axis) -> f64 {
+        self.volume[p] / self.extent[p][axis_slot(axis)]
+    }
+}
+
+/// Per-throat properties.
+#[derive(Clone, Debug, Default)]
+pub struct Throats {
+    /// Pore ids `[p1, p2]`, p1 < p2.
+    pub conns: Vec<[u32; 2]>,
+    /// Centroid of the interface `[x, y, z]` (voxels).
+    pub centroid: Vec<[f64; 3]>,
+    /// Largest distance-map value on the interface voxels (voxels).
+    pub inscribed_radius: Vec<f64>,
+    /// Cross-section area: the interface projected on its dominant plane (voxel²).
+    pub area: Vec<f64>,
+    /// Wetted perimeter of that section (voxels).
+    pub perimeter: Vec<f64>,
+    /// Shape factor G = A/P².
+    pub shape_factor: Vec<f64>,
+    /// Axis most interface faces are normal to (the section plane's normal).
+    pub axis: Vec<Axis>,
+    /// Distance between the two pore centroids (voxels).
+    pub direct_length: Vec<f64>,
+    /// Conduit segment lengths `[pore1, throat, pore2]` (voxels) along the centroid chain
+    /// pore1 → interface → pore2; the throat segment is the one-voxel layer across the interface.
+    pub conduit_lengths: Vec<[f64; 3]>,
+    /// Stokes conductance per unit length ∫w dA of the section (voxel⁴), see [`section`].
+    pub stokes: Vec<f64>,
+}
+
+impl Throats {
+    /// Number of throats.
+    pub fn len(&self) -> usize {
+        self.conns.len()
+    }
+    /// True when there are no throats.
+    pub fn is_empty(&self) -> bool {
+        self.conns.is_empty()
+    }
+    /// Sum of the three conduit lengths (voxels).
+    pub fn total_length(&self, t: usize) -> f64 {
+        self.conduit_lengths[t].iter().sum()
+    }
+}
+
+/// Contact of a pore with an image face: the boundary conduit from the pore centre to the face.
+#[derive(Clone, Debug)]
+pub struct FaceContact {
+    /// Pore id.
+    pub pore: u32,
+    /// Face touched.
+    pub face: Face,
+    /// Pore voxels in the face layer (voxel²).
+    pub area: f64,
+    /// Wetted perimeter of the face section (voxels).
+    pub perimeter: f64,
+    /// Stokes conductance per unit length of the face section (voxel⁴).
+    pub stokes: f64,
+    /// Distance from the pore centroid to the face plane along its normal (voxels).
+    pub length: f64,
+}
+
+/// The extracted pore network (voxel units; see module docs).
+#[derive(Clone, Debug)]
+pub struct Network {
+    /// Shape of the image the network came from.
+    pub dims: Dims,
+    /// Pore bodies.
+    pub pores: Pores,
+    /// Throats between them.
+    pub throats: Throats,
+    /// Pore–face contacts (inlets and outlets of every axis).
+    pub contacts: Vec<FaceContact>,
+}
+
+/// Builds the network of `regions` (from the watershed of `mask`), with `dt` the distance map.
+pub fn extract(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> Network {
+    let pores = pores::measure(mask, dt, regions);
+    let contacts = pores::face_contacts(mask, regions, &pores);
+    let throats = throats::measure(mask, dt, regions, &pores);
+    Network { dims: mask.dims(), pores, throats, contacts }
+}
+
+/// Slot of `axis` in an `[x, y, z]` array.
+pub(crate) fn axis_slot(axis: Axis) -> usize {
+    match axis {
+        Axis::X => 0,
+        Axis::Y => 1,
+        Axis::Z => 2,
+    }
+}
+
+/// Section of `cells` (voxel linear indices, all at the same depth or not) projected along
+/// `axis`: in-plane coordinates, deduplicated, walls where the in-plane neighbour at the cell's
+/// depth is a solid voxel inside the image.
+pub(crate) fn project_section(mask: &Grid<bool>, axis: Axis, voxels: &[usize]) -> Section {
+    let d = mask.dims();
+    let mut cells: Vec<((i32, i32), i32)> = voxels
+        .iter()
+        .map(|&i| {
+            let (z, y, x) = d.coords(i);
+            let (u, v, w) = to_plane(axis, z, y, x);
+            ((u, v), w)
+        })
+        .collect();
+    cells.sort_unstable();
+    cells.dedup_by_key(|c| c.0);
+    let solid = |u: i32, v: i32, w: i32| -> bool {
+        let (z, y, x) = from_plane(axis, u, v, w);
+        if z < 0 || y < 0 || x < 0 || z >= d.nz as i32 || y >= d.ny as i32 || x >= d.nx as i32 {
+            return false;
+        }
+        !*mask.get(z as usize, y as usize, x as usize)
+    };
+    let set: std::collections::HashSet<(i32, i32)> = cells.iter().map(|c| c.0).collect();
+    let walls = cells
+        .iter()
+        .map(|&((u, v), w)| {
+            let mut f = [false; 4];
+            for (e, (a, b)) in [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)].into_iter().enumerate() {
+                f[e] = !set.contains(&(a, b)) && solid(a, b, w);
+            }
+            f
+        })
+        .collect();
+    Section { cells: cells.into_iter().map(|c| c.0).collect(), walls }
+}
+
+/// `(u, v, depth)` of voxel `(z, y, x)` for a section normal to `axis`.
+fn to_plane(axis: Axis, z: usize, y: usize, x: usize) -> (i32, i32, i32) {
+    let (z, y, x) = (z as i32, y as i32, x as i32);
+    match axis {
+        Axis::X => (z, y, x),
+        Axis::Y => (z, x, y),
+        Axis::Z => (y, x, z),
+    }
+}
+
+/// Inverse of [`to_plane`]: `(z, y, x)`.
+fn from_plane(axis: Axis, u: i32, v: i32, w: i32) -> (i32, i32, i32) {
+    match axis {
+        Axis::X => (u, v, w),
+        Axis::Y => (u, w, v),
+        Axis::Z => (w, u, v),
+    }
+}

@@ -1,0 +1,160 @@
+//! Pore-body geometry and pore–face contacts, one pass over the region grid.
+
+use super::{axis_slot, project_section, Face, FaceContact, Pores};
+use crate::grid::{Axis, Grid};
+use crate::watershed::Regions;
+use rayon::prelude::*;
+
+#[derive(Clone, Copy)]
+struct Acc {
+    n: u64,
+    sum: [f64; 3],
+    rmax: f32,
+    lo: [usize; 3],
+    hi: [usize; 3],
+    surface: u64,
+    faces: u8,
+}
+
+impl Acc {
+    const EMPTY: Acc = Acc { n: 0, sum: [0.0; 3], rmax: 0.0, lo: [usize::MAX; 3], hi: [0; 3], surface: 0, faces: 0 };
+    fn merge(&mut self, o: &Acc) {
+        self.n += o.n;
+        for k in 0..3 {
+            self.sum[k] += o.sum[k];
+            self.lo[k] = self.lo[k].min(o.lo[k]);
+            self.hi[k] = self.hi[k].max(o.hi[k]);
+        }
+        self.rmax = self.rmax.max(o.rmax);
+        self.surface += o.surface;
+        self.faces |= o.faces;
+    }
+}
+
+/// Volume, centroid, radii, surface and touched faces of every region.
+pub(super) fn measure(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> Pores {
+    let d = mask.dims();
+    let [nz, ny, nx] = d.zyx();
+    let n = regions.count as usize;
+    let reg = regions.grid.as_slice();
+    let m = mask.as_slice();
+    let dtv = dt.as_slice();
+    let acc = (0..nz)
+        .into_par_iter()
+        .fold(
+            || vec![Acc::EMPTY; n],
+            |mut acc, z| {
+                for y in 0..ny {
+                    for x in 0..nx {
+                        let i = d.index(z, y, x);
+                        let r = reg[i];
+                        if r == 0 {
+                            continue;
+                        }
+                        let a = &mut acc[r as usize - 1];
+                        a.n += 1;
+                        let c = [x, y, z];
+                        for k in 0..3 {
+                            a.sum[k] += c[k] as f64;
+                            a.lo[k] = a.lo[k].min(c[k]);
+                            a.hi[k] = a.hi[k].max(c[k]);
+                        }
+                        a.rmax = a.rmax.max(dtv[i]);
+                        let ext = [nx, ny, nz];
+                        let stride = [1, nx, nx * ny];
+                        for k in 0..3 {
+                            if c[k] == 0 {
+                                a.faces |= Face { axis: Axis::ALL[k], high: false }.bit();
+                            } else if !m[i - stride[k]] {
+                                a.surface += 1;
+                            }
+                            if c[k] + 1 == ext[k] {
+                                a.faces |= Face { axis: Axis::ALL[k], high: true }.bit();
+                            } else if !m[i + stride[k]] {
+                                a.surface += 1;
+                            }
+                        }
+                    }
+                }
+                acc
+            },
+        )
+        .reduce(
+            || vec![Acc::EMPTY; n],
+            |mut a, b| {
+                for (x, y) in a.iter_mut().zip(&b) {
+                    x.merge(y);
+                }
+                a
+            },
+        );
+    let mut p = Pores::default();
+    for a in &acc {
+        let v = a.n as f64;
+        p.volume.push(v);
+        p.centroid.push([a.sum[0] / v, a.sum[1] / v, a.sum[2] / v]);
+        p.inscribed_radius.push(a.rmax as f64);
+        p.equivalent_radius.push((3.0 * v / (4.0 * std::f64::consts::PI)).cbrt());
+        p.surface_area.push(a.surface as f64);
+        p.faces.push(a.faces);
+        p.extent.push([0, 1, 2].map(|k| (a.hi[k] + 1 - a.lo[k]) as f64));
+    }
+    p
+}
+
+/// One [`FaceContact`] per (pore, image face) pair in contact, ordered by face then pore.
+pub(super) fn face_contacts(mask: &Grid<bool>, regions: &Regions, pores: &Pores) -> Vec<FaceContact> {
+    let d = mask.dims();
+    let reg = regions.grid.as_slice();
+    let mut out = Vec::new();
+    for axis in Axis::ALL {
+        let n_axis = d.extent(axis);
+        for high in [false, true] {
+            let face = Face { axis, high };
+            let layer = if high { n_axis - 1 } else { 0 };
+            let mut voxels: Vec<(u32, usize)> = layer_voxels(d, axis, layer)
+                .filter(|&i| reg[i] != 0)
+                .map(|i| (reg[i] - 1, i))
+                .collect();
+            voxels.sort_unstable();
+            let groups: Vec<&[(u32, usize)]> = voxels.chunk_by(|a, b| a.0 == b.0).collect();
+            let contacts: Vec<FaceContact> = groups
+                .par_iter()
+                .map(|g| {
+                    let pore = g[0].0;
+                    let idx: Vec<usize> = g.iter().map(|v| v.1).collect();
+                    let sec = project_section(mask, axis, &idx);
+                    let plane = if high { n_axis as f64 - 0.5 } else { -0.5 };
+                    let c = pores.centroid[pore as usize][axis_slot(axis)];
+                    FaceContact {
+                        pore,
+                        face,
+                        area: sec.area(),
+                        perimeter: sec.perimeter(),
+                        stokes: sec.stokes_conductance(),
+                        length: (plane - c).abs(),
+                    }
+                })
+                .collect();
+            out.extend(contacts);
+        }
+    }
+    out
+}
+
+/// Linear indices of the voxels whose coordinate along `axis` equals `layer`.
+fn layer_voxels(d: crate::grid::Dims, axis: Axis, layer: usize) -> impl Iterator<Item = usize> {
+    let [nz, ny, nx] = d.zyx();
+    let (a, b) = match axis {
+        Axis::X => (nz, ny),
+        Axis::Y => (nz, nx),
+        Axis::Z => (ny, nx),
+    };
+    (0..a).flat_map(move |i| {
+        (0..b).map(move |j| match axis {
+            Axis::X => d.index(i, j, layer),
+            Axis::Y => d.index(i, layer, j),
+            Axis::Z => d.index(layer, i, j),
+        })
+    })
+}

@@ -1,0 +1,218 @@
+//! Exact Stokes conductance of a voxelised duct cross-section.
+//!
+//! A section is a set of unit squares (voxel faces) in a plane. Fully developed flow through
+//! it solves ∇²w = −G/μ with w = 0 on walls; the flow rate is Q = (G/μ) ∫ w dA, so
+//! ∫ w dA (voxel⁴) is the section's hydraulic conductance per unit length, the quantity a
+//! conduit segment of length L turns into g = ∫w dA /(μ L).
+//!
+//! Each edge of the section's outline is either a wall (the voxel across it is solid: w = 0
+//! on the voxel face) or open (the voxel across is pore of another region or lies outside the
+//! image: zero normal gradient, the symmetry condition of a section cut out of wider pore
+//! space). A section with no wall at all has no finite conductance; then every outline edge is
+//! treated as a wall.
+//!
+//! Discretisation: cell-centred 5-point Laplacian on the voxel squares subdivided m × m, walls
+//! by the mirror ghost (second order for voxel-aligned walls), solved by Jacobi-preconditioned
+//! CG to a relative residual of 1e-10, at m and 2m, then Richardson-extrapolated assuming
+//! second order: Q = (4 Q_2m − Q_m)/3. m = ⌈8/√A⌉ clamped to 2…8 for sections up to 4096
+//! voxels (so even a one-voxel throat is resolved by 16 × 16 cells), else 1 (large sections
+//! are already finely resolved). The staircase outline is the geometry: this is the
+//! Stokes flow through the voxelised section, not through a smooth shape it approximates.
+
+/// A planar voxel section: cells `(u, v)` and, per cell, which of its four edges are walls.
+#[derive(Clone, Debug, Default)]
+pub struct Section {
+    /// Cell coordinates in the section plane (voxels).
+    pub cells: Vec<(i32, i32)>,
+    /// Wall flags per cell, edges in order −u, +u, −v, +v (`true` = solid across the edge).
+    pub walls: Vec<[bool; 4]>,
+}
+
+impl Section {
+    /// Area in voxel².
+    pub fn area(&self) -> f64 {
+        self.cells.len() as f64
+    }
+
+    /// Wetted perimeter (wall edges) in voxels; the whole outline if no edge is a wall.
+    pub fn perimeter(&self) -> f64 {
+        let walls: usize = self.walls.iter().map(|w| w.iter().filter(|&&b| b).count()).sum();
+        if walls > 0 {
+            walls as f64
+        } else {
+            self.outline_edges() as f64
+        }
+    }
+
+    fn outline_edges(&self) -> usize {
+        let set: std::collections::HashSet<(i32, i32)> = self.cells.iter().copied().collect();
+        self.cells
+            .iter()
+            .map(|&(u, v)| {
+                [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)].iter().filter(|c| !set.contains(c)).count()
+            })
+            .sum()
+    }
+
+    /// Hydraulic conductance per unit length ∫ w dA for ∇²w = −1 (voxel⁴), see module docs.
+    pub fn stokes_conductance(&self) -> f64 {
+        if self.cells.is_empty() {
+            return 0.0;
+        }
+        let a = self.cells.len();
+        let m = if a > 4096 { 1 } else { ((8.0 / (a as f64).sqrt()).ceil() as usize).clamp(2, 8) };
+        let q1 = self.solve_refined(m);
+        let q2 = self.solve_refined(2 * m);
+        ((4.0 * q2 - q1) / 3.0).max(0.0)
+    }
+
+    /// ∫ w dA on the m × m refined grid.
+    fn solve_refined(&self, m: usize) -> f64 {
+        let walls_everywhere = !self.walls.iter().any(|w| w.iter().any(|&b| b));
+        let (u0, v0) = self.cells.iter().fold((i32::MAX, i32::MAX), |(a, b), &(u, v)| (a.min(u), b.min(v)));
+        let (u1, v1) = self.cells.iter().fold((i32::MIN, i32::MIN), |(a, b), &(u, v)| (a.max(u), b.max(v)));
+        let nu = (u1 - u0 + 1) as usize * m;
+        let nv = (v1 - v0 + 1) as usize * m;
+        // Fine-grid index map; usize::MAX = not in section.
+        let mut idx = vec![usize::MAX; nu * nv];
+        let mut owner = Vec::with_capacity(self.cells.len() * m * m);
+        for (c, &(u, v)) in self.cells.iter().enumerate() {
+            let (bu, bv) = ((u - u0) as usize * m, (v - v0) as usize * m);
+            for a in 0..m {
+                for b in 0..m {
+                    idx[(bu + a) * nv + bv + b] = owner.len();
+                    owner.push((c, a, b));
+                }
+            }
+        }
+        let n = owner.len();
+        // Neighbour lists: (j or MAX for wall) per cell; open edges are simply absent.
+        let mut nbr: Vec<[usize; 4]> = vec![[usize::MAX - 1; 4]; n];
+        let mut diag = vec![0.0f64; n];
+        const OPEN: usize = usize::MAX - 1;
+        const WALL: usize = usize::MAX;
+        for (k, &(c, a, b)) in owner.iter().enumerate() {
+            let (u, v) = self.cells[c];
+            let (fu, fv) = ((u - u0) as usize * m + a, (v - v0) as usize * m + b);
+            let cand = [
+                (a == 0, fu.checked_sub(1).map(|x| (x, fv)), 0),
+                (a == m - 1, (fu + 1 < nu).then_some((fu + 1, fv)), 1),
+                (b == 0, fv.checked_sub(1).map(|y| (fu, y)), 2),
+                (b == m - 1, (fv + 1 < nv).then_some((fu, fv + 1)), 3),
+            ];
+            for (e, (on_cell_edge, pos, side)) in cand.into_iter().enumerate() {
+                let j = pos.map(|(x, y)| idx[x * nv + y]).unwrap_or(usize::MAX);
+                nbr[k][e] = if j != usize::MAX {
+                    j
+                } else if on_cell_edge && (walls_everywhere || self.walls[c][side]) {
+                    WALL
+                } else {
+                    OPEN
+                };
+                diag[k] += match nbr[k][e] {
+                    OPEN => 0.0,
+                    WALL => 2.0,
+                    _ => 1.0,
+                };
+            }
+        }
+        // A w = h² (h = 1/m) with A the positive 5-point operator; solve A w = b.
+        let h2 = 1.0 / (m * m) as f64;
+        let apply = |x: &[f64], y: &mut [f64]| {
+            for k in 0..n {
+                let mut s = diag[k] * x[k];
+                for &j in &nbr[k] {
+                    if j < OPEN {
+                        s -= x[j];
+                    }
+                }
+                y[k] = s;
+            }
+        };
+        let b = vec![h2; n];
+        let w = pcg_small(n, &apply, &diag, &b, 1e-10, 20 * n + 100);
+        w.iter().sum::<f64>() * h2
+    }
+}
+
+/// Jacobi-preconditioned CG for a small SPD operator (serial; sections are small).
+fn pcg_small(n: usize, apply: &dyn Fn(&[f64], &mut [f64]), diag: &[f64], b: &[f64], tol: f64, max_iter: usize) -> Vec<f64> {
+    let mut x = vec![0.0; n];
+    let mut r = b.to_vec();
+    let mut z: Vec<f64> = r.iter().zip(diag).map(|(r, d)| r / d).collect();
+    let mut p = z.clone();
+    let mut ap = vec![0.0; n];
+    let mut rz: f64 = r.iter().zip(&z).map(|(a, b)| a * b).sum();
+    let bnorm = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+    for _ in 0..max_iter {
+        apply(&p, &mut ap);
+        let pap: f64 = p.iter().zip(&ap).map(|(a, b)| a * b).sum();
+        if pap <= 0.0 {
+            break;
+        }
+        let alpha = rz / pap;
+        for k in 0..n {
+            x[k] += alpha * p[k];
+            r[k] -= alpha * ap[k];
+        }
+        let rn = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if rn <= tol * bnorm {
+            break;
+        }
+        for k in 0..n {
+            z[k] = r[k] / diag[k];
+        }
+        let rz_new: f64 = r.iter().zip(&z).map(|(a, b)| a * b).sum();
+        let beta = rz_new / rz;
+        rz = rz_new;
+        for k in 0..n {
+            p[k] = z[k] + beta * p[k];
+        }
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(s: i32) -> Section {
+        let mut sec = Section::default();
+        for u in 0..s {
+            for v in 0..s {
+                sec.cells.push((u, v));
+                sec.walls.push([u == 0, u == s - 1, v == 0, v == s - 1]);
+            }
+        }
+        sec
+    }
+
+    #[test]
+    fn square_duct_matches_series_solution() {
+        // Q = 0.0351442537 s⁴ (ground-truth.md §3, V2). Voxel-aligned walls: the extrapolated
+        // second-order FD is accurate to ≪ 0.1 % already at s = 4.
+        // s = 1 (a one-voxel throat) is resolved by 8·8 and 16·16 cells: < 0.1 % too.
+        for s in [1, 4, 16] {
+            let q = square(s).stokes_conductance();
+            let exact = 0.0351442537 * (s as f64).powi(4);
+            assert!((q / exact - 1.0).abs() < 1e-3, "s = {s}: {q} vs {exact}");
+        }
+    }
+
+    #[test]
+    fn slab_with_open_sides_is_plane_poiseuille() {
+        // Gap H = 6 between walls at v = 0 and v = 6, open (symmetry) at u = 0 and u = W:
+        // per unit width q = H³/12, so Q = W H³/12 exactly (FD exact for a parabola).
+        let (w, h) = (5, 6);
+        let mut sec = Section::default();
+        for u in 0..w {
+            for v in 0..h {
+                sec.cells.push((u, v));
+                sec.walls.push([false, false, v == 0, v == h - 1]);
+            }
+        }
+        let q = sec.stokes_conductance();
+        let exact = (w * h * h * h) as f64 / 12.0;
+        assert!((q / exact - 1.0).abs() < 1e-8, "{q} vs {exact}");
+    }
+}

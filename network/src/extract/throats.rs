@@ -1,0 +1,130 @@
+//! Throats: interfaces between regions across voxel faces, with their section geometry.
+
+use super::{project_section, Pores, Throats};
+use crate::grid::{Axis, Grid};
+use crate::watershed::Regions;
+use rayon::prelude::*;
+
+/// One face between voxel `i` (region a) and its +axis neighbour (region b ≠ a).
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct FacePair {
+    key: u64,
+    i: usize,
+    axis: u8,
+}
+
+/// All throats of `regions`, ordered by (pore1, pore2).
+pub(super) fn measure(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions, pores: &Pores) -> Throats {
+    let d = mask.dims();
+    let [nz, ny, nx] = d.zyx();
+    let reg = regions.grid.as_slice();
+    let stride = [1usize, nx, nx * ny];
+    let mut pairs: Vec<FacePair> = (0..nz)
+        .into_par_iter()
+        .flat_map_iter(|z| {
+            let mut v = Vec::new();
+            for y in 0..ny {
+                for x in 0..nx {
+                    let i = d.index(z, y, x);
+                    let a = reg[i];
+                    if a == 0 {
+                        continue;
+                    }
+                    let c = [x + 1 < nx, y + 1 < ny, z + 1 < nz];
+                    for k in 0..3 {
+                        if !c[k] {
+                            continue;
+                        }
+                        let b = reg[i + stride[k]];
+                        if b != 0 && b != a {
+                            let (lo, hi) = (a.min(b) as u64 - 1, a.max(b) as u64 - 1);
+                            v.push(FacePair { key: (lo << 32) | hi, i, axis: k as u8 });
+                        }
+                    }
+                }
+            }
+            v
+        })
+        .collect();
+    pairs.par_sort_unstable();
+    let groups: Vec<&[FacePair]> = pairs.chunk_by(|a, b| a.key == b.key).collect();
+    let dtv = dt.as_slice();
+    let rows: Vec<Row> = groups
+        .par_iter()
+        .map(|g| {
+            let p1 = (g[0].key >> 32) as usize;
+            let p2 = (g[0].key & 0xffff_ffff) as usize;
+            let mut count = [0usize; 3];
+            let mut voxels = Vec::with_capacity(2 * g.len());
+            let mut csum = [0.0f64; 3];
+            let mut rmax = 0.0f32;
+            for f in g.iter() {
+                let k = f.axis as usize;
+                count[k] += 1;
+                let j = f.i + stride[k];
+                voxels.push(f.i);
+                voxels.push(j);
+                rmax = rmax.max(dtv[f.i]).max(dtv[j]);
+                let (z, y, x) = d.coords(f.i);
+                let mut c = [x as f64, y as f64, z as f64];
+                c[k] += 0.5;
+                for q in 0..3 {
+                    csum[q] += c[q];
+                }
+            }
+            // Dominant axis; ties go to x, then y, then z.
+            let k = (0..3).fold(0, |best, k| if count[k] > count[best] { k } else { best });
+            let axis = Axis::ALL[k];
+            voxels.sort_unstable();
+            voxels.dedup();
+            let sec = project_section(mask, axis, &voxels);
+            let nf = g.len() as f64;
+            let centroid = csum.map(|s| s / nf);
+            let dist = |p: usize| {
+                let c = pores.centroid[p];
+                ((c[0] - centroid[0]).powi(2) + (c[1] - centroid[1]).powi(2) + (c[2] - centroid[2]).powi(2)).sqrt()
+            };
+            let (c1, c2) = (pores.centroid[p1], pores.centroid[p2]);
+            let direct = ((c1[0] - c2[0]).powi(2) + (c1[1] - c2[1]).powi(2) + (c1[2] - c2[2]).powi(2)).sqrt();
+            let area = sec.area();
+            let perimeter = sec.perimeter();
+            Row {
+                conn: [p1 as u32, p2 as u32],
+                centroid,
+                rmax: rmax as f64,
+                area,
+                perimeter,
+                axis,
+                direct,
+                lengths: [(dist(p1) - 0.5).max(0.0), 1.0, (dist(p2) - 0.5).max(0.0)],
+                stokes: sec.stokes_conductance(),
+            }
+        })
+        .collect();
+    let mut t = Throats::default();
+    for r in rows {
+        t.conns.push(r.conn);
+        t.centroid.push(r.centroid);
+        t.inscribed_radius.push(r.rmax);
+        t.area.push(r.area);
+        t.perimeter.push(r.perimeter);
+        t.shape_factor.push(r.area / (r.perimeter * r.perimeter));
+        t.axis.push(r.axis);
+        t.direct_length.push(r.direct);
+        t.conduit_lengths.push(r.lengths);
+        t.stokes.push(r.stokes);
+    }
+    t
+}
+
+struct Row {
+    conn: [u32; 2],
+    centroid: [f64; 3],
+    rmax: f64,
+    area: f64,
+    perimeter: f64,
+    axis: Axis,
+    direct: f64,
+    lengths: [f64; 3],
+    stokes: f64,
+}

@@ -1,0 +1,326 @@
+//! Pore bodies: marker-based watershed of the distance map, restricted to 26-connected pore
+//! components (SNOW-like, Gostick 2017, Phys. Rev. E 96:023307).
+//!
+//! Input: the pore mask, its distance transform and the pore-component labels. Output: a region
+//! grid (0 = solid, 1..=count = pore body).
+//!
+//! Steps, each a small function below:
+//! 1. smooth the distance map with a Gaussian (σ = [`WatershedParams::sigma`], SNOW's 0.4);
+//! 2. markers = plateaus of the smoothed map that equal its maximum over a cube of half-width
+//!    [`WatershedParams::r_max`] (SNOW's 4); one marker per 26-connected plateau;
+//! 3. nearby-peak trimming: a marker closer to a higher marker than that marker's distance to
+//!    solid lies inside the same inscribed sphere and is dropped (SNOW's `trim_nearby_peaks`);
+//!    SNOW's saddle trimming is not done (the nearby-peak rule removes most of the same peaks);
+//! 4. every 26-connected component without a marker gets one at its deepest voxel;
+//! 5. priority flood from the markers in decreasing distance, over 26-connected pore voxels only.
+//!
+//! Because the flood only crosses pore–pore 26-adjacency and every marker lies in one
+//! component, a region never spans two components (PoreSpy's watershed does not guarantee this).
+
+use crate::grid::{Dims, Grid};
+use crate::labeling::{label, Connectivity, Labels};
+use rayon::prelude::*;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// Parameters of the marker search. Defaults are SNOW's.
+#[derive(Clone, Copy, Debug)]
+pub struct WatershedParams {
+    /// Gaussian smoothing of the distance map, in voxels (0 = none). Default 0.4.
+    pub sigma: f64,
+    /// Half-width (voxels) of the cubic maximum filter that finds peaks. Default 4.
+    pub r_max: usize,
+}
+
+impl Default for WatershedParams {
+    fn default() -> Self {
+        WatershedParams { sigma: 0.4, r_max: 4 }
+    }
+}
+
+/// Pore-body regions: 0 on solid, 1..=count on pore voxels.
+#[derive(Clone, Debug)]
+pub struct Regions {
+    /// Region id per voxel.
+    pub grid: Grid<u32>,
+    /// Number of regions.
+    pub count: u32,
+}
+
+/// Watershed regions of `mask` seeded from distance-map peaks; `dt` from
+/// [`distance_transform`](crate::distance_transform::distance_transform), `components` the
+/// 26-connected labels of `mask`.
+pub fn watershed(mask: &Grid<bool>, dt: &Grid<f32>, components: &Labels, params: &WatershedParams) -> Regions {
+    let finite_dt = clamp_infinite(dt);
+    let smooth = gaussian(&finite_dt, params.sigma);
+    let peaks = find_peaks(mask, &smooth, params.r_max);
+    let mut markers = trim_nearby_peaks(mask.dims(), &peaks, &finite_dt);
+    add_missing_component_markers(&mut markers, components, &finite_dt);
+    markers.sort_unstable();
+    flood(mask, &finite_dt, &markers)
+}
+
+/// Replaces +∞ (no solid in the image) by a distance larger than any in the box.
+fn clamp_infinite(dt: &Grid<f32>) -> Grid<f32> {
+    let d = dt.dims();
+    let cap = (d.nx + d.ny + d.nz) as f32;
+    dt.map(|&v| if v.is_finite() { v } else { cap })
+}
+
+/// Separable Gaussian smoothing (truncated at 4σ, at least one voxel); edges replicate.
+fn gaussian(g: &Grid<f32>, sigma: f64) -> Grid<f32> {
+    if sigma <= 0.0 {
+        return g.clone();
+    }
+    let r = (4.0 * sigma).ceil().max(1.0) as isize;
+    let w: Vec<f32> = (-r..=r).map(|i| (-(i * i) as f64 / (2.0 * sigma * sigma)).exp()).map(|v| v as f32).collect();
+    let s: f32 = w.iter().sum();
+    let w: Vec<f32> = w.iter().map(|v| v / s).collect();
+    let mut cur = g.clone();
+    for axis in 0..3 {
+        cur = line_filter(&cur, axis, |line, out| {
+            let n = line.len() as isize;
+            for (q, o) in out.iter_mut().enumerate() {
+                let mut acc = 0.0;
+                for (k, wk) in w.iter().enumerate() {
+                    let p = (q as isize + k as isize - r).clamp(0, n - 1);
+                    acc += wk * line[p as usize];
+                }
+                *o = acc;
+            }
+        });
+    }
+    cur
+}
+
+/// Applies `f(line, out)` to every line of `g` along `axis` (0 = x, 1 = y, 2 = z), in parallel.
+fn line_filter(g: &Grid<f32>, axis: usize, f: impl Fn(&[f32], &mut [f32]) + Sync) -> Grid<f32> {
+    let d = g.dims();
+    let [nz, ny, nx] = d.zyx();
+    let (n, stride) = match axis {
+        0 => (nx, 1),
+        1 => (ny, nx),
+        _ => (nz, nx * ny),
+    };
+    let src = g.as_slice();
+    // Line starts: every voxel whose coordinate along `axis` is 0.
+    let starts: Vec<usize> = (0..d.len())
+        .filter(|&i| {
+            let (z, y, x) = d.coords(i);
+            match axis {
+                0 => x == 0,
+                1 => y == 0,
+                _ => z == 0,
+            }
+        })
+        .collect();
+    let lines: Vec<Vec<f32>> = starts
+        .par_iter()
+        .map(|&s| {
+            let line: Vec<f32> = (0..n).map(|k| src[s + k * stride]).collect();
+            let mut out = vec![0f32; n];
+            f(&line, &mut out);
+            out
+        })
+        .collect();
+    let mut dst = vec![0f32; d.len()];
+    for (s, out) in starts.iter().zip(lines) {
+        for (k, v) in out.into_iter().enumerate() {
+            dst[s + k * stride] = v;
+        }
+    }
+    Grid::from_vec(d, dst).expect("length matches dims")
+}
+
+/// Cubic maximum filter of half-width r (separable 1-D maxima).
+fn max_filter(g: &Grid<f32>, r: usize) -> Grid<f32> {
+    let mut cur = g.clone();
+    for axis in 0..3 {
+        cur = line_filter(&cur, axis, |line, out| {
+            let n = line.len();
+            for (q, o) in out.iter_mut().enumerate() {
+                let lo = q.saturating_sub(r);
+                let hi = (q + r + 1).min(n);
+                *o = line[lo..hi].iter().copied().fold(f32::NEG_INFINITY, f32::max);
+            }
+        });
+    }
+    cur
+}
+
+/// One voxel (the lowest index) per 26-connected plateau of local maxima of `smooth`.
+fn find_peaks(mask: &Grid<bool>, smooth: &Grid<f32>, r_max: usize) -> Vec<usize> {
+    let d = mask.dims();
+    // Solid voxels must not act as maxima: give them -inf before filtering.
+    let masked = Grid::from_vec(
+        d,
+        smooth.as_slice().par_iter().zip(mask.as_slice()).map(|(&v, &m)| if m { v } else { f32::NEG_INFINITY }).collect(),
+    )
+    .expect("length matches dims");
+    let mx = max_filter(&masked, r_max);
+    let peak_mask = Grid::from_vec(
+        d,
+        masked
+            .as_slice()
+            .par_iter()
+            .zip(mx.as_slice())
+            .zip(mask.as_slice())
+            .map(|((&v, &m), &p)| p && v > 0.0 && v >= m)
+            .collect(),
+    )
+    .expect("length matches dims");
+    let plateaus = label(&peak_mask, Connectivity::TwentySix);
+    let mut first = vec![usize::MAX; plateaus.count as usize + 1];
+    for (i, &l) in plateaus.grid.as_slice().iter().enumerate() {
+        if l != 0 && first[l as usize] == usize::MAX {
+            first[l as usize] = i;
+        }
+    }
+    first.into_iter().skip(1).collect()
+}
+
+/// Drops every peak that lies within the inscribed sphere (radius = distance to solid) of a
+/// higher peak. Greedy from the highest peak; a cell hash keeps it O(P).
+fn trim_nearby_peaks(dims: Dims, peaks: &[usize], dt: &Grid<f32>) -> Vec<usize> {
+    if peaks.is_empty() {
+        return Vec::new();
+    }
+    let dtv = dt.as_slice();
+    let mut order: Vec<usize> = peaks.to_vec();
+    order.sort_by(|&a, &b| dtv[b].total_cmp(&dtv[a]).then(a.cmp(&b)));
+    let rmax = dtv[order[0]].max(1.0) as f64;
+    let cell = rmax.ceil() as usize;
+    let cz = dims.nz.div_ceil(cell);
+    let cy = dims.ny.div_ceil(cell);
+    let cx = dims.nx.div_ceil(cell);
+    let mut buckets: Vec<Vec<usize>> = vec![Vec::new(); cz * cy * cx];
+    let mut kept = Vec::new();
+    for &p in &order {
+        let (z, y, x) = dims.coords(p);
+        let (bz, by, bx) = (z / cell, y / cell, x / cell);
+        let mut inside = false;
+        'search: for zz in bz.saturating_sub(1)..(bz + 2).min(cz) {
+            for yy in by.saturating_sub(1)..(by + 2).min(cy) {
+                for xx in bx.saturating_sub(1)..(bx + 2).min(cx) {
+                    for &q in &buckets[(zz * cy + yy) * cx + xx] {
+                        let (qz, qy, qx) = dims.coords(q);
+                        let dz = z as f64 - qz as f64;
+                        let dy = y as f64 - qy as f64;
+                        let dx = x as f64 - qx as f64;
+                        let r = dtv[q] as f64;
+                        if dz * dz + dy * dy + dx * dx < r * r {
+                            inside = true;
+                            break 'search;
+                        }
+                    }
+                }
+            }
+        }
+        if !inside {
+            buckets[(bz * cy + by) * cx + bx].push(p);
+            kept.push(p);
+        }
+    }
+    kept
+}
+
+/// Gives every component that has no marker one at its deepest voxel (lowest index on ties).
+fn add_missing_component_markers(markers: &mut Vec<usize>, components: &Labels, dt: &Grid<f32>) {
+    let lab = components.grid.as_slice();
+    let dtv = dt.as_slice();
+    let n = components.count as usize + 1;
+    let mut has = vec![false; n];
+    for &m in markers.iter() {
+        has[lab[m] as usize] = true;
+    }
+    let mut best: Vec<Option<usize>> = vec![None; n];
+    for (i, &l) in lab.iter().enumerate() {
+        if l == 0 || has[l as usize] {
+            continue;
+        }
+        let b = &mut best[l as usize];
+        if b.is_none_or(|j| dtv[i] > dtv[j]) {
+            *b = Some(i);
+        }
+    }
+    markers.extend(best.into_iter().flatten());
+}
+
+/// Priority flood (highest distance first, FIFO on ties) from `markers`; region ids follow
+/// the markers' order.
+fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
+    let d = mask.dims();
+    let m = mask.as_slice();
+    let dtv = dt.as_slice();
+    let mut reg = vec![0u32; d.len()];
+    let mut heap: BinaryHeap<(u32, Reverse<u64>, usize)> = BinaryHeap::new();
+    let mut seq = 0u64;
+    for (k, &i) in markers.iter().enumerate() {
+        reg[i] = k as u32 + 1;
+        heap.push((dtv[i].to_bits(), Reverse(seq), i));
+        seq += 1;
+    }
+    let [nz, ny, nx] = d.zyx();
+    while let Some((_, _, i)) = heap.pop() {
+        let l = reg[i];
+        let (z, y, x) = d.coords(i);
+        for zz in z.saturating_sub(1)..(z + 2).min(nz) {
+            for yy in y.saturating_sub(1)..(y + 2).min(ny) {
+                for xx in x.saturating_sub(1)..(x + 2).min(nx) {
+                    let j = d.index(zz, yy, xx);
+                    if m[j] && reg[j] == 0 {
+                        reg[j] = l;
+                        heap.push((dtv[j].to_bits(), Reverse(seq), j));
+                        seq += 1;
+                    }
+                }
+            }
+        }
+    }
+    Regions { grid: Grid::from_vec(d, reg).expect("length matches dims"), count: markers.len() as u32 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::distance_transform::distance_transform;
+
+    fn run(mask: &Grid<bool>) -> Regions {
+        let dt = distance_transform(mask);
+        let comps = label(mask, Connectivity::TwentySix);
+        watershed(mask, &dt, &comps, &WatershedParams::default())
+    }
+
+    #[test]
+    fn two_spheres_joined_by_a_neck_give_two_regions() {
+        let d = Dims::new(12, 12, 32).unwrap();
+        let m = Grid::from_fn(d, |z, y, x| {
+            let (zf, yf, xf) = (z as f64 - 5.5, y as f64 - 5.5, x as f64);
+            let s1 = zf * zf + yf * yf + (xf - 7.0).powi(2) < 25.0;
+            let s2 = zf * zf + yf * yf + (xf - 24.0).powi(2) < 25.0;
+            let neck = zf * zf + yf * yf < 2.5;
+            s1 || s2 || neck
+        });
+        let r = run(&m);
+        assert_eq!(r.count, 2);
+        assert_ne!(r.grid.get(5, 5, 7), r.grid.get(5, 5, 24));
+    }
+
+    #[test]
+    fn regions_never_span_two_components() {
+        // Two slabs separated by a solid plane: each slab is its own component.
+        let d = Dims::new(9, 8, 8).unwrap();
+        let m = Grid::from_fn(d, |z, _, _| z != 4);
+        let r = run(&m);
+        let comps = label(&m, Connectivity::TwentySix);
+        let mut owner = vec![0u32; r.count as usize + 1];
+        for (i, &l) in r.grid.as_slice().iter().enumerate() {
+            if l != 0 {
+                let c = comps.grid.as_slice()[i];
+                assert!(owner[l as usize] == 0 || owner[l as usize] == c);
+                owner[l as usize] = c;
+            }
+        }
+        assert!(r.grid.as_slice().iter().zip(m.as_slice()).all(|(&l, &p)| (l != 0) == p));
+    }
+}
