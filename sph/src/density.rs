@@ -1,0 +1,60 @@
+//! Summation density (seed eq. 5) and the linear equation of state.
+//!
+//! ρ_i = m Σ_j W(r_ij) over fluid and wall neighbours and i itself; p_i = c²(ρ_i − ρ0).
+//! Mass is never changed, so total mass is exactly constant; density follows the particles.
+
+use rayon::prelude::*;
+
+use crate::kernel::Kernel;
+use crate::neighbours::NeighbourList;
+use crate::particles::{Fluid, Walls};
+use crate::space::{norm2, Space};
+
+/// Linear (Cole/Tait with γ = 1) equation of state p = c²(ρ − ρ0).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Eos {
+    pub rho0: f64,
+    pub c2: f64,
+}
+
+impl Eos {
+    #[inline(always)]
+    pub fn pressure(&self, rho: f64) -> f64 {
+        self.c2 * (rho - self.rho0)
+    }
+
+    /// Inverse EOS, for wall densities (Adami 2012 §2.3).
+    #[inline(always)]
+    pub fn density(&self, p: f64) -> f64 {
+        self.rho0 + p / self.c2
+    }
+}
+
+/// Fluid densities and pressures by summation over fluid (`nff`) and wall (`nfw`) neighbours.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn summation_density<const D: usize>(
+    fluid: &mut Fluid<D>,
+    walls: Option<(&Walls<D>, &NeighbourList)>,
+    nff: &NeighbourList,
+    kernel: &Kernel,
+    space: &Space<D>,
+    mass: f64,
+    eos: Eos,
+) {
+    let pos = &fluid.pos;
+    let w0 = kernel.w(0.0);
+    fluid.rho.par_iter_mut().zip(fluid.p.par_iter_mut()).enumerate().for_each(|(i, (rho, p))| {
+        let xi = &pos[i];
+        let mut s = w0;
+        for &j in nff.of(i) {
+            s += kernel.w(norm2(&space.delta(xi, &pos[j as usize])).sqrt());
+        }
+        if let Some((w, nfw)) = walls {
+            for &j in nfw.of(i) {
+                s += kernel.w(norm2(&space.delta(xi, &w.pos[j as usize])).sqrt());
+            }
+        }
+        *rho = mass * s;
+        *p = eos.pressure(*rho);
+    });
+}

@@ -1,0 +1,76 @@
+//! Errors of the SPH solver: bad configuration or input (before a run) and blow-up (during one).
+
+use std::fmt;
+
+/// A per-particle quantity that went non-finite or out of bounds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// Position (m).
+    Position,
+    /// Velocity (m/s).
+    Velocity,
+    /// Acceleration (m/s²).
+    Acceleration,
+    /// Density (kg/m³).
+    Density,
+    /// Relative density deviation |ρ − ρ0|/ρ0 (dimensionless).
+    DensityDeviation,
+    /// Pressure (Pa).
+    Pressure,
+}
+
+impl fmt::Display for Quantity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let s = match self {
+            Quantity::Position => "position (m)",
+            Quantity::Velocity => "velocity (m/s)",
+            Quantity::Acceleration => "acceleration (m/s²)",
+            Quantity::Density => "density (kg/m³)",
+            Quantity::DensityDeviation => "relative density deviation |ρ−ρ0|/ρ0",
+            Quantity::Pressure => "pressure (Pa)",
+        };
+        f.write_str(s)
+    }
+}
+
+/// Everything that can go wrong in `poresph-sph`.
+#[derive(Debug, thiserror::Error)]
+pub enum SphError {
+    /// A configuration field is out of range (NaN, non-positive, wrong length, ...).
+    #[error("invalid SPH config field `{field}`: {reason}")]
+    Config {
+        /// The `SimConfig` field (or derived quantity) at fault.
+        field: &'static str,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The particle input cannot be simulated (empty, overlapping, outside the domain, ...).
+    #[error("invalid SPH particle input: {0}")]
+    Input(String),
+    /// The run blew up: a field went non-finite or beyond its safety bound.
+    #[error(
+        "SPH blow-up at step {step} (t = {time:.6e} s): {quantity} of {kind} particle {particle} is {value:e}{hint}"
+    )]
+    BlowUp {
+        /// Step number (1 = first step; 0 = initial state).
+        step: u64,
+        /// Simulated time (s).
+        time: f64,
+        /// Original (input-order) index of the particle.
+        particle: usize,
+        /// "fluid" or "wall".
+        kind: &'static str,
+        /// The offending quantity.
+        quantity: Quantity,
+        /// Its value.
+        value: f64,
+        /// A hint at the cause, empty or starting with "; ".
+        hint: String,
+    },
+}
+
+impl SphError {
+    pub(crate) fn config(field: &'static str, reason: impl Into<String>) -> Self {
+        SphError::Config { field, reason: reason.into() }
+    }
+}

@@ -1,0 +1,533 @@
+//! The weakly compressible SPH solver: set-up, one kick–drift–kick step, and a run loop.
+//!
+//! One step (velocity Verlet / leap-frog in kick–drift–kick form, as the seed prescribes):
+//! 1. dt from the acoustic, viscous and force limits ([`crate::timestep`]);
+//! 2. kick: v ← v + dt/2·a;
+//! 3. drift: r ← r + dt·v (or the transport velocity v + dt/2·a_b), wrapped on periodic axes;
+//! 4. evaluate at the new positions ([`Simulation::evaluate`]): cell list (Morton re-sort every
+//!    `resort_interval` steps), neighbour lists, summation density + EOS, Adami wall
+//!    extrapolation, accelerations — with the velocity predicted to the end of the step,
+//!    v + dt/2·a_old, in the viscous and wall terms (second order for the viscous decay);
+//! 5. kick: v ← v + dt/2·a_new;
+//! 6. monitor: blow-up/NaN check naming step, particle and quantity; density deviation and
+//!    Mach number.
+
+use crate::cells::CellList;
+use crate::config::{SimConfig, StopRule};
+use crate::density::{summation_density, Eos};
+use crate::error::SphError;
+use crate::forces::{accelerations, ForceParams};
+use crate::kernel::Kernel;
+use crate::monitor::{check, fluid_totals, DtLimit, FluidTotals, RunSummary, SteadyDetector, StepStats};
+use crate::neighbours::{Cutoff, NeighbourList};
+use crate::particles::{Fluid, WallParticles, Walls};
+use crate::sound_speed;
+use crate::space::Space;
+use crate::timestep::TimeStepLimits;
+use crate::walls::extrapolate;
+
+/// Wall particles with their own (static) cell list and the wall→fluid neighbour lists.
+struct WallSet<const D: usize> {
+    walls: Walls<D>,
+    cells: CellList<D>,
+    /// Fluid neighbours of each wall particle.
+    nwf: NeighbourList,
+    /// Wall neighbours of each fluid particle.
+    nfw: NeighbourList,
+}
+
+/// A weakly compressible SPH simulation in D = 2 or 3 dimensions.
+pub struct Simulation<const D: usize> {
+    config: SimConfig,
+    kernel: Kernel,
+    space: Space<D>,
+    eos: Eos,
+    forces: ForceParams<D>,
+    sound_speed: f64,
+    reference_length: f64,
+    mass: f64,
+    nu: f64,
+    box_volume: Option<f64>,
+    fluid: Fluid<D>,
+    walls: Option<WallSet<D>>,
+    cells: CellList<D>,
+    nff: NeighbourList,
+    totals: FluidTotals<D>,
+    totals_buf: Vec<FluidTotals<D>>,
+    time: f64,
+    steps: u64,
+    evaluations: u64,
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Sets up a simulation of fluid particles at `fluid_positions` (m; at rest) and optional
+    /// fixed wall particles, and evaluates the initial densities and forces.
+    ///
+    /// Errors: any bad [`SimConfig`] field (named); D ∉ {2, 3}; no fluid particles; non-finite
+    /// positions; a periodic box shorter than two kernel supports; initial density deviation
+    /// above `density_error` (overlapping particles, or Δx not matching the seeding).
+    pub fn new(config: SimConfig, fluid_positions: Vec<[f64; D]>, walls: Option<WallParticles<D>>) -> Result<Self, SphError> {
+        let n = fluid_positions.len();
+        Self::with_velocities(config, fluid_positions, vec![[0.0; D]; n], walls)
+    }
+
+    /// As [`Simulation::new`] with initial fluid velocities (m/s).
+    pub fn with_velocities(
+        config: SimConfig,
+        mut fluid_positions: Vec<[f64; D]>,
+        fluid_velocities: Vec<[f64; D]>,
+        walls: Option<WallParticles<D>>,
+    ) -> Result<Self, SphError> {
+        config.validate(D)?;
+        if config.stop.end_time.is_none() && config.stop.max_steps.is_none() && config.stop.steady.is_none() {
+            return Err(SphError::config("stop", "no stopping rule: give end_time, max_steps or steady"));
+        }
+        let kernel = Kernel::new(config.kernel, config.h_over_dx * config.dx, D)?;
+        if fluid_positions.is_empty() {
+            return Err(SphError::Input("no fluid particles".into()));
+        }
+        if fluid_velocities.len() != fluid_positions.len() {
+            return Err(SphError::Input(format!(
+                "{} fluid velocities for {} fluid particles",
+                fluid_velocities.len(),
+                fluid_positions.len()
+            )));
+        }
+        check_finite("fluid position", &fluid_positions)?;
+        check_finite("fluid velocity", &fluid_velocities)?;
+        let mut walls = walls;
+        if let Some(w) = &walls {
+            check_finite("wall position", &w.positions)?;
+            if let Some(v) = &w.velocities {
+                if v.len() != w.positions.len() {
+                    return Err(SphError::Input(format!(
+                        "{} wall velocities for {} wall particles",
+                        v.len(),
+                        w.positions.len()
+                    )));
+                }
+                check_finite("wall velocity", v)?;
+            }
+            if w.positions.is_empty() {
+                walls = None;
+            }
+        }
+
+        let support = kernel.support_radius();
+        let mut space = Space::<D>::open();
+        let mut box_volume = None;
+        if let Some(d) = &config.domain {
+            for k in 0..D {
+                space.min[k] = d.min[k];
+                space.len[k] = d.max[k] - d.min[k];
+                space.periodic[k] = d.periodic[k];
+                if d.periodic[k] && space.len[k] < 2.0 * support {
+                    return Err(SphError::config(
+                        "domain",
+                        format!(
+                            "periodic axis {k} is {:.4e} m long, shorter than two kernel supports (2 × {support:.4e} m)",
+                            space.len[k]
+                        ),
+                    ));
+                }
+            }
+            box_volume = Some(space.len.iter().product::<f64>());
+        }
+        for x in fluid_positions.iter_mut() {
+            space.wrap(x);
+        }
+
+        // Extent for the automatic sound speed: the domain box, else the fluid's bounding box.
+        let extent = match &config.domain {
+            Some(_) => space.len.iter().copied().fold(f64::INFINITY, f64::min),
+            None => bbox_min_extent(&fluid_positions),
+        };
+        let speed = |v: &[[f64; D]]| v.iter().map(|x| x.iter().map(|a| a * a).sum::<f64>().sqrt()).fold(0.0, f64::max);
+        let max_speed =
+            speed(&fluid_velocities).max(walls.as_ref().and_then(|w| w.velocities.as_deref()).map_or(0.0, speed));
+        let (c, reference_length) = sound_speed::choose(&config, extent, max_speed)?;
+
+        let mass = config.density * config.dx.powi(D as i32);
+        let mut body = [0.0; D];
+        if let Some(f) = &config.body_force {
+            body.copy_from_slice(f);
+        }
+        let eos = Eos { rho0: config.density, c2: c * c };
+        let forces = ForceParams {
+            mass,
+            mu: config.viscosity,
+            body,
+            eta2: 0.01 * kernel.width() * kernel.width(),
+            model: config.viscosity_model,
+            background_pressure: config
+                .transport_velocity
+                .then(|| config.background_pressure.unwrap_or(config.density * c * c)),
+        };
+        let mut fluid = Fluid::new(fluid_positions, fluid_velocities, config.density, config.transport_velocity);
+        fluid.vel_eval.clone_from(&fluid.vel);
+
+        let walls = walls.map(|w| {
+            let mut w = Walls::new(w, config.density);
+            for x in w.pos.iter_mut() {
+                space.wrap(x);
+            }
+            let mut cells = CellList::new();
+            cells.build(&w.pos, support, &space);
+            WallSet { walls: w, cells, nwf: NeighbourList::new(), nfw: NeighbourList::new() }
+        });
+
+        let mut sim = Simulation {
+            nu: config.kinematic_viscosity(),
+            config,
+            kernel,
+            space,
+            eos,
+            forces,
+            sound_speed: c,
+            reference_length,
+            mass,
+            box_volume,
+            fluid,
+            walls,
+            cells: CellList::new(),
+            nff: NeighbourList::new(),
+            totals: FluidTotals { ke2: 0.0, vol: 0.0, vvol: [0.0; D], vmax2: 0.0, amax2: 0.0, dev: 0.0, dev_slot: 0, bad: None },
+            totals_buf: Vec::new(),
+            time: 0.0,
+            steps: 0,
+            evaluations: 0,
+        };
+        sim.evaluate();
+        sim.totals = fluid_totals(&sim.fluid, sim.mass, sim.config.density, &mut sim.totals_buf);
+        if sim.totals.dev > sim.config.density_error {
+            let slot = sim.totals.dev_slot;
+            return Err(SphError::Input(format!(
+                "initial density at fluid particle {} is {:.3} × ρ0 (limit ±{:.0} %): particles overlap, \
+                 or dx = {:e} m does not match the seeding spacing",
+                sim.fluid.id[slot],
+                sim.fluid.rho[slot] / sim.config.density,
+                sim.config.density_error * 100.0,
+                sim.config.dx
+            )));
+        }
+        check(&sim.totals, &sim.fluid, 0, 0.0, f64::INFINITY, c)?;
+        Ok(sim)
+    }
+
+    /// Stage 4 of the step: neighbour search, density, walls, forces at the current positions
+    /// and `vel_eval` velocities.
+    fn evaluate(&mut self) {
+        let support = self.kernel.support_radius();
+        self.cells.build(&self.fluid.pos, support, &self.space);
+        if self.evaluations % self.config.resort_interval == 0 {
+            let order = self.cells.morton_order();
+            self.fluid.permute(&order);
+            self.cells.build(&self.fluid.pos, support, &self.space);
+        }
+        self.evaluations += 1;
+        let cut = Cutoff::Uniform(support);
+        self.nff.build(&self.fluid.pos, &self.fluid.pos, &self.cells, &self.space, cut, true);
+        if let Some(ws) = self.walls.as_mut() {
+            ws.nfw.build(&self.fluid.pos, &ws.walls.pos, &ws.cells, &self.space, cut, false);
+            ws.nwf.build(&ws.walls.pos, &self.fluid.pos, &self.cells, &self.space, cut, false);
+        }
+        let mass = self.mass;
+        summation_density(
+            &mut self.fluid,
+            self.walls.as_ref().map(|w| (&w.walls, &w.nfw)),
+            &self.nff,
+            &self.kernel,
+            &self.space,
+            mass,
+            self.eos,
+        );
+        if let Some(ws) = self.walls.as_mut() {
+            extrapolate(&mut ws.walls, &ws.nwf, &self.fluid, &self.kernel, &self.space, &self.forces.body, self.eos);
+        }
+        accelerations(
+            &mut self.fluid,
+            self.walls.as_ref().map(|w| (&w.walls, &w.nfw)),
+            &self.nff,
+            &self.kernel,
+            &self.space,
+            &self.forces,
+        );
+    }
+
+    /// The time-step limits for the current state.
+    pub fn time_step_limits(&self) -> TimeStepLimits {
+        TimeStepLimits::new(
+            &self.config.cfl,
+            self.kernel.width(),
+            self.sound_speed,
+            self.totals.vmax2.sqrt(),
+            self.nu,
+            self.totals.amax2.sqrt(),
+        )
+    }
+
+    /// Advances one adaptive step.
+    pub fn step(&mut self) -> Result<StepStats<D>, SphError> {
+        self.step_capped(f64::INFINITY)
+    }
+
+    /// Advances one step of at most `dt_max` seconds.
+    pub fn step_capped(&mut self, dt_max: f64) -> Result<StepStats<D>, SphError> {
+        let lim = self.time_step_limits();
+        let mut dt = lim.dt();
+        let mut which = if dt == lim.acoustic {
+            DtLimit::Acoustic
+        } else if dt == lim.viscous {
+            DtLimit::Viscous
+        } else {
+            DtLimit::Force
+        };
+        if dt_max < dt {
+            dt = dt_max;
+            which = DtLimit::EndTime;
+        }
+        let half = 0.5 * dt;
+        let space = self.space;
+        {
+            let Fluid { pos, vel, vel_eval, acc, shift, .. } = &mut self.fluid;
+            let shift = shift.as_deref();
+            use rayon::prelude::*;
+            vel.par_iter_mut().zip(vel_eval.par_iter_mut()).zip(acc.par_iter()).zip(pos.par_iter_mut()).enumerate().for_each(
+                |(i, (((v, ve), a), x))| {
+                    for k in 0..D {
+                        v[k] += half * a[k];
+                    }
+                    let adv = match shift {
+                        Some(s) => {
+                            let mut t = *v;
+                            for k in 0..D {
+                                t[k] += half * s[i][k];
+                            }
+                            t
+                        }
+                        None => *v,
+                    };
+                    for k in 0..D {
+                        x[k] += dt * adv[k];
+                        ve[k] = v[k] + half * a[k];
+                    }
+                    space.wrap(x);
+                },
+            );
+        }
+        self.steps += 1;
+        self.time += dt;
+        if let Some((slot, x)) = self.fluid.pos.iter().enumerate().find(|(_, x)| x.iter().any(|v| !v.is_finite())) {
+            return Err(SphError::BlowUp {
+                step: self.steps,
+                time: self.time,
+                particle: self.fluid.id[slot] as usize,
+                kind: "fluid",
+                quantity: crate::error::Quantity::Position,
+                value: x.iter().copied().find(|v| !v.is_finite()).unwrap_or(f64::NAN),
+                hint: "; the time step is too large for the forces".into(),
+            });
+        }
+        self.evaluate();
+        {
+            use rayon::prelude::*;
+            let Fluid { vel, acc, .. } = &mut self.fluid;
+            vel.par_iter_mut().zip(acc.par_iter()).for_each(|(v, a)| {
+                for k in 0..D {
+                    v[k] += half * a[k];
+                }
+            });
+        }
+        self.totals = fluid_totals(&self.fluid, self.mass, self.config.density, &mut self.totals_buf);
+        check(&self.totals, &self.fluid, self.steps, self.time, self.config.density_error, self.sound_speed)?;
+        let t = &self.totals;
+        let max_speed = t.vmax2.sqrt();
+        Ok(StepStats {
+            step: self.steps,
+            time: self.time,
+            dt,
+            dt_limit: which,
+            kinetic_energy: 0.5 * t.ke2,
+            mean_velocity: t.mean_velocity(),
+            max_speed,
+            max_density_deviation: t.dev,
+            max_deviation_particle: self.fluid.id[t.dev_slot] as usize,
+            mach: max_speed / self.sound_speed,
+            density_warning: t.dev > self.config.density_warning,
+        })
+    }
+
+    /// Steps until a [`StopRule`] fires, calling `observer` after every step. The end time is
+    /// hit exactly (the last step is shortened).
+    pub fn run(&mut self, stop: StopRule, mut observer: impl FnMut(&StepStats<D>)) -> Result<RunSummary<D>, SphError> {
+        if stop.end_time.is_none() && stop.max_steps.is_none() && stop.steady.is_none() {
+            return Err(SphError::config("stop", "no stopping rule: give end_time, max_steps or steady"));
+        }
+        let mut detector = stop.steady.map(|s| {
+            let window = s.window.unwrap_or(0.05 * self.reference_length * self.reference_length / self.nu);
+            SteadyDetector::new(s.tolerance, window, self.time)
+        });
+        let (mut steps, mut warn_steps, mut max_dev, mut steady) = (0u64, 0u64, self.totals.dev, false);
+        loop {
+            if let Some(t_end) = stop.end_time {
+                // Relative slack so round-off in the accumulated time cannot add a tiny step.
+                if self.time >= t_end * (1.0 - 1e-12) {
+                    break;
+                }
+            }
+            if stop.max_steps.is_some_and(|m| steps >= m) {
+                break;
+            }
+            let cap = stop.end_time.map_or(f64::INFINITY, |t| t - self.time);
+            let s = self.step_capped(cap)?;
+            steps += 1;
+            max_dev = max_dev.max(s.max_density_deviation);
+            warn_steps += s.density_warning as u64;
+            observer(&s);
+            if let Some(d) = detector.as_mut() {
+                if d.update(s.time, &s.mean_velocity) {
+                    steady = true;
+                    break;
+                }
+            }
+        }
+        let q = self.superficial_velocity();
+        Ok(RunSummary {
+            steps,
+            time: self.time,
+            steady,
+            mean_velocity: self.totals.mean_velocity(),
+            superficial_velocity: q,
+            permeability: self.permeability(),
+            max_density_deviation: max_dev,
+            density_warning_steps: warn_steps,
+            sound_speed: self.sound_speed,
+        })
+    }
+
+    /// Superficial velocity q = Σ_f (m/ρ_f) v_f / V_box (m/s); `None` without a domain box.
+    pub fn superficial_velocity(&self) -> Option<[f64; D]> {
+        let vb = self.box_volume?;
+        let mut q = [0.0; D];
+        for k in 0..D {
+            q[k] = self.totals.vvol[k] / vb;
+        }
+        Some(q)
+    }
+
+    /// Darcy permeability along the body force, k = μ (q·f̂)/(ρ0 |f|) (m²); `None` without a
+    /// domain box or a body force.
+    pub fn permeability(&self) -> Option<f64> {
+        let q = self.superficial_velocity()?;
+        let f = &self.forces.body;
+        let fn2: f64 = f.iter().map(|x| x * x).sum();
+        if fn2 == 0.0 {
+            return None;
+        }
+        let qf: f64 = (0..D).map(|k| q[k] * f[k]).sum::<f64>() / fn2.sqrt();
+        Some(self.config.viscosity * qf / (self.config.density * fn2.sqrt()))
+    }
+
+    /// The configuration the simulation runs with.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+    /// The kernel (kind, h, support radius).
+    pub fn kernel(&self) -> &Kernel {
+        &self.kernel
+    }
+    /// Sound speed c (m/s), chosen automatically unless fixed in the config.
+    pub fn sound_speed(&self) -> f64 {
+        self.sound_speed
+    }
+    /// Reference length L used for the sound speed and the steady window (m).
+    pub fn reference_length(&self) -> f64 {
+        self.reference_length
+    }
+    /// Particle mass ρ0·Δx^D (kg; kg/m in 2-D).
+    pub fn particle_mass(&self) -> f64 {
+        self.mass
+    }
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Steps taken so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// Number of fluid particles.
+    pub fn fluid_len(&self) -> usize {
+        self.fluid.len()
+    }
+    /// Fluid positions (m), in the solver's (Morton) order; see [`Simulation::fluid_ids`].
+    pub fn fluid_positions(&self) -> &[[f64; D]] {
+        &self.fluid.pos
+    }
+    /// Fluid velocities (m/s), solver order.
+    pub fn fluid_velocities(&self) -> &[[f64; D]] {
+        &self.fluid.vel
+    }
+    /// Fluid densities (kg/m³), solver order.
+    pub fn fluid_densities(&self) -> &[f64] {
+        &self.fluid.rho
+    }
+    /// Fluid pressures (Pa, relative to the reference state), solver order.
+    pub fn fluid_pressures(&self) -> &[f64] {
+        &self.fluid.p
+    }
+    /// Fluid accelerations (m/s²) from the last evaluation, solver order.
+    pub fn fluid_accelerations(&self) -> &[[f64; D]] {
+        &self.fluid.acc
+    }
+    /// Input-order index of the fluid particle in each solver slot.
+    pub fn fluid_ids(&self) -> &[u32] {
+        &self.fluid.id
+    }
+    /// Wall positions (m), input order; `None` without walls.
+    pub fn wall_positions(&self) -> Option<&[[f64; D]]> {
+        self.walls.as_ref().map(|w| &w.walls.pos[..])
+    }
+    /// Wall extrapolated (Adami) velocities 2u_wall − ũ (m/s), input order.
+    pub fn wall_velocities(&self) -> Option<&[[f64; D]]> {
+        self.walls.as_ref().map(|w| &w.walls.vel[..])
+    }
+    /// Wall densities from the inverse EOS (kg/m³), input order.
+    pub fn wall_densities(&self) -> Option<&[f64]> {
+        self.walls.as_ref().map(|w| &w.walls.rho[..])
+    }
+    /// Wall extrapolated pressures (Pa), input order.
+    pub fn wall_pressures(&self) -> Option<&[f64]> {
+        self.walls.as_ref().map(|w| &w.walls.p[..])
+    }
+    /// Total fluid mass (kg; kg/m in 2-D): constant by construction.
+    pub fn fluid_mass(&self) -> f64 {
+        self.mass * self.fluid.len() as f64
+    }
+    /// Total fluid momentum Σ m v (kg·m/s), summed in solver order.
+    pub fn fluid_momentum(&self) -> [f64; D] {
+        let mut p = [0.0; D];
+        for v in &self.fluid.vel {
+            for k in 0..D {
+                p[k] += self.mass * v[k];
+            }
+        }
+        p
+    }
+}
+
+fn check_finite<const D: usize>(what: &str, v: &[[f64; D]]) -> Result<(), SphError> {
+    match v.iter().position(|x| x.iter().any(|a| !a.is_finite())) {
+        Some(i) => Err(SphError::Input(format!("{what} {i} is not finite: {:?}", v[i]))),
+        None => Ok(()),
+    }
+}
+
+fn bbox_min_extent<const D: usize>(p: &[[f64; D]]) -> f64 {
+    (0..D)
+        .map(|k| {
+            let (lo, hi) = p.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x[k]), h.max(x[k])));
+            hi - lo
+        })
+        .fold(f64::INFINITY, f64::min)
+}

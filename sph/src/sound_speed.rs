@@ -1,0 +1,78 @@
+//! Automatic choice of the artificial sound speed (Morris, Fox & Zhu 1997 §2.4).
+//!
+//! Weak compressibility keeps |Δρ|/ρ0 ≈ (pressure scale)/(ρ0 c²) below δ when
+//! c² ≥ max(U²/δ, νU/(Lδ), |f|L/δ): the three terms bound the dynamic, viscous and body-force
+//! pressure scales. At low Reynolds number the viscous and force terms dominate by far, which
+//! is why the common c = 10·U_max (the first term alone, δ = 0.01) fails there: with
+//! U = |f|L²/(8ν), |f|L/δ exceeds U²/δ by 64ν²/(|f|L³) = 8/Re.
+
+use crate::config::{SimConfig, SoundSpeed};
+use crate::error::SphError;
+
+/// The scales the automatic sound speed is derived from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlowScales {
+    /// Reference length L (m).
+    pub length: f64,
+    /// Reference velocity U (m/s).
+    pub velocity: f64,
+    /// |f| (m/s²).
+    pub force: f64,
+    /// Kinematic viscosity ν (m²/s).
+    pub nu: f64,
+}
+
+/// c (m/s) from Morris's three bounds for a target density variation δ.
+pub fn morris_sound_speed(s: &FlowScales, delta: f64) -> f64 {
+    let u = s.velocity;
+    let c2 = (u * u / delta).max(s.nu * u / (s.length * delta)).max(s.force * s.length / delta);
+    c2.sqrt()
+}
+
+/// The sound speed for `cfg`, with `extent` the smallest extent of the domain (or fluid) box
+/// (m) and `max_speed` the largest initial fluid or wall speed (m/s). Returns (c, L).
+pub(crate) fn choose(cfg: &SimConfig, extent: f64, max_speed: f64) -> Result<(f64, f64), SphError> {
+    let nu = cfg.kinematic_viscosity();
+    let force = cfg.body_force.as_ref().map_or(0.0, |f| f.iter().map(|x| x * x).sum::<f64>().sqrt());
+    let (length, velocity) = match cfg.sound_speed {
+        SoundSpeed::Auto { reference_length, reference_velocity } => {
+            let l = reference_length.unwrap_or(extent);
+            let u = reference_velocity.unwrap_or_else(|| (force * l * l / (8.0 * nu)).max(max_speed));
+            (l, u)
+        }
+        SoundSpeed::Fixed(c) => return Ok((c, extent)),
+    };
+    if !(length.is_finite() && length > 0.0) {
+        return Err(SphError::config("sound_speed.reference_length", "cannot estimate a reference length: give one"));
+    }
+    let c = morris_sound_speed(&FlowScales { length, velocity, force, nu }, cfg.target_density_variation);
+    if !(c.is_finite() && c > 0.0) {
+        return Err(SphError::config(
+            "sound_speed",
+            "automatic choice found no velocity or force scale (no body force, fluid and walls at rest); \
+             give sound_speed.reference_velocity or a fixed sound speed",
+        ));
+    }
+    Ok((c, length))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_term_dominates_at_low_reynolds() {
+        // Morris 1997 Poiseuille: L = 1e-3 m, ν = 1e-6 m²/s, f = 1e-4 m/s² → U = 1.25e-5 m/s,
+        // Re = 0.0125; c² = fL/δ = 1e-5 ⇒ c = 3.16e-3 m/s, vs 10·U = 1.25e-4 m/s (25× too slow).
+        let s = FlowScales { length: 1e-3, velocity: 1.25e-5, force: 1e-4, nu: 1e-6 };
+        let c = morris_sound_speed(&s, 0.01);
+        assert!((c - 1e-5f64.sqrt()).abs() < 1e-12);
+        assert!(c > 25.0 * 10.0 * 1.25e-5 * 0.99);
+    }
+
+    #[test]
+    fn no_scale_is_an_error() {
+        let cfg = SimConfig { dx: 1e-3, ..Default::default() };
+        assert!(matches!(choose(&cfg, 1.0, 0.0), Err(SphError::Config { field: "sound_speed", .. })));
+    }
+}

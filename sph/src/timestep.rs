@@ -1,0 +1,33 @@
+//! Adaptive time step: the minimum of the acoustic, viscous and force limits
+//! (Morris 1997 eqs. 16–17, Monaghan 1992), with w the kernel width of [`crate::kernel`]:
+//! dt = min(C_a·w/(c + |v|max), C_v·w²/ν, C_f·√(w/|a|max)).
+
+use crate::config::Cfl;
+
+/// The three limits (s) and which one is active.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeStepLimits {
+    /// C_a·w/(c + |v|max).
+    pub acoustic: f64,
+    /// C_v·w²/ν.
+    pub viscous: f64,
+    /// C_f·√(w/|a|max) (∞ when nothing accelerates).
+    pub force: f64,
+}
+
+impl TimeStepLimits {
+    /// Limits for kernel width `w` (m), sound speed `c`, peak speed, kinematic viscosity ν and
+    /// peak acceleration.
+    pub fn new(cfl: &Cfl, w: f64, c: f64, max_speed: f64, nu: f64, max_acc: f64) -> Self {
+        TimeStepLimits {
+            acoustic: cfl.acoustic * w / (c + max_speed),
+            viscous: cfl.viscous * w * w / nu,
+            force: if max_acc > 0.0 { cfl.force * (w / max_acc).sqrt() } else { f64::INFINITY },
+        }
+    }
+
+    /// The step: the smallest limit.
+    pub fn dt(&self) -> f64 {
+        self.acoustic.min(self.viscous).min(self.force)
+    }
+}

@@ -1,0 +1,64 @@
+//! Adami, Hu & Adams 2012 generalised wall boundary condition for fixed wall particles.
+//!
+//! For each wall particle w, from its fluid neighbours f (r_wf = r_w − r_f):
+//! - pressure (eq. 27): p_w = [Σ_f p_f W_wf + (g − a_w)·Σ_f ρ_f r_wf W_wf] / Σ_f W_wf, with g the
+//!   body force per unit mass and a_w = 0 (walls do not accelerate);
+//! - density from the inverse equation of state, ρ_w = ρ0 + p_w/c²;
+//! - no-slip velocity (eqs. 22–23): u_w = 2 u_wall − ũ, ũ = Σ_f v_f W_wf / Σ_f W_wf (Shepard).
+//!
+//! A wall particle with no fluid neighbour gets p = 0, ρ = ρ0, u = u_wall (it exerts nothing).
+
+use rayon::prelude::*;
+
+use crate::density::Eos;
+use crate::kernel::Kernel;
+use crate::neighbours::NeighbourList;
+use crate::particles::{Fluid, Walls};
+use crate::space::Space;
+
+/// Updates wall pressure, density and extrapolated velocity from the fluid (uses the fluid's
+/// `vel_eval`, the velocity at the force-evaluation time).
+pub(crate) fn extrapolate<const D: usize>(
+    walls: &mut Walls<D>,
+    nwf: &NeighbourList,
+    fluid: &Fluid<D>,
+    kernel: &Kernel,
+    space: &Space<D>,
+    body: &[f64; D],
+    eos: Eos,
+) {
+    let Walls { pos, surface_vel, vel, rho, p } = walls;
+    let surface_vel = surface_vel.as_deref();
+    vel.par_iter_mut().zip(rho.par_iter_mut()).zip(p.par_iter_mut()).enumerate().for_each(|(w, ((u, rw), pw))| {
+        let xw = &pos[w];
+        let mut sw = 0.0;
+        let mut sp = 0.0;
+        let mut srr = [0.0; D];
+        let mut sv = [0.0; D];
+        for &f in nwf.of(w) {
+            let f = f as usize;
+            let d = space.delta(xw, &fluid.pos[f]);
+            let r = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let wk = kernel.w(r);
+            sw += wk;
+            sp += fluid.p[f] * wk;
+            let rw = fluid.rho[f] * wk;
+            for k in 0..D {
+                srr[k] += rw * d[k];
+                sv[k] += fluid.vel_eval[f][k] * wk;
+            }
+        }
+        let uw = surface_vel.map_or([0.0; D], |s| s[w]);
+        if sw > 0.0 {
+            let g_dot: f64 = (0..D).map(|k| body[k] * srr[k]).sum();
+            *pw = (sp + g_dot) / sw;
+            for k in 0..D {
+                u[k] = 2.0 * uw[k] - sv[k] / sw;
+            }
+        } else {
+            *pw = 0.0;
+            *u = uw;
+        }
+        *rw = eos.density(*pw);
+    });
+}
