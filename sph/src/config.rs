@@ -13,7 +13,7 @@ use crate::kernel::KernelKind;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ViscosityModel {
-    /// Morris, Fox & Zhu 1997 eq. 8: Σ m_j (μ_i+μ_j) r_ij·∇W_ij /(ρ_iρ_j(r²+0.01w²)) v_ij.
+    /// Morris, Fox & Zhu 1997 eq. 8: Σ m_j (μ_i+μ_j) r_ij·∇W_ij /(ρ_iρ_j(r²+η²)) v_ij.
     /// First-derivative based; accurate on disordered particles. The default.
     #[default]
     Morris,
@@ -127,7 +127,8 @@ pub struct SimConfig {
     /// Body force per unit mass f (m/s², length D), e.g. a pressure gradient G/ρ0 driving Darcy
     /// flow. `None`: no body force (no permeability is reported).
     pub body_force: Option<Vec<f64>>,
-    /// Initial particle spacing Δx (m); particle mass is ρ0·Δx^D.
+    /// Initial particle spacing Δx (m); particle mass is ρ0/σ0 ≈ ρ0·Δx^D with σ0 the number
+    /// density of a perfect lattice (see `Kernel::lattice_number_density`).
     pub dx: f64,
     /// Kernel length over spacing, h/Δx (default 1.3; see [`crate::kernel`] for what h means).
     pub h_over_dx: f64,

@@ -4,7 +4,8 @@
 //! With r_ij = r_i − r_j, ∇_i W_ij = W'(r) r_ij/r, V = m/ρ:
 //! - pressure (seed eq. 8, symmetric): −m Σ_j (p_i/ρ_i² + p_j/ρ_j²) ∇_i W_ij;
 //! - viscosity, [`ViscosityModel::Morris`] (Morris 1997 eq. 8, constant μ):
-//!   m Σ_j 2μ/(ρ_iρ_j) · r W'(r)/(r² + 0.01 w²) · (v_i − v_j);
+//!   m Σ_j 2μ/(ρ_iρ_j) · r W'(r)/(r² + η²) · (v_i − v_j), η from
+//!   [`Kernel::viscosity_regulariser2`];
 //! - viscosity, [`ViscosityModel::LaplacianW`] (seed eq. 9): m Σ_j μ/(ρ_iρ_j) (v_j − v_i) ∇²W_ij;
 //! - body force f (per unit mass);
 //! - transport-velocity shift (Adami 2013 eq. 13, background pressure p_b):
@@ -29,7 +30,7 @@ pub(crate) struct ForceParams<const D: usize> {
     pub mass: f64,
     pub mu: f64,
     pub body: [f64; D],
-    /// Morris regulariser 0.01·w² (m²).
+    /// Morris regulariser η² (m²).
     pub eta2: f64,
     pub model: ViscosityModel,
     /// Background pressure p_b for the transport-velocity shift, when enabled.

@@ -20,7 +20,7 @@ pub struct StepStats<const D: usize> {
     pub dt_limit: DtLimit,
     /// Kinetic energy ½ m Σ|v|² (J, or J/m in 2-D).
     pub kinetic_energy: f64,
-    /// Volume-weighted mean fluid velocity Σ V v / Σ V (m/s).
+    /// Volume-weighted mean fluid velocity Σ V v / Σ V, V = Δx^D ρ0/ρ (m/s).
     pub mean_velocity: [f64; D],
     /// Largest fluid speed (m/s).
     pub max_speed: f64,
@@ -59,7 +59,8 @@ pub struct RunSummary<const D: usize> {
     pub steady: bool,
     /// Mean fluid velocity at the end (m/s).
     pub mean_velocity: [f64; D],
-    /// Superficial (Darcy) velocity q = Σ V_f v_f / V_box (m/s); needs a domain box.
+    /// Superficial (Darcy) velocity q = Σ V_f v_f / V_box, V_f = Δx^D ρ0/ρ_f (m/s); needs a
+    /// domain box.
     pub superficial_velocity: Option<[f64; D]>,
     /// Darcy permeability along the body force, k = μ (q·f̂)/(ρ0 |f|) (m²); needs a domain box
     /// and a body force.
@@ -123,12 +124,15 @@ fn first_bad<const D: usize>(x: &[f64; D]) -> Option<f64> {
     x.iter().copied().find(|v| !v.is_finite())
 }
 
+/// Particle volumes are V = Δx^D·ρ0/ρ (`vol0` = Δx^D), so the fluid volume is the seeded pore
+/// volume N·Δx^D at the reference density (m/ρ would carry the lattice-sum bias of σ0).
 /// Reduces the fluid state in fixed chunks, combined in order: deterministic for any thread
 /// count. `buf` is reused across steps.
 pub(crate) fn fluid_totals<const D: usize>(
     f: &Fluid<D>,
     mass: f64,
     rho0: f64,
+    vol0: f64,
     buf: &mut Vec<FluidTotals<D>>,
 ) -> FluidTotals<D> {
     let n = f.len();
@@ -148,7 +152,7 @@ pub(crate) fn fluid_totals<const D: usize>(
                 }
                 let v2: f64 = v.iter().map(|x| x * x).sum();
                 let a2: f64 = a.iter().map(|x| x * x).sum();
-                let vol = mass / rho;
+                let vol = vol0 * rho0 / rho;
                 t.ke2 += mass * v2;
                 t.vol += vol;
                 for k in 0..D {

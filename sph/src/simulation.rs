@@ -46,6 +46,8 @@ pub struct Simulation<const D: usize> {
     sound_speed: f64,
     reference_length: f64,
     mass: f64,
+    /// Reference particle volume Δx^D (m^D).
+    vol0: f64,
     nu: f64,
     box_volume: Option<f64>,
     fluid: Fluid<D>,
@@ -147,7 +149,10 @@ impl<const D: usize> Simulation<D> {
             speed(&fluid_velocities).max(walls.as_ref().and_then(|w| w.velocities.as_deref()).map_or(0.0, speed));
         let (c, reference_length) = sound_speed::choose(&config, extent, max_speed)?;
 
-        let mass = config.density * config.dx.powi(D as i32);
+        // Mass ρ0/σ0 puts a perfect lattice of spacing Δx exactly at ρ0 (see
+        // `Kernel::lattice_number_density`); otherwise the lattice sum's ~1 % bias would sit in
+        // every density deviation.
+        let mass = config.density / kernel.lattice_number_density(config.dx);
         let mut body = [0.0; D];
         if let Some(f) = &config.body_force {
             body.copy_from_slice(f);
@@ -157,7 +162,7 @@ impl<const D: usize> Simulation<D> {
             mass,
             mu: config.viscosity,
             body,
-            eta2: 0.01 * kernel.width() * kernel.width(),
+            eta2: kernel.viscosity_regulariser2(),
             model: config.viscosity_model,
             background_pressure: config
                 .transport_velocity
@@ -176,6 +181,7 @@ impl<const D: usize> Simulation<D> {
             WallSet { walls: w, cells, nwf: NeighbourList::new(), nfw: NeighbourList::new() }
         });
 
+        let sim_vol0 = config.dx.powi(D as i32);
         let mut sim = Simulation {
             nu: config.kinematic_viscosity(),
             config,
@@ -186,6 +192,7 @@ impl<const D: usize> Simulation<D> {
             sound_speed: c,
             reference_length,
             mass,
+            vol0: sim_vol0,
             box_volume,
             fluid,
             walls,
@@ -198,7 +205,7 @@ impl<const D: usize> Simulation<D> {
             evaluations: 0,
         };
         sim.evaluate();
-        sim.totals = fluid_totals(&sim.fluid, sim.mass, sim.config.density, &mut sim.totals_buf);
+        sim.totals = fluid_totals(&sim.fluid, sim.mass, sim.config.density, sim.vol0, &mut sim.totals_buf);
         if sim.totals.dev > sim.config.density_error {
             let slot = sim.totals.dev_slot;
             return Err(SphError::Input(format!(
@@ -338,7 +345,7 @@ impl<const D: usize> Simulation<D> {
                 }
             });
         }
-        self.totals = fluid_totals(&self.fluid, self.mass, self.config.density, &mut self.totals_buf);
+        self.totals = fluid_totals(&self.fluid, self.mass, self.config.density, self.vol0, &mut self.totals_buf);
         check(&self.totals, &self.fluid, self.steps, self.time, self.config.density_error, self.sound_speed)?;
         let t = &self.totals;
         let max_speed = t.vmax2.sqrt();
@@ -405,7 +412,8 @@ impl<const D: usize> Simulation<D> {
         })
     }
 
-    /// Superficial velocity q = Σ_f (m/ρ_f) v_f / V_box (m/s); `None` without a domain box.
+    /// Superficial velocity q = Σ_f V_f v_f / V_box, V_f = Δx^D ρ0/ρ_f (m/s); `None` without a
+    /// domain box.
     pub fn superficial_velocity(&self) -> Option<[f64; D]> {
         let vb = self.box_volume?;
         let mut q = [0.0; D];
@@ -444,7 +452,7 @@ impl<const D: usize> Simulation<D> {
     pub fn reference_length(&self) -> f64 {
         self.reference_length
     }
-    /// Particle mass ρ0·Δx^D (kg; kg/m in 2-D).
+    /// Particle mass ρ0/σ0 ≈ ρ0·Δx^D (kg; kg/m in 2-D), σ0 the lattice number density.
     pub fn particle_mass(&self) -> f64 {
         self.mass
     }
