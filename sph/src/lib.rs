@@ -3,3 +3,4 @@
 //! The crate knows nothing of CT files: geometry arrives as an occupancy function or a voxel
 //! mask from the caller.
 #![warn(missing_docs)]
+pub mod scene;

@@ -1,0 +1,169 @@
+//! Periodic arrays of obstacles: spheres on cubic lattices (3-D) and parallel cylinders on
+//! square or hexagonal lattices (axes along z in 3-D, disks in 2-D). The obstacle radius follows
+//! from the solid fraction c and the lattice:
+//! spheres `a = L (3c / (4 π n))^(1/3)` with n = 1, 2, 4 spheres per cubic cell of side L
+//! (ground-truth.md §1.1); cylinders `a = sqrt(c A_cell / (n π))` per cell of area `A_cell`
+//! holding n cylinders.
+
+use super::{periodic_sq, Occupancy};
+use std::f64::consts::PI;
+
+/// Cubic Bravais lattices with their basis in units of the cubic cell side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CubicLattice {
+    /// Simple cubic: one sphere per cell, at its centre.
+    Sc,
+    /// Body-centred cubic: two per cell (centre and corner).
+    Bcc,
+    /// Face-centred cubic: four per cell (centre and three edge midpoints).
+    Fcc,
+}
+
+impl CubicLattice {
+    /// Sphere centres in one cell, as fractions of the cell side.
+    pub fn basis(self) -> &'static [[f64; 3]] {
+        match self {
+            CubicLattice::Sc => &[[0.5, 0.5, 0.5]],
+            CubicLattice::Bcc => &[[0.5, 0.5, 0.5], [0.0, 0.0, 0.0]],
+            CubicLattice::Fcc => &[[0.5, 0.5, 0.5], [0.0, 0.0, 0.5], [0.0, 0.5, 0.0], [0.5, 0.0, 0.0]],
+        }
+    }
+
+    /// Solid fraction at which neighbouring spheres touch: π/6, √3π/8, √2π/6.
+    pub fn touching_fraction(self) -> f64 {
+        match self {
+            CubicLattice::Sc => PI / 6.0,
+            CubicLattice::Bcc => 3f64.sqrt() * PI / 8.0,
+            CubicLattice::Fcc => 2f64.sqrt() * PI / 6.0,
+        }
+    }
+}
+
+/// Spheres of equal radius on a cubic lattice of cell side `cell`, periodic in all three axes.
+#[derive(Clone, Copy, Debug)]
+pub struct SphereArray {
+    /// Lattice type.
+    pub lattice: CubicLattice,
+    /// Cubic cell side L (m).
+    pub cell: f64,
+    /// Sphere radius a (m).
+    pub radius: f64,
+}
+
+impl SphereArray {
+    /// Array at solid fraction `c`; `None` unless `0 < c <` the touching fraction and the cell
+    /// side is positive.
+    pub fn with_solid_fraction(lattice: CubicLattice, cell: f64, c: f64) -> Option<Self> {
+        let ok = c > 0.0 && c < lattice.touching_fraction() && cell > 0.0 && cell.is_finite();
+        let n = lattice.basis().len() as f64;
+        ok.then(|| SphereArray { lattice, cell, radius: cell * (3.0 * c / (4.0 * PI * n)).cbrt() })
+    }
+}
+
+impl Occupancy<3> for SphereArray {
+    fn is_solid(&self, p: [f64; 3]) -> bool {
+        let r2 = self.radius * self.radius;
+        self.lattice.basis().iter().any(|b| {
+            (0..3).map(|i| periodic_sq(p[i], b[i] * self.cell, self.cell)).sum::<f64>() <= r2
+        })
+    }
+}
+
+/// Arrangement of parallel cylinders in the x–y plane.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CylinderLattice {
+    /// Square lattice: one cylinder per L × L cell.
+    Square,
+    /// Hexagonal (triangular) lattice: two cylinders per L × H cell with H ≈ √3 L.
+    Hexagonal,
+}
+
+/// Parallel cylinders (disks in 2-D) along z on a periodic lattice in x–y.
+#[derive(Clone, Copy, Debug)]
+pub struct CylinderArray {
+    /// Lattice type.
+    pub lattice: CylinderLattice,
+    /// Rectangular periodic cell (m): `[L, L]` square, `[L, H]` hexagonal.
+    pub cell: [f64; 2],
+    /// Cylinder radius a (m).
+    pub radius: f64,
+}
+
+impl CylinderArray {
+    /// Centres per cell as fractions of the cell edges.
+    fn basis(&self) -> &'static [[f64; 2]] {
+        match self.lattice {
+            CylinderLattice::Square => &[[0.5, 0.5]],
+            CylinderLattice::Hexagonal => &[[0.5, 0.25], [0.0, 0.75]],
+        }
+    }
+
+    /// Array at solid fraction `c` in the given cell. For a hexagonal lattice the cell height
+    /// may differ from √3 L (e.g. snapped to the particle lattice): the centres keep their
+    /// fractional positions, so the lattice is stretched, and `c` is kept exact. `None` unless
+    /// the cylinders do not touch (nearest centres more than 2a apart) and the cell is positive.
+    pub fn with_solid_fraction(lattice: CylinderLattice, cell: [f64; 2], c: f64) -> Option<Self> {
+        if !(cell.iter().all(|s| s.is_finite() && *s > 0.0) && c > 0.0 && c < 1.0) {
+            return None;
+        }
+        let mut a = CylinderArray { lattice, cell, radius: 0.0 };
+        let n = a.basis().len() as f64;
+        a.radius = (c * cell[0] * cell[1] / (n * PI)).sqrt();
+        (2.0 * a.radius < a.nearest_spacing()).then_some(a)
+    }
+
+    /// Smallest centre-to-centre distance in the periodic lattice (m).
+    fn nearest_spacing(&self) -> f64 {
+        let [l, h] = self.cell;
+        match self.lattice {
+            CylinderLattice::Square => l.min(h),
+            CylinderLattice::Hexagonal => l.min(h).min((0.25 * l * l + 0.25 * h * h).sqrt()),
+        }
+    }
+
+    /// Solid area fraction of the cell.
+    pub fn solid_fraction(&self) -> f64 {
+        self.basis().len() as f64 * PI * self.radius * self.radius / (self.cell[0] * self.cell[1])
+    }
+}
+
+impl<const D: usize> Occupancy<D> for CylinderArray {
+    fn is_solid(&self, p: [f64; D]) -> bool {
+        let r2 = self.radius * self.radius;
+        self.basis().iter().any(|b| {
+            periodic_sq(p[0], b[0] * self.cell[0], self.cell[0]) + periodic_sq(p[1], b[1] * self.cell[1], self.cell[1]) <= r2
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sphere_radius_from_solid_fraction() {
+        // ground-truth.md §1.2: c = 0.125 gives a/L = 0.3101752 (SC).
+        let s = SphereArray::with_solid_fraction(CubicLattice::Sc, 1.0, 0.125).unwrap();
+        assert!((s.radius - 0.3101752).abs() < 1e-7);
+        assert!(s.is_solid([0.5, 0.5, 0.8]));
+        assert!(!s.is_solid([0.0, 0.0, 0.0]));
+        // BCC has a sphere on the corner, seen through the periodic image.
+        let b = SphereArray::with_solid_fraction(CubicLattice::Bcc, 1.0, 0.3).unwrap();
+        assert!(b.is_solid([0.99, 0.99, 0.02]));
+        assert!(SphereArray::with_solid_fraction(CubicLattice::Sc, 1.0, 0.53).is_none());
+        assert!(SphereArray::with_solid_fraction(CubicLattice::Fcc, 1.0, 0.7).is_some());
+    }
+
+    #[test]
+    fn cylinder_arrays_keep_solid_fraction() {
+        let sq = CylinderArray::with_solid_fraction(CylinderLattice::Square, [1.0, 1.0], 0.2).unwrap();
+        assert!((sq.radius - (0.2 / PI).sqrt()).abs() < 1e-15);
+        assert!(Occupancy::<2>::is_solid(&sq, [0.5, 0.5]));
+        assert!(!Occupancy::<2>::is_solid(&sq, [0.0, 0.0]));
+        let hex = CylinderArray::with_solid_fraction(CylinderLattice::Hexagonal, [1.0, 3f64.sqrt()], 0.5).unwrap();
+        assert!((hex.solid_fraction() - 0.5).abs() < 1e-12);
+        // Regular hexagonal spacing: all nearest neighbours at distance L.
+        assert!((hex.nearest_spacing() - 1.0).abs() < 1e-12);
+        assert!(CylinderArray::with_solid_fraction(CylinderLattice::Square, [1.0, 1.0], 0.8).is_none());
+    }
+}
