@@ -1,15 +1,19 @@
 //! Scenes: what is simulated, before any particle moves.
 //!
 //! Stages, each a plain value passed to the next:
-//! [`domain`] (the box and its periodic axes) + [`geometry`] (where the solid is) →
+//! [`spec`] (what the user wrote) → [`layout`]: [`domain`] (the box and its periodic axes) + [`geometry`] (where the solid is) →
 //! [`seeding`] (fluid and wall particles on a lattice) → the solver; [`reference`] gives the
 //! analytic or published permeability the run is scored against.
 
 pub mod domain;
 pub mod geometry;
+pub mod layout;
 pub mod reference;
 pub mod seeding;
+pub mod spec;
 
 pub use domain::Domain;
 pub use geometry::{Occupancy, PoreSpace};
+pub use layout::{layout, Layout, Reference, SceneError};
 pub use seeding::{seed, SeedError, Seeding};
+pub use spec::{FieldError, SceneSpec};

@@ -60,11 +60,12 @@ impl SphereArray {
     }
 }
 
-impl Occupancy<3> for SphereArray {
-    fn is_solid(&self, p: [f64; 3]) -> bool {
+/// Meant for D = 3; the scene layer rejects sphere arrays in other dimensions.
+impl<const D: usize> Occupancy<D> for SphereArray {
+    fn is_solid(&self, p: [f64; D]) -> bool {
         let r2 = self.radius * self.radius;
         self.lattice.basis().iter().any(|b| {
-            (0..3).map(|i| periodic_sq(p[i], b[i] * self.cell, self.cell)).sum::<f64>() <= r2
+            (0..D.min(3)).map(|i| periodic_sq(p[i], b[i] * self.cell, self.cell)).sum::<f64>() <= r2
         })
     }
 }
@@ -145,11 +146,11 @@ mod tests {
         // ground-truth.md §1.2: c = 0.125 gives a/L = 0.3101752 (SC).
         let s = SphereArray::with_solid_fraction(CubicLattice::Sc, 1.0, 0.125).unwrap();
         assert!((s.radius - 0.3101752).abs() < 1e-7);
-        assert!(s.is_solid([0.5, 0.5, 0.8]));
-        assert!(!s.is_solid([0.0, 0.0, 0.0]));
+        assert!(Occupancy::<3>::is_solid(&s, [0.5, 0.5, 0.8]));
+        assert!(!Occupancy::<3>::is_solid(&s, [0.0, 0.0, 0.0]));
         // BCC has a sphere on the corner, seen through the periodic image.
         let b = SphereArray::with_solid_fraction(CubicLattice::Bcc, 1.0, 0.3).unwrap();
-        assert!(b.is_solid([0.99, 0.99, 0.02]));
+        assert!(Occupancy::<3>::is_solid(&b, [0.99, 0.99, 0.02]));
         assert!(SphereArray::with_solid_fraction(CubicLattice::Sc, 1.0, 0.53).is_none());
         assert!(SphereArray::with_solid_fraction(CubicLattice::Fcc, 1.0, 0.7).is_some());
     }

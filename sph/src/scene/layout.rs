@@ -1,0 +1,212 @@
+//! From a validated [`SceneSpec`] to particles: the box, the geometry placed in it, the lattice
+//! seeding and the reference permeability the run is scored against.
+
+use super::domain::Domain;
+use super::geometry::{CubicLattice, CylinderArray, CylinderLattice, Duct, Occupancy, Plates, PoreSpace, SphereArray, Tube};
+use super::reference;
+use super::seeding::{seed, SeedError, Seeding};
+use super::spec::{CubicLatticeSpec, CylinderLatticeSpec, FieldError, GeometrySpec, SceneSpec};
+
+/// A permeability to compare against, with where it comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reference {
+    /// Permeability along x (m²), superficial velocity over the whole box cross-section.
+    pub permeability_m2: f64,
+    /// Formula or table it comes from.
+    pub source: &'static str,
+}
+
+/// Everything the solver needs from the scene, before any physics choice.
+#[derive(Clone, Debug)]
+pub struct Layout<const D: usize> {
+    /// The box.
+    pub domain: Domain<D>,
+    /// Fluid and wall particles.
+    pub seeding: Seeding<D>,
+    /// Analytic or tabulated permeability, where one is known for this geometry.
+    pub reference: Option<Reference>,
+}
+
+/// Why a scene could not be laid out.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum SceneError {
+    /// A field is invalid or inconsistent with the others.
+    #[error(transparent)]
+    Field(#[from] FieldError),
+    /// The particle lattice could not be built.
+    #[error(transparent)]
+    Seed(#[from] SeedError),
+}
+
+fn bad(field: &str, problem: String) -> SceneError {
+    SceneError::Field(FieldError { field: field.to_string(), problem })
+}
+
+/// Number of whole cells of side `cell` along `size`, or an error naming the axis.
+fn whole_cells(size: f64, cell: f64, axis: usize) -> Result<usize, SceneError> {
+    let ratio = size / cell;
+    let n = ratio.round();
+    if n < 1.0 || (ratio - n).abs() > 1e-6 {
+        return Err(bad(
+            &format!("domain.size[{axis}]"),
+            format!("must hold a whole number of cells of {cell} m, holds {ratio:.4}"),
+        ));
+    }
+    Ok(n as usize)
+}
+
+/// Validates `spec`, places its geometry in the box and seeds particles at Δx = L_char /
+/// resolution with walls `ceil(support_in_spacings)` layers deep (support = kernel support
+/// radius / Δx). `D` must equal `spec.dimension`.
+pub fn layout<const D: usize>(spec: &SceneSpec, support_in_spacings: f64) -> Result<Layout<D>, SceneError> {
+    spec.validate()?;
+    if spec.dimension != D {
+        return Err(bad("dimension", format!("is {}, but a {D}-D scene was requested", spec.dimension)));
+    }
+    let size: [f64; D] = std::array::from_fn(|i| spec.domain.size[i]);
+    let periodic: [bool; D] = std::array::from_fn(|i| spec.domain.periodic[i]);
+    let domain = Domain { size, periodic };
+    let centre = domain.centre();
+    let spacing = spec.spacing();
+    let need_periodic = |axes: &[usize], kind: &str| -> Result<(), SceneError> {
+        match axes.iter().find(|&&i| !periodic[i]) {
+            Some(&i) => Err(bad(&format!("domain.periodic[{i}]"), format!("a {kind} needs this axis periodic"))),
+            None => Ok(()),
+        }
+    };
+    let fits = |extent: f64, axis: usize, what: &str| -> Result<(), SceneError> {
+        if extent > size[axis] * (1.0 + 1e-9) {
+            return Err(bad(&format!("geometry.{what}"), format!("{extent} m does not fit in domain.size[{axis}] = {} m", size[axis])));
+        }
+        Ok(())
+    };
+    let (geometry, reference): (Box<dyn Occupancy<D>>, Option<Reference>) = match spec.geometry {
+        GeometrySpec::Plates { gap } => {
+            fits(gap, 1, "gap")?;
+            let slit = D == 2 || periodic[2];
+            let k = slit.then(|| Reference { permeability_m2: reference::plates_box(gap, size[1]), source: "plane Poiseuille k = H^3/(12 P)" });
+            (Box::new(Plates::centred(1, centre[1], gap)), k)
+        }
+        GeometrySpec::Tube { radius } => {
+            fits(2.0 * radius, 1, "radius")?;
+            fits(2.0 * radius, 2, "radius")?;
+            let k = Reference { permeability_m2: reference::tube_box(radius, domain.cross_section(0)), source: "Hagen-Poiseuille k = pi R^4/(8 A_box)" };
+            (Box::new(Tube { axis: 0, centre, radius }), Some(k))
+        }
+        GeometrySpec::Duct { width, height } => {
+            fits(width, 1, "width")?;
+            fits(height, 2, "height")?;
+            let mut half_width = [0.0; D];
+            half_width[1] = 0.5 * width;
+            half_width[2] = 0.5 * height;
+            let k = Reference { permeability_m2: reference::duct_box(width, height, domain.cross_section(0)), source: "rectangular duct series (0.0351442537 s^4 for a square)/A_box" };
+            (Box::new(Duct { axis: 0, centre, half_width }), Some(k))
+        }
+        GeometrySpec::SphereArray { lattice, solid_fraction: c, cell } => {
+            need_periodic(&[0, 1, 2], "sphere array")?;
+            for axis in 0..3 {
+                whole_cells(size[axis], cell, axis)?;
+            }
+            let lattice = match lattice {
+                CubicLatticeSpec::Sc => CubicLattice::Sc,
+                CubicLatticeSpec::Bcc => CubicLattice::Bcc,
+                CubicLatticeSpec::Fcc => CubicLattice::Fcc,
+            };
+            let array = SphereArray::with_solid_fraction(lattice, cell, c).ok_or_else(|| {
+                bad("geometry.solid_fraction", format!("{c} is not below the touching fraction {:.4}", lattice.touching_fraction()))
+            })?;
+            let k = (lattice == CubicLattice::Sc)
+                .then(|| reference::sc_spheres_k_over_l2(c))
+                .flatten()
+                .map(|k| Reference { permeability_m2: k * cell * cell, source: "Zick & Homsy 1982 Table 2 (SC), Sangani-Acrivos series between rows" });
+            (Box::new(array), k)
+        }
+        GeometrySpec::CylinderArray { lattice, solid_fraction: c, cell } => {
+            need_periodic(&[0, 1], "cylinder array")?;
+            whole_cells(size[0], cell, 0)?;
+            let (lattice, cell_xy) = match lattice {
+                CylinderLatticeSpec::Square => {
+                    whole_cells(size[1], cell, 1)?;
+                    (CylinderLattice::Square, [cell, cell])
+                }
+                CylinderLatticeSpec::Hexagonal => {
+                    // Rows of height √3 L rarely fit the particle lattice exactly: stretch the
+                    // cell to the box height (documented on CylinderArray::with_solid_fraction).
+                    let rows = (size[1] / (3f64.sqrt() * cell)).round().max(1.0);
+                    (CylinderLattice::Hexagonal, [cell, size[1] / rows])
+                }
+            };
+            let array = CylinderArray::with_solid_fraction(lattice, cell_xy, c)
+                .ok_or_else(|| bad("geometry.solid_fraction", format!("{c} makes neighbouring cylinders touch")))?;
+            let k = (lattice == CylinderLattice::Square)
+                .then(|| reference::square_cylinders_k_over_l2(c))
+                .flatten()
+                .map(|k| Reference { permeability_m2: k * cell * cell, source: "Sangani & Acrivos 1982 Table 1 (square, transverse)" });
+            (Box::new(array), k)
+        }
+    };
+    let space = PoreSpace { domain, geometry: geometry.as_ref() };
+    let seeding = seed(&space, spacing, support_in_spacings * spacing)?;
+    Ok(Layout { domain, seeding, reference })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::spec::{DomainSpec, DrivingSpec, FluidSpec, OutputSpec, RunSpec};
+
+    pub(crate) fn spec(dimension: usize, size: Vec<f64>, periodic: Vec<bool>, geometry: GeometrySpec, resolution: f64) -> SceneSpec {
+        SceneSpec {
+            name: None,
+            dimension,
+            resolution,
+            domain: DomainSpec { size, periodic },
+            fluid: FluidSpec { density: 1000.0, viscosity: 1e-3 },
+            driving: DrivingSpec { body_force: 1e-4 },
+            geometry,
+            run: RunSpec::default(),
+            output: OutputSpec::default(),
+        }
+    }
+
+    #[test]
+    fn plates_between_box_walls() {
+        let s = spec(2, vec![0.4e-3, 1e-3], vec![true, false], GeometrySpec::Plates { gap: 1e-3 }, 10.0);
+        let l = layout::<2>(&s, 3.0).unwrap();
+        assert_eq!(l.seeding.fluid.len(), 40);
+        assert_eq!(l.seeding.walls.as_ref().unwrap().len(), 2 * 3 * 4);
+        assert!((l.reference.unwrap().permeability_m2 - 1e-6 / 12.0).abs() < 1e-18);
+    }
+
+    #[test]
+    fn arrays_need_whole_cells_and_periodic_axes() {
+        let g = GeometrySpec::SphereArray { lattice: CubicLatticeSpec::Sc, solid_fraction: 0.125, cell: 1e-3 };
+        let s = spec(3, vec![1e-3, 1e-3, 1e-3], vec![true; 3], g.clone(), 8.0);
+        let l = layout::<3>(&s, 3.0).unwrap();
+        assert!((l.reference.unwrap().permeability_m2 / 0.03985034e-6 - 1.0).abs() < 1e-5);
+        let s = spec(3, vec![1.5e-3, 1e-3, 1e-3], vec![true; 3], g.clone(), 8.0);
+        let err = layout::<3>(&s, 3.0).unwrap_err().to_string();
+        assert!(err.contains("domain.size[0]"), "{err}");
+        let s = spec(3, vec![1e-3, 1e-3, 1e-3], vec![true, false, true], g, 8.0);
+        assert!(layout::<3>(&s, 3.0).unwrap_err().to_string().contains("domain.periodic[1]"));
+        let hex = GeometrySpec::CylinderArray { lattice: CylinderLatticeSpec::Hexagonal, solid_fraction: 0.3, cell: 1e-3 };
+        let s = spec(2, vec![1e-3, 1.75e-3], vec![true, true], hex, 20.0);
+        let l = layout::<2>(&s, 3.0).unwrap();
+        assert!(l.reference.is_none());
+        assert!((l.seeding.porosity() - 0.7).abs() < 0.02);
+    }
+
+    #[test]
+    fn invalid_values_name_the_field() {
+        let mut s = spec(3, vec![1e-3; 3], vec![true; 3], GeometrySpec::Tube { radius: 0.5e-3 }, 8.0);
+        s.fluid.viscosity = f64::NAN;
+        assert_eq!(layout::<3>(&s, 3.0).unwrap_err().to_string(), "scene field `fluid.viscosity`: is NaN");
+        s.fluid.viscosity = -1.0;
+        assert!(layout::<3>(&s, 3.0).unwrap_err().to_string().contains("fluid.viscosity"));
+        s.fluid.viscosity = 1e-3;
+        s.geometry = GeometrySpec::Tube { radius: 0.6e-3 };
+        assert!(layout::<3>(&s, 3.0).unwrap_err().to_string().contains("geometry.radius"));
+        let s2 = spec(2, vec![1e-3; 2], vec![true; 2], GeometrySpec::Tube { radius: 0.5e-3 }, 8.0);
+        assert!(s2.validate().unwrap_err().to_string().contains("geometry.kind"));
+    }
+}

@@ -1,0 +1,290 @@
+//! The scene description a user writes (TOML in the CLI, any serde format here): box,
+//! resolution, fluid, driving force, geometry, stopping rule and output cadence. Unknown keys are
+//! rejected by serde (`deny_unknown_fields`); [`SceneSpec::validate`] rejects NaN, infinite,
+//! negative or inconsistent values and names the offending field.
+
+use serde::{Deserialize, Serialize};
+
+/// A complete scene. All lengths in metres, SI throughout.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    /// Free-form label echoed in reports.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Spatial dimension, 2 or 3.
+    pub dimension: usize,
+    /// Particles across the characteristic length of the geometry (gap, diameter, side or
+    /// cell side); Δx = L_char / resolution.
+    pub resolution: f64,
+    /// The box.
+    pub domain: DomainSpec,
+    /// Fluid properties.
+    pub fluid: FluidSpec,
+    /// What drives the flow.
+    pub driving: DrivingSpec,
+    /// Where the solid is.
+    pub geometry: GeometrySpec,
+    /// When to stop.
+    #[serde(default)]
+    pub run: RunSpec,
+    /// What to write and how often.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// The box `[0, size)`; walled (non-periodic) axes are solid outside it.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// Edge lengths (m), one per dimension; each a whole number of particle spacings.
+    pub size: Vec<f64>,
+    /// Periodic flag per axis; the flow axis x must be periodic.
+    pub periodic: Vec<bool>,
+}
+
+/// Newtonian fluid.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FluidSpec {
+    /// Reference density ρ0 (kg/m³).
+    pub density: f64,
+    /// Dynamic viscosity μ (Pa·s).
+    pub viscosity: f64,
+}
+
+/// Driving of the flow.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DrivingSpec {
+    /// Body force per unit mass f (m/s²) along x; equivalent to a pressure gradient ρ0 f.
+    pub body_force: f64,
+}
+
+/// Solid geometry, centred in the box, flow along x.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum GeometrySpec {
+    /// Slit of width `gap` normal to y (walls from the box faces or from solid inside a
+    /// periodic box). Characteristic length: the gap.
+    Plates {
+        /// Gap H (m).
+        gap: f64,
+    },
+    /// Circular tube along x (3-D). Characteristic length: the diameter.
+    Tube {
+        /// Radius R (m).
+        radius: f64,
+    },
+    /// Rectangular duct along x (3-D), `width` along y and `height` along z. Characteristic
+    /// length: the smaller side.
+    Duct {
+        /// Side along y (m).
+        width: f64,
+        /// Side along z (m).
+        height: f64,
+    },
+    /// Spheres on a cubic lattice (3-D, all axes periodic). Characteristic length: the cell.
+    SphereArray {
+        /// `sc`, `bcc` or `fcc`.
+        lattice: CubicLatticeSpec,
+        /// Solid volume fraction c.
+        solid_fraction: f64,
+        /// Cubic cell side L (m); the box holds a whole number of cells.
+        cell: f64,
+    },
+    /// Parallel cylinders along z on a lattice in x–y (disks in 2-D), flow transverse.
+    /// Characteristic length: the cell side L.
+    CylinderArray {
+        /// `square` or `hexagonal`.
+        lattice: CylinderLatticeSpec,
+        /// Solid area fraction c.
+        solid_fraction: f64,
+        /// Lattice spacing L (m) along x; the box holds a whole number of cells along x (and
+        /// along y for square arrays; hexagonal rows of height ≈ √3 L fill the box height).
+        cell: f64,
+    },
+}
+
+/// Cubic lattices for sphere arrays.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum CubicLatticeSpec {
+    /// Simple cubic.
+    Sc,
+    /// Body-centred cubic.
+    Bcc,
+    /// Face-centred cubic.
+    Fcc,
+}
+
+/// Planar lattices for cylinder arrays.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum CylinderLatticeSpec {
+    /// Square.
+    Square,
+    /// Hexagonal (triangular).
+    Hexagonal,
+}
+
+/// Stopping rule: steady state, or a step or time limit, whichever comes first.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// Stop after this many steps.
+    pub max_steps: Option<u64>,
+    /// Stop at this simulated time (s).
+    pub max_time: Option<f64>,
+    /// Relative change of the mean velocity per viscous time below which the flow counts as
+    /// steady (default 1e-3).
+    #[serde(default = "default_steady_tolerance")]
+    pub steady_tolerance: f64,
+}
+
+fn default_steady_tolerance() -> f64 {
+    1e-3
+}
+
+impl Default for RunSpec {
+    fn default() -> Self {
+        RunSpec { max_steps: None, max_time: None, steady_tolerance: default_steady_tolerance() }
+    }
+}
+
+/// Output cadence (in steps); 0 disables.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Steps between particle snapshots (first and last are always written when enabled).
+    #[serde(default)]
+    pub snapshot_every: u64,
+    /// Steps between time-series rows.
+    #[serde(default = "default_series_every")]
+    pub series_every: u64,
+}
+
+fn default_series_every() -> u64 {
+    100
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec { snapshot_every: 0, series_every: default_series_every() }
+    }
+}
+
+/// A scene value that cannot be used, with the dotted path of the field.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error("scene field `{field}`: {problem}")]
+pub struct FieldError {
+    /// Dotted field path, e.g. `fluid.viscosity`.
+    pub field: String,
+    /// What is wrong with it.
+    pub problem: String,
+}
+
+fn field(field: &str, problem: impl Into<String>) -> FieldError {
+    FieldError { field: field.to_string(), problem: problem.into() }
+}
+
+fn positive(name: &str, v: f64) -> Result<(), FieldError> {
+    if v.is_nan() {
+        Err(field(name, "is NaN"))
+    } else if !v.is_finite() {
+        Err(field(name, format!("must be finite, got {v}")))
+    } else if v <= 0.0 {
+        Err(field(name, format!("must be positive, got {v}")))
+    } else {
+        Ok(())
+    }
+}
+
+fn fraction(name: &str, v: f64) -> Result<(), FieldError> {
+    positive(name, v)?;
+    if v >= 1.0 {
+        return Err(field(name, format!("must be below 1, got {v}")));
+    }
+    Ok(())
+}
+
+impl SceneSpec {
+    /// Checks every number and the consistency of dimension, axes and geometry.
+    pub fn validate(&self) -> Result<(), FieldError> {
+        let d = self.dimension;
+        if d != 2 && d != 3 {
+            return Err(field("dimension", format!("must be 2 or 3, got {d}")));
+        }
+        positive("resolution", self.resolution)?;
+        if self.resolution < 2.0 {
+            return Err(field("resolution", format!("must be at least 2 particles, got {}", self.resolution)));
+        }
+        if self.domain.size.len() != d {
+            return Err(field("domain.size", format!("needs {d} entries, got {}", self.domain.size.len())));
+        }
+        for (i, &s) in self.domain.size.iter().enumerate() {
+            positive(&format!("domain.size[{i}]"), s)?;
+        }
+        if self.domain.periodic.len() != d {
+            return Err(field("domain.periodic", format!("needs {d} entries, got {}", self.domain.periodic.len())));
+        }
+        if !self.domain.periodic[0] {
+            return Err(field("domain.periodic[0]", "the flow axis x must be periodic"));
+        }
+        positive("fluid.density", self.fluid.density)?;
+        positive("fluid.viscosity", self.fluid.viscosity)?;
+        positive("driving.body_force", self.driving.body_force)?;
+        match &self.geometry {
+            GeometrySpec::Plates { gap } => positive("geometry.gap", *gap)?,
+            GeometrySpec::Tube { radius } => {
+                positive("geometry.radius", *radius)?;
+                self.need_3d("tube")?;
+            }
+            GeometrySpec::Duct { width, height } => {
+                positive("geometry.width", *width)?;
+                positive("geometry.height", *height)?;
+                self.need_3d("duct")?;
+            }
+            GeometrySpec::SphereArray { solid_fraction, cell, .. } => {
+                fraction("geometry.solid_fraction", *solid_fraction)?;
+                positive("geometry.cell", *cell)?;
+                self.need_3d("sphere-array")?;
+            }
+            GeometrySpec::CylinderArray { solid_fraction, cell, .. } => {
+                fraction("geometry.solid_fraction", *solid_fraction)?;
+                positive("geometry.cell", *cell)?;
+            }
+        }
+        if let Some(t) = self.run.max_time {
+            positive("run.max_time", t)?;
+        }
+        positive("run.steady_tolerance", self.run.steady_tolerance)?;
+        if self.output.series_every == 0 {
+            return Err(field("output.series_every", "must be at least 1 step"));
+        }
+        Ok(())
+    }
+
+    fn need_3d(&self, kind: &str) -> Result<(), FieldError> {
+        if self.dimension == 3 {
+            Ok(())
+        } else {
+            Err(field("geometry.kind", format!("`{kind}` needs dimension = 3, got {}", self.dimension)))
+        }
+    }
+
+    /// Characteristic length L_char (m) that `resolution` divides.
+    pub fn characteristic_length(&self) -> f64 {
+        match &self.geometry {
+            GeometrySpec::Plates { gap } => *gap,
+            GeometrySpec::Tube { radius } => 2.0 * radius,
+            GeometrySpec::Duct { width, height } => width.min(*height),
+            GeometrySpec::SphereArray { cell, .. } | GeometrySpec::CylinderArray { cell, .. } => *cell,
+        }
+    }
+
+    /// Particle spacing Δx = L_char / resolution (m).
+    pub fn spacing(&self) -> f64 {
+        self.characteristic_length() / self.resolution
+    }
+}
