@@ -11,3 +11,4 @@ pub mod volume;
 
 pub use poresph_network as network;
 pub use poresph_sph as sph;
+pub mod sph_io;

@@ -1,0 +1,87 @@
+//! Reads a scene TOML file into a validated [`SceneSpec`]. Unknown keys are rejected by serde
+//! with the key's name; NaN, infinite or negative numbers by [`SceneSpec::validate`] with the
+//! field's dotted path. Every error names the file.
+
+use poresph_sph::scene::{FieldError, SceneSpec};
+use std::path::Path;
+
+/// Why a scene file could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneFileError {
+    /// The file could not be read.
+    #[error("{path}: {source}")]
+    Read {
+        /// File.
+        path: String,
+        /// Underlying error.
+        source: std::io::Error,
+    },
+    /// Not valid TOML, an unknown key, a missing key or a wrong type.
+    #[error("{path}: {message}")]
+    Parse {
+        /// File.
+        path: String,
+        /// The TOML parser's message (names the key and the line).
+        message: String,
+    },
+    /// Parsed, but a value is unusable.
+    #[error("{path}: {source}")]
+    Invalid {
+        /// File.
+        path: String,
+        /// The field and its problem.
+        source: FieldError,
+    },
+}
+
+/// Parses and validates scene TOML text; `origin` names the source in errors.
+pub fn parse_scene(text: &str, origin: &str) -> Result<SceneSpec, SceneFileError> {
+    let spec: SceneSpec = toml::from_str(text)
+        .map_err(|e| SceneFileError::Parse { path: origin.to_string(), message: e.to_string().trim_end().to_string() })?;
+    spec.validate().map_err(|source| SceneFileError::Invalid { path: origin.to_string(), source })?;
+    Ok(spec)
+}
+
+/// Reads, parses and validates the scene file at `path`.
+pub fn load_scene(path: &Path) -> Result<SceneSpec, SceneFileError> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| SceneFileError::Read { path: origin.clone(), source })?;
+    parse_scene(&text, &origin)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PLATES: &str = r#"
+dimension = 2
+resolution = 10
+[domain]
+size = [4e-4, 1e-3]
+periodic = [true, false]
+[fluid]
+density = 1000.0
+viscosity = 1e-3
+[driving]
+body_force = 1e-4
+[geometry]
+kind = "plates"
+gap = 1e-3
+"#;
+
+    #[test]
+    fn parses_and_rejects_with_names() {
+        let s = parse_scene(PLATES, "p.toml").unwrap();
+        assert_eq!(s.resolution, 10.0);
+        let unknown = PLATES.replace("gap = 1e-3", "gap = 1e-3\nwidth = 2");
+        let err = parse_scene(&unknown, "p.toml").unwrap_err().to_string();
+        assert!(err.contains("p.toml") && err.contains("width"), "{err}");
+        let top = PLATES.replace("resolution = 10", "resolution = 10\nresolutoin = 3");
+        assert!(parse_scene(&top, "p.toml").unwrap_err().to_string().contains("resolutoin"));
+        let nan = PLATES.replace("viscosity = 1e-3", "viscosity = nan");
+        let err = parse_scene(&nan, "p.toml").unwrap_err().to_string();
+        assert!(err.contains("fluid.viscosity") && err.contains("NaN"), "{err}");
+        let kind = PLATES.replace("\"plates\"", "\"plate\"");
+        assert!(parse_scene(&kind, "p.toml").unwrap_err().to_string().contains("plate"));
+    }
+}
