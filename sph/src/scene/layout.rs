@@ -28,7 +28,7 @@ pub struct Layout<const D: usize> {
 }
 
 /// Why a scene could not be laid out.
-#[derive(Debug, thiserror::Error, PartialEq)]
+#[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     /// A field is invalid or inconsistent with the others.
     #[error(transparent)]
@@ -36,6 +36,9 @@ pub enum SceneError {
     /// The particle lattice could not be built.
     #[error(transparent)]
     Seed(#[from] SeedError),
+    /// The solver refused the configuration or the particles, or blew up.
+    #[error(transparent)]
+    Solver(#[from] crate::SphError),
 }
 
 fn bad(field: &str, problem: String) -> SceneError {
@@ -166,6 +169,7 @@ mod tests {
             geometry,
             run: RunSpec::default(),
             output: OutputSpec::default(),
+            solver: Default::default(),
         }
     }
 

@@ -10,10 +10,12 @@ pub mod geometry;
 pub mod layout;
 pub mod reference;
 pub mod seeding;
+pub mod simulate;
 pub mod spec;
 
 pub use domain::Domain;
 pub use geometry::{Occupancy, PoreSpace};
 pub use layout::{layout, Layout, Reference, SceneError};
 pub use seeding::{seed, SeedError, Seeding};
+pub use simulate::{prepare, sim_config, Prepared};
 pub use spec::{FieldError, SceneSpec};

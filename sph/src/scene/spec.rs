@@ -31,6 +31,41 @@ pub struct SceneSpec {
     /// What to write and how often.
     #[serde(default)]
     pub output: OutputSpec,
+    /// Discretisation choices passed to the solver.
+    #[serde(default)]
+    pub solver: SolverSpec,
+}
+
+/// Solver choices a scene may override; the rest of [`crate::SimConfig`] keeps its defaults.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    /// Smoothing kernel (`quintic_spline`, `wendland_c2`, `cubic_spline`, `cosine`). Default
+    /// quintic spline: Morris's kernel, 1 % accurate at 20 particles across (sph/tests/poiseuille.rs).
+    #[serde(default = "default_kernel")]
+    pub kernel: crate::KernelKind,
+    /// h / Δx (default 1.0 for the quintic spline, support 3 Δx).
+    #[serde(default = "default_h_over_dx")]
+    pub h_over_dx: f64,
+    /// Target density variation δ of the automatic sound speed (default 0.01).
+    #[serde(default = "default_delta")]
+    pub target_density_variation: f64,
+}
+
+fn default_kernel() -> crate::KernelKind {
+    crate::KernelKind::QuinticSpline
+}
+fn default_h_over_dx() -> f64 {
+    1.0
+}
+fn default_delta() -> f64 {
+    0.01
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        SolverSpec { kernel: default_kernel(), h_over_dx: default_h_over_dx(), target_density_variation: default_delta() }
+    }
 }
 
 /// The box `[0, size)`; walled (non-periodic) axes are solid outside it.
@@ -136,14 +171,14 @@ pub struct RunSpec {
     pub max_steps: Option<u64>,
     /// Stop at this simulated time (s).
     pub max_time: Option<f64>,
-    /// Relative change of the mean velocity per viscous time below which the flow counts as
-    /// steady (default 1e-3).
+    /// Steady when the mean velocity changes by less than this fraction over one window of
+    /// 0.05 L_char²/ν (the solver's [`crate::SteadyRule`]); default 1e-4.
     #[serde(default = "default_steady_tolerance")]
     pub steady_tolerance: f64,
 }
 
 fn default_steady_tolerance() -> f64 {
-    1e-3
+    1e-4
 }
 
 impl Default for RunSpec {
@@ -259,6 +294,8 @@ impl SceneSpec {
             positive("run.max_time", t)?;
         }
         positive("run.steady_tolerance", self.run.steady_tolerance)?;
+        positive("solver.h_over_dx", self.solver.h_over_dx)?;
+        fraction("solver.target_density_variation", self.solver.target_density_variation)?;
         if self.output.series_every == 0 {
             return Err(field("output.series_every", "must be at least 1 step"));
         }

@@ -1,0 +1,64 @@
+//! From a scene to a running solver: the [`SimConfig`] a scene implies, the [`Simulation`] on
+//! its seeded particles, and the stopping rule.
+
+use super::layout::{layout, Layout, SceneError};
+use super::spec::SceneSpec;
+use crate::{Domain, SimConfig, Simulation, SoundSpeed, SteadyRule, StopRule, WallParticles};
+
+/// Safety limit on steps when a scene gives neither `run.max_steps` nor `run.max_time`.
+pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
+
+/// The solver configuration of a scene: fluid, body force along x, Δx, kernel, the box (min 0,
+/// max = size), the automatic Morris sound speed with L = L_char, and the scene's stop rule.
+pub fn sim_config(spec: &SceneSpec) -> SimConfig {
+    let d = spec.dimension;
+    let mut body_force = vec![0.0; d];
+    body_force[0] = spec.driving.body_force;
+    SimConfig {
+        density: spec.fluid.density,
+        viscosity: spec.fluid.viscosity,
+        body_force: Some(body_force),
+        dx: spec.spacing(),
+        h_over_dx: spec.solver.h_over_dx,
+        kernel: spec.solver.kernel,
+        domain: Some(Domain { min: vec![0.0; d], max: spec.domain.size.clone(), periodic: spec.domain.periodic.clone() }),
+        sound_speed: SoundSpeed::Auto { reference_length: Some(spec.characteristic_length()), reference_velocity: None },
+        target_density_variation: spec.solver.target_density_variation,
+        stop: stop_rule(spec),
+        ..Default::default()
+    }
+}
+
+/// Steady state (tolerance from the scene, the solver's default window) or the scene's step /
+/// time limit; [`DEFAULT_MAX_STEPS`] when neither limit is given.
+pub fn stop_rule(spec: &SceneSpec) -> StopRule {
+    let max_steps = match (spec.run.max_steps, spec.run.max_time) {
+        (None, None) => Some(DEFAULT_MAX_STEPS),
+        (s, _) => s,
+    };
+    StopRule {
+        end_time: spec.run.max_time,
+        max_steps,
+        steady: Some(SteadyRule { tolerance: spec.run.steady_tolerance, window: None }),
+    }
+}
+
+/// A scene ready to run: its particles and reference, and the solver built on them.
+pub struct Prepared<const D: usize> {
+    /// Box, seeding and reference permeability.
+    pub layout: Layout<D>,
+    /// The solver, at t = 0.
+    pub simulation: Simulation<D>,
+}
+
+/// Validates `spec`, seeds it (walls `ceil(support/Δx)` layers deep for the scene's kernel)
+/// and builds the solver. `D` must equal `spec.dimension`.
+pub fn prepare<const D: usize>(spec: &SceneSpec) -> Result<Prepared<D>, SceneError> {
+    spec.validate()?;
+    let config = sim_config(spec);
+    let support = config.kernel.support_radius(config.h_over_dx);
+    let layout = layout::<D>(spec, support)?;
+    let walls = layout.seeding.walls.clone().map(|positions| WallParticles { positions, velocities: None });
+    let simulation = Simulation::<D>::new(config, layout.seeding.fluid.clone(), walls)?;
+    Ok(Prepared { layout, simulation })
+}
