@@ -42,6 +42,7 @@ pub mod sound_speed;
 pub mod space;
 pub mod timestep;
 mod walls;
+pub mod scene;
 
 pub use config::{Cfl, Domain, SimConfig, SoundSpeed, SteadyRule, StopRule, ViscosityModel};
 pub use error::{Quantity, SphError};
