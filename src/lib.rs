@@ -5,9 +5,11 @@
 //! solver lives in [`poresph_sph`].
 
 pub mod cli;
+pub mod export;
 pub mod io;
 pub mod segment;
 pub mod volume;
 
 pub use poresph_network as network;
 pub use poresph_sph as sph;
+pub mod sph_io;

@@ -16,6 +16,7 @@
 
 pub mod dtype;
 pub mod raw;
+pub mod raw_write;
 pub mod sidecar;
 pub mod slices;
 pub mod tiff;
