@@ -118,16 +118,19 @@ pub struct Gradient {
 }
 
 /// The Deriche gradient of `volume`: each component is the derivative filter along its axis
-/// after smoothing along the other two. Memory: five f32 volumes at the peak.
-pub fn gradient(volume: &Grid<f32>, alpha: f64) -> Result<Gradient, SegmentError> {
+/// after smoothing along the other two. Takes the volume by value so it can be freed early:
+/// peak memory is four f32 volumes (the input, or a smoothed copy, plus three components).
+pub fn gradient(volume: Grid<f32>, alpha: f64) -> Result<Gradient, SegmentError> {
     check_alpha(alpha)?;
     let s = Recursive::new(Kernel::Smooth, alpha);
     let d = Recursive::new(Kernel::Derivative, alpha);
-    let sz = along(volume, Axis::Z, &s);
+    let gz = along(&along(&along(&volume, Axis::Y, &s), Axis::X, &s), Axis::Z, &d);
+    let sz = along(&volume, Axis::Z, &s);
+    drop(volume);
     let gx = along(&along(&sz, Axis::Y, &s), Axis::X, &d);
-    let gy = along(&along(&sz, Axis::X, &s), Axis::Y, &d);
+    let sxz = along(&sz, Axis::X, &s);
     drop(sz);
-    let gz = along(&along(&along(volume, Axis::Y, &s), Axis::X, &s), Axis::Z, &d);
+    let gy = along(&sxz, Axis::Y, &d);
     Ok(Gradient { gx, gy, gz })
 }
 

@@ -12,7 +12,7 @@
 //!    m(p + o)). The wall voxel is the first voxel centre on the solid side of it: p itself if
 //!    p is already on the solid side, else its neighbour p ± o towards the solid.
 
-use super::deriche::gradient;
+use super::deriche::{gradient, Gradient};
 use super::histogram::Histogram;
 use super::otsu::otsu_threshold;
 use super::{as_f32, PoreIs, SegmentError};
@@ -70,14 +70,13 @@ pub struct WallStats {
 }
 
 /// Detects pore walls in `samples` (see the module doc for the steps).
+///
+/// Memory: four f32 volumes while the gradient is formed, then 5 bytes per voxel (|∇I| and
+/// the quantised gradient direction) plus three boolean masks.
 pub fn detect_walls(samples: &Samples, params: &EdgeParams) -> Result<Walls, SegmentError> {
     let dims = samples.dims();
-    let g = gradient(&as_f32(samples), params.alpha)?;
-    let mag: Vec<f32> = (g.gx.as_slice(), g.gy.as_slice(), g.gz.as_slice())
-        .into_par_iter()
-        .map(|(x, y, z)| (x * x + y * y + z * z).sqrt())
-        .collect();
-    let candidate = non_maximum_suppression(dims, &g, &mag);
+    let (mag, dir) = magnitude_and_direction(gradient(as_f32(samples), params.alpha)?);
+    let candidate = non_maximum_suppression(dims, &mag, &dir);
     let cand_mag: Vec<f32> = mag.par_iter().zip(&candidate).filter(|(_, &c)| c).map(|(&m, _)| m).collect();
     if cand_mag.is_empty() {
         return Err(SegmentError::Constant { value: samples.value_f64(0) });
@@ -93,7 +92,7 @@ pub fn detect_walls(samples: &Samples, params: &EdgeParams) -> Result<Walls, Seg
         return Err(SegmentError::Parameter(format!("hysteresis thresholds need 0 ≤ low ≤ high, got low {low}, high {high}")));
     }
     let edges = hysteresis(dims, &mag, &candidate, high, low);
-    let walls = wall_side(dims, &g, &mag, &edges, params.pore_is);
+    let walls = wall_side(dims, &mag, &dir, &edges, params.pore_is);
     let stats = WallStats {
         alpha: params.alpha,
         high,
@@ -109,25 +108,37 @@ pub fn detect_walls(samples: &Samples, params: &EdgeParams) -> Result<Walls, Seg
     })
 }
 
-/// Nearest 26-neighbour offset (dz, dy, dx) to the gradient direction at `i`; zero for g = 0.
-#[inline]
-fn offset(g: &super::deriche::Gradient, i: usize) -> [i64; 3] {
-    let (x, y, z) = (g.gx.as_slice()[i], g.gy.as_slice()[i], g.gz.as_slice()[i]);
-    let n = (x * x + y * y + z * z).sqrt();
-    if n == 0.0 {
-        return [0, 0, 0];
-    }
-    [(z / n).round() as i64, (y / n).round() as i64, (x / n).round() as i64]
+/// |∇I| and the nearest 26-neighbour direction of ∇I, coded as `9(oz+1) + 3(oy+1) + (ox+1)`
+/// (13 = no direction, for ∇I = 0). Consumes the gradient to free it.
+fn magnitude_and_direction(g: Gradient) -> (Vec<f32>, Vec<u8>) {
+    (g.gx.as_slice(), g.gy.as_slice(), g.gz.as_slice())
+        .into_par_iter()
+        .map(|(&x, &y, &z)| {
+            let n = (x * x + y * y + z * z).sqrt();
+            if n == 0.0 {
+                return (0.0, 13);
+            }
+            let c = |v: f32| ((v / n).round() as i64 + 1) as u8;
+            (n, 9 * c(z) + 3 * c(y) + c(x))
+        })
+        .unzip()
 }
 
-/// Linear index of (z, y, x) + `o`, clamped to the grid (replicated border).
+/// The offset (dz, dy, dx) of a direction code.
+#[inline]
+fn offset(code: u8) -> [i64; 3] {
+    let c = code as i64;
+    [c / 9 - 1, (c / 3) % 3 - 1, c % 3 - 1]
+}
+
+/// Linear index of (z, y, x) + `sign`·`o`, clamped to the grid (replicated border).
 #[inline]
 fn shifted(d: Dims, (z, y, x): (usize, usize, usize), o: [i64; 3], sign: i64) -> usize {
     let c = |v: usize, dv: i64, n: usize| (v as i64 + sign * dv).clamp(0, n as i64 - 1) as usize;
     d.index(c(z, o[0], d.nz), c(y, o[1], d.ny), c(x, o[2], d.nx))
 }
 
-fn non_maximum_suppression(d: Dims, g: &super::deriche::Gradient, mag: &[f32]) -> Vec<bool> {
+fn non_maximum_suppression(d: Dims, mag: &[f32], dir: &[u8]) -> Vec<bool> {
     (0..d.len())
         .into_par_iter()
         .map(|i| {
@@ -135,7 +146,7 @@ fn non_maximum_suppression(d: Dims, g: &super::deriche::Gradient, mag: &[f32]) -
             if m <= 0.0 {
                 return false;
             }
-            let o = offset(g, i);
+            let o = offset(dir[i]);
             let p = d.coords(i);
             m > mag[shifted(d, p, o, -1)] && m >= mag[shifted(d, p, o, 1)]
         })
@@ -166,7 +177,7 @@ fn hysteresis(d: Dims, mag: &[f32], candidate: &[bool], high: f64, low: f64) -> 
     edge
 }
 
-fn wall_side(d: Dims, g: &super::deriche::Gradient, mag: &[f32], edges: &[bool], pore_is: PoreIs) -> Vec<bool> {
+fn wall_side(d: Dims, mag: &[f32], dir: &[u8], edges: &[bool], pore_is: PoreIs) -> Vec<bool> {
     // The gradient points towards brighter voxels; solid is bright when pores are dark.
     let towards_solid: i64 = match pore_is {
         PoreIs::Dark => 1,
@@ -174,7 +185,7 @@ fn wall_side(d: Dims, g: &super::deriche::Gradient, mag: &[f32], edges: &[bool],
     };
     let mut walls = vec![false; d.len()];
     for (i, _) in edges.iter().enumerate().filter(|(_, &e)| e) {
-        let o = offset(g, i);
+        let o = offset(dir[i]);
         let p = d.coords(i);
         let (mm, m0, mp) = (mag[shifted(d, p, o, -1)] as f64, mag[i] as f64, mag[shifted(d, p, o, 1)] as f64);
         let curv = mm - 2.0 * m0 + mp;
