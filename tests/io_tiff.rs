@@ -175,3 +175,26 @@ fn written_stack_carries_an_imagej_description() {
     let desc = dec.get_tag_ascii_string(Tag::ImageDescription).unwrap();
     assert!(desc.starts_with("ImageJ=") && desc.contains("images=4\n") && desc.contains("unit=cm\nspacing=2.000000000e-4\n"), "{desc}");
 }
+
+fn fixture(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)
+}
+
+#[test]
+fn tifffile_stacks_read_with_values_and_voxel_size() {
+    // See tests/fixtures/README.md: value(z, y, x) = 100 * ((z * 8 + y) * 5 + x).
+    let expected = Grid::from_fn(Dims::new(6, 8, 5).unwrap(), |z, y, x| (100 * ((z * 8 + y) * 5 + x)) as u16);
+    for name in ["tifffile_zlib_cm.tif", "tifffile_bigtiff_predictor.tif", "tifffile_tiled.tif"] {
+        let v = read(&fixture(name));
+        assert!(matches!(&v.samples, Samples::U16(g) if *g == expected), "{name}");
+    }
+    let v = read(&fixture("tifffile_zlib_cm.tif"));
+    assert!((v.voxel_size_m.unwrap() - 2.5e-6).abs() < 1e-15, "{:?}", v.voxel_size_m);
+}
+
+#[test]
+fn real_tifffile_volumetric_file_is_detected() {
+    // The tiff decoder refuses this file while opening it; the message must still say what it is.
+    let err = read_volume(&fixture("tifffile_volumetric.tif"), &ReadOptions::default()).unwrap_err().to_string();
+    assert!(err.contains("volumetric") && err.contains("ImageDepth = 6"), "{err}");
+}

@@ -27,13 +27,14 @@ use std::path::{Path, PathBuf};
 /// Why a volume could not be read or written. Every variant names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum IoError {
-    /// The operating system refused (missing file, permissions, ...).
-    #[error("{path}: {source}")]
+    /// The operating system refused (missing file, permissions, ...). The OS error is part of
+    /// the message, not a `source`, so `{:#}` chains do not print it twice.
+    #[error("{path}: {error}")]
     Os {
         /// File concerned.
         path: PathBuf,
         /// Underlying error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The file is readable but its content is not what it claims to be.
     #[error("{path}: {message}")]
@@ -51,8 +52,8 @@ impl IoError {
         IoError::Format { path: path.to_path_buf(), message: message.into() }
     }
     /// An OS error for `path`.
-    pub fn os(path: &Path, source: std::io::Error) -> Self {
-        IoError::Os { path: path.to_path_buf(), source }
+    pub fn os(path: &Path, error: std::io::Error) -> Self {
+        IoError::Os { path: path.to_path_buf(), error }
     }
 }
 

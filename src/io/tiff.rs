@@ -84,7 +84,56 @@ pub(crate) fn open(path: &Path) -> Result<TiffDecoder, IoError> {
     let file = File::open(path).map_err(|e| IoError::os(path, e))?;
     let mut limits = Limits::default();
     limits.decoding_buffer_size = usize::MAX;
-    Ok(Decoder::new(BufReader::new(file)).map_err(|e| tiff_error(path, e, 0))?.with_limits(limits))
+    match Decoder::new(BufReader::new(file)) {
+        Ok(dec) => Ok(dec.with_limits(limits)),
+        // The decoder rejects tifffile's volumetric tiles while opening; say what it is.
+        Err(e) => Err(match first_ifd_image_depth(path) {
+            Some(depth) if depth > 1 => volumetric_error(path, depth),
+            _ => tiff_error(path, e, 0),
+        }),
+    }
+}
+
+fn volumetric_error(path: &Path, depth: u64) -> IoError {
+    IoError::format(
+        path,
+        format!("tifffile 'volumetric' layout (ImageDepth = {depth} planes in one page) is not supported: the tiff decoder reads only one plane; re-save with one page per slice (tifffile.imwrite without volumetric=True)"),
+    )
+}
+
+/// `ImageDepth` of the first IFD, read directly from the file (classic or BigTIFF, either byte
+/// order); `None` if absent or unreadable.
+fn first_ifd_image_depth(path: &Path) -> Option<u64> {
+    use std::io::{Read, SeekFrom};
+    let mut f = File::open(path).ok()?;
+    let mut head = [0u8; 16];
+    f.read_exact(&mut head).ok()?;
+    let le = match &head[..2] {
+        b"II" => true,
+        b"MM" => false,
+        _ => return None,
+    };
+    let int = |b: &[u8]| -> u64 {
+        let mut v = 0u64;
+        for (k, &x) in b.iter().enumerate() {
+            v |= (x as u64) << (8 * if le { k } else { b.len() - 1 - k });
+        }
+        v
+    };
+    let big = int(&head[2..4]) == 43;
+    let (ifd, count_len, entry_len, value_at) = if big { (int(&head[8..16]), 8, 20, 12) } else { (int(&head[4..8]), 2, 12, 8) };
+    f.seek(SeekFrom::Start(ifd)).ok()?;
+    let mut n = vec![0u8; count_len];
+    f.read_exact(&mut n).ok()?;
+    let mut entry = vec![0u8; entry_len];
+    for _ in 0..int(&n).min(4096) {
+        f.read_exact(&mut entry).ok()?;
+        if int(&entry[..2]) == TAG_IMAGE_DEPTH as u64 {
+            let width = if int(&entry[2..4]) == 3 { 2 } else { 4 }; // SHORT or LONG
+            return Some(int(&entry[value_at..value_at + width]));
+        }
+    }
+    None
 }
 
 /// Decodes `pages` consecutive pages, starting at the decoder's current page, into `out`
@@ -116,10 +165,7 @@ pub(crate) fn page_info(dec: &mut TiffDecoder, path: &Path, page: usize) -> Resu
     };
     let depth = dec.find_tag_unsigned::<u64>(Tag::Unknown(TAG_IMAGE_DEPTH)).ok().flatten().unwrap_or(1);
     if depth > 1 {
-        return Err(IoError::format(
-            path,
-            format!("tifffile 'volumetric' layout (ImageDepth = {depth} planes in one page) is not supported: only its first plane would decode; re-save with one page per slice"),
-        ));
+        return Err(volumetric_error(path, depth));
     }
     let (width, height) = dec.dimensions().map_err(|e| tiff_error(path, e, page))?;
     let color = dec.colortype().map_err(|e| tiff_error(path, e, page))?;
