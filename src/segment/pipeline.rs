@@ -28,7 +28,7 @@ pub struct Params {
     pub pore_is: PoreIs,
     /// Filter applied before thresholding (and before edge detection).
     pub denoise: Denoise,
-    /// Detect Deriche walls when set (`pore_is` is taken from this struct, not from here).
+    /// Detect Deriche walls when set (their `pore_is` is replaced by [`Params::pore_is`]).
     pub edges: Option<EdgeParams>,
     /// Tolerance of the agreement figures, voxels.
     pub tolerance_voxels: usize,
