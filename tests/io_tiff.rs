@@ -198,3 +198,16 @@ fn real_tifffile_volumetric_file_is_detected() {
     let err = read_volume(&fixture("tifffile_volumetric.tif"), &ReadOptions::default()).unwrap_err().to_string();
     assert!(err.contains("volumetric") && err.contains("ImageDepth = 6"), "{err}");
 }
+
+#[test]
+fn signed_16_bit_pages_are_widened_exactly_to_f32() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("hu.tif");
+    let mut enc = TiffEncoder::new(File::create(&p).unwrap()).unwrap();
+    // Two pages of Hounsfield-like values, including both extremes.
+    enc.write_image::<colortype::GrayI16>(3, 1, &[-1000, 0, 3071]).unwrap();
+    enc.write_image::<colortype::GrayI16>(3, 1, &[i16::MIN, -1, i16::MAX]).unwrap();
+    let v = read(&p);
+    let Samples::F32(g) = &v.samples else { panic!("i16 is read as f32") };
+    assert_eq!(g.as_slice(), [-1000.0, 0.0, 3071.0, -32768.0, -1.0, 32767.0]);
+}

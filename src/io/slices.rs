@@ -50,7 +50,7 @@ pub fn read_slices(dir: &Path, opts: &ReadOptions) -> Result<Volume, IoError> {
     for (file, &pages) in files.iter().zip(&counts) {
         let (chunk, tail) = rest.split_at_mut(pages * page_bytes);
         let mut dec = open(file)?;
-        decode_pages(&mut dec, file, chunk, pages, z)?;
+        decode_pages(&mut dec, file, chunk, pages, z, first.signed16)?;
         rest = tail;
         z += pages;
     }

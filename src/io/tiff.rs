@@ -1,10 +1,10 @@
 //! Multi-page TIFF stacks (page = z, row = y, column = x): reading and writing.
 //!
 //! Reading accepts one-sample grayscale pages of 8-bit unsigned, 16-bit unsigned or 32-bit float
-//! samples, stripped or tiled, uncompressed / LZW / Deflate / PackBits / Zstd, classic or BigTIFF
+//! samples (16-bit signed pages are widened exactly to 32-bit float), stripped or tiled, uncompressed / LZW / Deflate / PackBits / Zstd, classic or BigTIFF
 //! (everything the `tiff` crate decodes). Pages are decoded straight into the one output buffer.
-//! Rejected with a message: RGB/palette/alpha pages, 1-bit and other bit depths, signed
-//! integers, pages of differing size or type, tifffile's "volumetric" tiles (`ImageDepth` > 1,
+//! Rejected with a message: RGB/palette/alpha pages, 1-bit and other bit depths, 8- and 32-bit
+//! signed integers, pages of differing size or type, tifffile's "volumetric" tiles (`ImageDepth` > 1,
 //! which the decoder cannot split into planes), and ImageJ "big" stacks that store all slices
 //! behind a single IFD.
 //!
@@ -40,8 +40,10 @@ pub(crate) struct PageInfo {
     pub width: usize,
     /// Rows (y).
     pub height: usize,
-    /// Sample type.
+    /// Sample type of the volume built from it.
     pub dtype: Dtype,
+    /// Stored as 16-bit signed integers, converted exactly to `f32` while decoding.
+    pub signed16: bool,
 }
 
 /// Reads a multi-page TIFF stack.
@@ -69,7 +71,7 @@ pub fn read_stack(path: &Path, opts: &ReadOptions) -> Result<Volume, IoError> {
         .ok_or_else(|| IoError::format(path, "TIFF has zero-sized pages"))?;
     let mut samples = first.dtype.zeroed(dims);
     dec.seek_to_image(0).map_err(|e| tiff_error(path, e, 0))?;
-    decode_pages(&mut dec, path, bytes_mut(&mut samples), pages, 0)?;
+    decode_pages(&mut dec, path, bytes_mut(&mut samples), pages, 0, first.signed16)?;
     Ok(Volume {
         samples,
         voxel_size_m: if opts.voxel_size_m.is_some() { opts.voxel_size_m } else { file_voxel },
@@ -137,20 +139,30 @@ fn first_ifd_image_depth(path: &Path) -> Option<u64> {
 }
 
 /// Decodes `pages` consecutive pages, starting at the decoder's current page, into `out`
-/// (whose length is `pages` × page bytes). `first_z` is the z index of the first one, for messages.
+/// (whose length is `pages` × page bytes). `first_z` is the z index of the first one, for
+/// messages. `signed16` pages go through a one-page scratch buffer and are widened to f32.
 pub(crate) fn decode_pages(
     dec: &mut TiffDecoder,
     path: &Path,
     out: &mut [u8],
     pages: usize,
     first_z: usize,
+    signed16: bool,
 ) -> Result<(), IoError> {
     let page_bytes = out.len() / pages.max(1);
+    let mut scratch = if signed16 { vec![0u8; page_bytes / 2] } else { Vec::new() };
     for (k, page) in out.chunks_exact_mut(page_bytes).enumerate() {
         if k > 0 {
             dec.next_image().map_err(|e| tiff_error(path, e, first_z + k))?;
         }
-        dec.read_image_bytes(page).map_err(|e| tiff_error(path, e, first_z + k))?;
+        if signed16 {
+            dec.read_image_bytes(&mut scratch).map_err(|e| tiff_error(path, e, first_z + k))?;
+            for (dst, src) in page.chunks_exact_mut(4).zip(scratch.chunks_exact(2)) {
+                dst.copy_from_slice(&(i16::from_ne_bytes([src[0], src[1]]) as f32).to_ne_bytes());
+            }
+        } else {
+            dec.read_image_bytes(page).map_err(|e| tiff_error(path, e, first_z + k))?;
+        }
     }
     Ok(())
 }
@@ -160,7 +172,7 @@ pub(crate) fn page_info(dec: &mut TiffDecoder, path: &Path, page: usize) -> Resu
     let unsupported = |what: String| {
         IoError::format(
             path,
-            format!("page {page}: unsupported sample format: {what} (supported: one-sample grayscale 8-bit unsigned, 16-bit unsigned, 32-bit float)"),
+            format!("page {page}: unsupported sample format: {what} (supported: one-sample grayscale 8-bit unsigned, 16-bit unsigned or signed, 32-bit float)"),
         )
     };
     let depth = dec.find_tag_unsigned::<u64>(Tag::Unknown(TAG_IMAGE_DEPTH)).ok().flatten().unwrap_or(1);
@@ -183,17 +195,18 @@ pub(crate) fn page_info(dec: &mut TiffDecoder, path: &Path, page: usize) -> Resu
         .flatten()
         .map(SampleFormat::from_u16_exhaustive)
         .unwrap_or(SampleFormat::Uint);
-    let dtype = match (bits, format) {
-        (8, SampleFormat::Uint) => Dtype::U8,
-        (16, SampleFormat::Uint) => Dtype::U16,
-        (32, SampleFormat::IEEEFP) => Dtype::F32,
+    let (dtype, signed16) = match (bits, format) {
+        (8, SampleFormat::Uint) => (Dtype::U8, false),
+        (16, SampleFormat::Uint) => (Dtype::U16, false),
+        (16, SampleFormat::Int) => (Dtype::F32, true),
+        (32, SampleFormat::IEEEFP) => (Dtype::F32, false),
         (1, _) => return Err(unsupported("1-bit (bilevel)".into())),
         (b, SampleFormat::Int) => return Err(unsupported(format!("{b}-bit signed integer"))),
         (b, SampleFormat::Uint) => return Err(unsupported(format!("{b}-bit unsigned integer"))),
         (b, SampleFormat::IEEEFP) => return Err(unsupported(format!("{b}-bit float"))),
         (b, f) => return Err(unsupported(format!("{b}-bit {f:?}"))),
     };
-    Ok(PageInfo { width: width as usize, height: height as usize, dtype })
+    Ok(PageInfo { width: width as usize, height: height as usize, dtype, signed16 })
 }
 
 /// Error unless page `page` has the same shape and type as the first.
