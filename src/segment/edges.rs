@@ -71,11 +71,11 @@ pub struct WallStats {
 
 /// Detects pore walls in `samples` (see the module doc for the steps).
 ///
-/// Memory: four f32 volumes while the gradient is formed, then 5 bytes per voxel (|∇I| and
-/// the quantised gradient direction) plus three boolean masks.
+/// Memory: 5 bytes per voxel (|∇I| and the quantised gradient direction) plus three boolean
+/// masks, and the gradient of one z slab at a time (see [`SLAB_BUDGET_BYTES`]).
 pub fn detect_walls(samples: &Samples, params: &EdgeParams) -> Result<Walls, SegmentError> {
     let dims = samples.dims();
-    let (mag, dir) = magnitude_and_direction(gradient(as_f32(samples), params.alpha)?);
+    let (mag, dir) = slabbed_magnitude_and_direction(samples, params.alpha, SLAB_BUDGET_BYTES)?;
     let candidate = non_maximum_suppression(dims, &mag, &dir);
     let cand_mag: Vec<f32> = mag.par_iter().zip(&candidate).filter(|(_, &c)| c).map(|(&m, _)| m).collect();
     if cand_mag.is_empty() {
@@ -106,6 +106,52 @@ pub fn detect_walls(samples: &Samples, params: &EdgeParams) -> Result<Walls, Seg
         walls: Grid::from_vec(dims, walls).expect("wall mask has the volume's size"),
         stats,
     })
+}
+
+/// Memory for the gradient of one z slab (four f32 copies of the slab). Volumes whose whole
+/// gradient fits are done in one piece; larger ones in z slabs with a margin on both sides.
+pub const SLAB_BUDGET_BYTES: usize = 512 << 20;
+
+/// |∇I| and direction codes of the whole volume, computed slab by slab along z. Each slab is
+/// padded by m = ⌈30/α⌉ slices on both sides, so the recursive filters' truncation at the slab
+/// ends weighs r^m = e^(−30) ≈ 1e-13 of the signal: the result equals the one-piece gradient to
+/// f32 rounding.
+pub(crate) fn slabbed_magnitude_and_direction(
+    samples: &Samples,
+    alpha: f64,
+    budget_bytes: usize,
+) -> Result<(Vec<f32>, Vec<u8>), SegmentError> {
+    let d = samples.dims();
+    let margin = (30.0 / alpha).ceil().max(2.0) as usize;
+    let fit = budget_bytes / (16 * d.slice_len()).max(1);
+    if fit >= d.nz {
+        return Ok(magnitude_and_direction(gradient(as_f32(samples), alpha)?));
+    }
+    let core = fit.saturating_sub(2 * margin).max(margin);
+    let slice = d.slice_len();
+    let (mut mag, mut dir) = (vec![0.0f32; d.len()], vec![13u8; d.len()]);
+    for z0 in (0..d.nz).step_by(core) {
+        let z1 = (z0 + core).min(d.nz);
+        let (lo, hi) = (z0.saturating_sub(margin), (z1 + margin).min(d.nz));
+        let (m, c) = magnitude_and_direction(gradient(slab_f32(samples, lo, hi), alpha)?);
+        let (a, b) = ((z0 - lo) * slice, (z1 - lo) * slice);
+        mag[z0 * slice..z1 * slice].copy_from_slice(&m[a..b]);
+        dir[z0 * slice..z1 * slice].copy_from_slice(&c[a..b]);
+    }
+    Ok((mag, dir))
+}
+
+/// Slices `lo..hi` of `samples` as f32.
+fn slab_f32(samples: &Samples, lo: usize, hi: usize) -> Grid<f32> {
+    let d = samples.dims();
+    let dims = Dims::new(hi - lo, d.ny, d.nx).expect("non-empty slab");
+    let range = lo * d.slice_len()..hi * d.slice_len();
+    let data: Vec<f32> = match samples {
+        Samples::U8(g) => g.as_slice()[range].par_iter().map(|&v| v as f32).collect(),
+        Samples::U16(g) => g.as_slice()[range].par_iter().map(|&v| v as f32).collect(),
+        Samples::F32(g) => g.as_slice()[range].to_vec(),
+    };
+    Grid::from_vec(dims, data).expect("slab length")
 }
 
 /// |∇I| and the nearest 26-neighbour direction of ∇I, coded as `9(oz+1) + 3(oy+1) + (ox+1)`
@@ -195,4 +241,24 @@ fn wall_side(d: Dims, mag: &[f32], dir: &[u8], edges: &[bool], pore_is: PoreIs) 
         walls[w] = true;
     }
     walls
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slabs_give_the_one_piece_gradient() {
+        // 60 z slices of a pseudo-random texture. At α = 3 the margin is 10 slices; a budget of
+        // 12 slices gives cores of 10 (the minimum, one margin), i.e. six slabs of ≤ 30 slices.
+        // (With a 1-slice margin this test fails: the comparison sees truncation.)
+        let d = Dims::new(60, 9, 7).unwrap();
+        let img = Samples::U8(Grid::from_fn(d, |z, y, x| ((z * 37 + y * 101 + x * 53) * 2654435761usize % 251) as u8));
+        let (m1, c1) = slabbed_magnitude_and_direction(&img, 3.0, usize::MAX).unwrap();
+        let (m2, c2) = slabbed_magnitude_and_direction(&img, 3.0, 12 * 16 * d.slice_len()).unwrap();
+        let max = m1.iter().cloned().fold(0.0, f32::max);
+        // Truncation weight e^-30 ≈ 1e-13; what remains is f32 rounding of the recursions.
+        assert!(m1.iter().zip(&m2).all(|(a, b)| (a - b).abs() <= 1e-5 * max));
+        assert_eq!(c1, c2);
+    }
 }
