@@ -5,6 +5,7 @@
 //! solver lives in [`poresph_sph`].
 
 pub mod cli;
+pub mod generate;
 pub mod io;
 pub mod volume;
 

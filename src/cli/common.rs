@@ -49,7 +49,7 @@ impl Global {
 #[derive(ClapArgs, Debug, Clone, Default)]
 pub struct InputArgs {
     /// Raw volume shape as NZ,NY,NX (voxels; x varies fastest on disk).
-    #[arg(long, value_delimiter = ',', num_args = 3)]
+    #[arg(long, value_delimiter = ',', num_args = 1)]
     pub dims: Option<Vec<usize>>,
     /// Raw element type: uint8, uint16 or float32.
     #[arg(long)]
@@ -67,6 +67,9 @@ impl InputArgs {
     pub fn read(&self, path: &Path) -> anyhow::Result<crate::volume::Volume> {
         if let Some(v) = self.voxel_size {
             anyhow::ensure!(v.is_finite() && v > 0.0, "--voxel-size must be a positive length in metres, got {v}");
+        }
+        if let Some(d) = &self.dims {
+            anyhow::ensure!(d.len() == 3, "--dims needs three extents NZ,NY,NX, got {d:?}");
         }
         let opts = crate::io::ReadOptions {
             dims: self.dims.as_ref().map(|d| [d[0], d[1], d[2]]),

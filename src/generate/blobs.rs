@@ -1,0 +1,57 @@
+//! Gaussian blobs (porespy `generators.blobs`): uniform white noise, Gaussian-filtered, then
+//! thresholded at the quantile that gives the target porosity. Seeded (xoshiro256++).
+
+use super::gaussian::gaussian_filter;
+use super::{dims_of, invalid, GenerateError, Sample};
+use poresph_network::grid::Grid;
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+use serde_json::json;
+
+/// Parameters of a blob sample.
+#[derive(Clone, Debug)]
+pub struct Blobs {
+    /// Box shape `[nz, ny, nx]`, voxels.
+    pub dims: [usize; 3],
+    /// Target porosity in [0, 1]; met to within one voxel (exact quantile threshold).
+    pub porosity: f64,
+    /// Blob size control as in porespy: σ = mean(dims) / (40 · blobiness) voxels; larger
+    /// blobiness gives smaller, more numerous blobs.
+    pub blobiness: f64,
+    /// RNG seed.
+    pub seed: u64,
+}
+
+/// Generates [`Blobs`]. Memory ≈ 9 bytes per voxel at peak (f32 field, f32 scratch, mask).
+pub fn blobs(p: &Blobs) -> Result<Sample, GenerateError> {
+    let dims = dims_of(p.dims)?;
+    if !(0.0..=1.0).contains(&p.porosity) {
+        return Err(invalid(format!("target porosity {} must be in [0, 1]", p.porosity)));
+    }
+    if !(p.blobiness > 0.0 && p.blobiness.is_finite()) {
+        return Err(invalid(format!("blobiness {} must be a positive number", p.blobiness)));
+    }
+    let sigma = (dims.nz + dims.ny + dims.nx) as f64 / 3.0 / (40.0 * p.blobiness);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(p.seed);
+    let mut field: Vec<f32> = (0..dims.len()).map(|_| rng.random::<f32>()).collect();
+    gaussian_filter(&mut field, dims, sigma);
+    // The k smallest values become pore: k = round(φ N) voxels exactly (ties have probability 0).
+    let k = (p.porosity * dims.len() as f64).round() as usize;
+    let threshold = if k >= field.len() {
+        f32::INFINITY
+    } else {
+        let mut copy = field.clone();
+        *copy.select_nth_unstable_by(k, f32::total_cmp).1
+    };
+    let pore = Grid::from_vec(dims, field.into_iter().map(|v| v < threshold).collect()).expect("length matches dims");
+    Ok(Sample {
+        pore,
+        kind: "blobs",
+        parameters: json!({
+            "dims": p.dims, "target_porosity": p.porosity, "blobiness": p.blobiness, "sigma_voxels": sigma,
+            "seed": p.seed, "rng": "xoshiro256++ (rand 0.10), uniform [0,1) noise",
+            "filter": "gaussian, truncate 4 sigma, reflect boundaries (scipy.ndimage conventions)",
+        }),
+        analytic: None,
+    })
+}
