@@ -6,6 +6,7 @@
 
 pub mod cli;
 pub mod export;
+pub mod generate;
 pub mod io;
 pub mod segment;
 pub mod volume;
