@@ -19,6 +19,7 @@ pub mod distance_transform;
 pub mod error;
 pub mod extract;
 pub mod permeability;
+pub mod pipeline;
 pub mod solve;
 pub mod trim;
 pub mod watershed;

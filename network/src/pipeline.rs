@@ -1,0 +1,43 @@
+//! One call from a pore mask to a network, timing each stage:
+//! labels → distance transform → watershed → extraction.
+
+use crate::distance_transform::distance_transform;
+use crate::error::NetworkError;
+use crate::extract::{extract, Network};
+use crate::grid::Grid;
+use crate::labeling::{label, Connectivity};
+use crate::watershed::{watershed, WatershedParams};
+use std::time::Instant;
+
+/// The network of a pore mask with what the stages saw.
+#[derive(Clone, Debug)]
+pub struct Extraction {
+    /// The pore network.
+    pub network: Network,
+    /// 26-connected pore components of the image.
+    pub components: u32,
+    /// Wall time per stage (s), in order: labels, distance_transform, watershed, extract.
+    pub timing_s: Vec<(&'static str, f64)>,
+}
+
+/// Extracts the network of `mask` (`true` = pore). Err if the image has no pore voxel.
+pub fn extract_network(mask: &Grid<bool>, params: &WatershedParams) -> Result<Extraction, NetworkError> {
+    if mask.count_true() == 0 {
+        return Err(NetworkError::AllSolid);
+    }
+    let mut timing_s = Vec::new();
+    let mut t = Instant::now();
+    let mut lap = |name: &'static str, timing: &mut Vec<(&'static str, f64)>| {
+        timing.push((name, t.elapsed().as_secs_f64()));
+        t = Instant::now();
+    };
+    let comps = label(mask, Connectivity::TwentySix);
+    lap("labels", &mut timing_s);
+    let dt = distance_transform(mask);
+    lap("distance_transform", &mut timing_s);
+    let regions = watershed(mask, &dt, &comps, params);
+    lap("watershed", &mut timing_s);
+    let network = extract(mask, &dt, &regions);
+    lap("extract", &mut timing_s);
+    Ok(Extraction { network, components: comps.count, timing_s })
+}

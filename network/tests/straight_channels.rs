@@ -1,0 +1,124 @@
+//! One straight channel must come out right: permeability of a voxelised tube (off-centre,
+//! non-cubic box, each axis) and of a square duct against the exact Stokes flow through the
+//! *voxelised* cross-section. Issue tolerance: 3 %.
+
+mod common;
+use common::*;
+use poresph_network::conductance::ConductanceModel;
+use poresph_network::extract::extract;
+use poresph_network::distance_transform::distance_transform;
+use poresph_network::grid::{Axis, Grid};
+use poresph_network::permeability::{permeability, FlowParams};
+use poresph_network::solve::SolveParams;
+use poresph_network::watershed::Regions;
+
+const R: f64 = 6.0;
+
+/// Disc section (crop) with its offset in the box; the centre is off the voxel lattice and
+/// off the box centre.
+fn tube_section() -> (Vec<Vec<bool>>, usize, usize) {
+    let n = 2 * R as usize + 4;
+    (disc(n, R + 1.3, R + 1.8, R), 3, 7)
+}
+
+/// Exact Stokes Q of the staircase disc: fine FD at 4, 8 and 16 cells per voxel and
+/// Richardson extrapolation with the observed order (re-entrant staircase corners make it
+/// less than 2). The 16-cell level is within 0.5 % of the limit and the extrapolation removes
+/// most of that, so the reference is good to ~0.1 %, far inside the 3 % being tested.
+fn exact_tube_q(sec: &[Vec<bool>]) -> f64 {
+    let (q4, q8, q16) = (fd_section(sec, 4), fd_section(sec, 8), fd_section(sec, 16));
+    let order = ((q4 - q8) / (q8 - q16)).log2();
+    assert!((1.0..=2.5).contains(&order), "FD not in its asymptotic range: {q4} {q8} {q16}");
+    let q = q16 + (q16 - q8) / (2f64.powf(order) - 1.0);
+    eprintln!("staircase disc: Q(4) = {q4:.4}, Q(8) = {q8:.4}, Q(16) = {q16:.4}, order {order:.2}, extrapolated {q:.4}");
+    assert!((q16 / q - 1.0).abs() < 5e-3);
+    q
+}
+
+/// Pore mask of the tube along `axis` in a box with extents (along, side1, side2) by axis.
+fn tube_mask(axis: Axis, sec: &[Vec<bool>], off: (usize, usize)) -> Grid<bool> {
+    let (len, a, b) = (37, 21, 26);
+    let d = match axis {
+        Axis::X => dims(a, b, len),
+        Axis::Y => dims(a, len, b),
+        Axis::Z => dims(len, a, b),
+    };
+    Grid::from_fn(d, |z, y, x| {
+        let (u, v) = match axis {
+            Axis::X => (z, y),
+            Axis::Y => (z, x),
+            Axis::Z => (y, x),
+        };
+        let (u, v) = (u as i64 - off.0 as i64, v as i64 - off.1 as i64);
+        u >= 0 && v >= 0 && (u as usize) < sec.len() && (v as usize) < sec.len() && sec[u as usize][v as usize]
+    })
+}
+
+fn box_area(mask: &Grid<bool>, axis: Axis) -> f64 {
+    let d = mask.dims();
+    (d.len() / d.extent(axis)) as f64
+}
+
+#[test]
+fn staircase_tube_along_each_axis_within_3_percent_of_exact_stokes() {
+    let (sec, o1, o2) = tube_section();
+    let q = exact_tube_q(&sec);
+    let area: usize = sec.iter().flatten().filter(|&&b| b).count();
+    // The staircase disc carries less than πR⁴/8 with its voxel area would suggest (issue: 5–10 %).
+    let hp_voxel_area = (area as f64).powi(2) / (8.0 * std::f64::consts::PI);
+    assert!(q < 0.97 * hp_voxel_area && q > 0.85 * hp_voxel_area, "{q} vs {hp_voxel_area}");
+    for axis in Axis::ALL {
+        let mask = tube_mask(axis, &sec, (o1, o2));
+        let exact = q / box_area(&mask, axis);
+        let r = k_voxel(&mask, axis, ConductanceModel::VoxelStokes);
+        let err = r.m2 / exact - 1.0;
+        eprintln!("tube R={R} along {axis}: k = {:.6e}, exact {:.6e}, error {:+.3} %", r.m2, exact, 100.0 * err);
+        assert!(r.percolating);
+        assert!(err.abs() < 0.03, "axis {axis}: error {err}");
+        assert!(r.flux_balance < 1e-9);
+    }
+}
+
+#[test]
+fn square_duct_within_3_percent_of_series_solution() {
+    // Q = 0.0351442537 s⁴ (ground-truth.md §3, V2); k = Q / A_box.
+    let s = 8;
+    let d = dims(20, 31, 18);
+    let mask = Grid::from_fn(d, |z, _, x| (5..5 + s).contains(&z) && (3..3 + s).contains(&x));
+    let exact = 0.0351442537 * (s as f64).powi(4) / (20.0 * 18.0);
+    let r = k_voxel(&mask, Axis::Y, ConductanceModel::VoxelStokes);
+    let err = r.m2 / exact - 1.0;
+    eprintln!("square duct s={s}: k = {:.6e}, exact {:.6e}, error {:+.4} %", r.m2, exact, 100.0 * err);
+    assert!(err.abs() < 0.03, "error {err}");
+    // Across the duct nothing percolates: k = 0 with a reason, no NaN.
+    let x = k_voxel(&mask, Axis::X, ConductanceModel::VoxelStokes);
+    assert!(!x.percolating && x.m2 == 0.0 && x.reason.is_some());
+}
+
+#[test]
+fn tube_cut_into_many_regions_adds_resistances_exactly() {
+    // Force the watershed's worst case: the tube split into 5 regions of unequal length.
+    // Conduit lengths along the centroid chain must sum to the box length and every segment
+    // must carry the section's own conductance, so k is the same as for one region.
+    let (sec, o1, o2) = tube_section();
+    let mask = tube_mask(Axis::Z, &sec, (o1, o2));
+    let cuts = [0usize, 4, 11, 19, 30, 37];
+    let regions = Regions {
+        grid: Grid::from_fn(mask.dims(), |z, y, x| {
+            if *mask.get(z, y, x) {
+                cuts.windows(2).position(|w| (w[0]..w[1]).contains(&z)).unwrap() as u32 + 1
+            } else {
+                0
+            }
+        }),
+        count: 5,
+    };
+    let dt = distance_transform(&mask);
+    let net = extract(&mask, &dt, &regions);
+    assert_eq!(net.throats.len(), 4);
+    let p = FlowParams { voxel_size_m: 1.0, viscosity_pa_s: 1.0, model: ConductanceModel::VoxelStokes, solve: SolveParams::default() };
+    let split = permeability(&net, Axis::Z, &p).unwrap();
+    let whole = k_voxel(&mask, Axis::Z, ConductanceModel::VoxelStokes);
+    // Same section solves on planar sections → agreement to round-off.
+    assert!((split.m2 / whole.m2 - 1.0).abs() < 1e-9, "{} vs {}", split.m2, whole.m2);
+}
