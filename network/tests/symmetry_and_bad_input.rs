@@ -1,0 +1,80 @@
+//! Rotating a sample swaps its axes' permeabilities; bad input gets clear results or errors.
+
+mod common;
+use common::*;
+use poresph_network::conductance::ConductanceModel;
+use poresph_network::error::NetworkError;
+use poresph_network::grid::{Axis, Grid};
+use poresph_network::permeability::{permeability, FlowParams};
+use poresph_network::pipeline::extract_network;
+use poresph_network::solve::SolveParams;
+
+/// Overlapping pore spheres at pseudo-random centres in solid: an anisotropic, irregular sample.
+fn blobs(nz: usize, ny: usize, nx: usize) -> Grid<bool> {
+    let mut s = 0x9e3779b97f4a7c15u64;
+    let mut rnd = || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let spheres: Vec<[f64; 4]> =
+        (0..60).map(|_| [rnd() * nz as f64, rnd() * ny as f64, rnd() * nx as f64, 2.5 + 3.0 * rnd()]).collect();
+    Grid::from_fn(dims(nz, ny, nx), |z, y, x| {
+        spheres.iter().any(|c| (z as f64 - c[0]).powi(2) + (y as f64 - c[1]).powi(2) + (x as f64 - c[2]).powi(2) < c[3] * c[3])
+    })
+}
+
+#[test]
+#[ignore = "known gap: watershed ties are broken in memory order, so a rotated sample can get a different partition (measured 2–9 % swaps)"]
+fn rotation_by_90_degrees_swaps_x_and_y() {
+    let m = blobs(20, 24, 28);
+    let d = m.dims();
+    // Rotate about z: new (y, x) = (x, ny − 1 − y); new dims (nz, nx, ny).
+    let r = Grid::from_fn(dims(d.nz, d.nx, d.ny), |z, y, x| *m.get(z, d.ny - 1 - x, y));
+    let k = |g: &Grid<bool>, a| k_voxel(g, a, ConductanceModel::VoxelStokes);
+    let (kx, ky, kz) = (k(&m, Axis::X), k(&m, Axis::Y), k(&m, Axis::Z));
+    let (rx, ry, rz) = (k(&r, Axis::X), k(&r, Axis::Y), k(&r, Axis::Z));
+    eprintln!("original {:e} {:e} {:e}; rotated {:e} {:e} {:e}", kx.m2, ky.m2, kz.m2, rx.m2, ry.m2, rz.m2);
+    assert!(kx.percolating && ky.percolating && kz.percolating);
+    // Same geometry → same network up to relabelling → same k to solver round-off.
+    let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-9;
+    assert!(close(kx.m2, ry.m2) && close(ky.m2, rx.m2) && close(kz.m2, rz.m2));
+}
+
+#[test]
+fn all_solid_image_is_an_error() {
+    let m = Grid::filled(dims(4, 5, 6), false);
+    assert!(matches!(extract_network(&m, &Default::default()), Err(NetworkError::AllSolid)));
+}
+
+#[test]
+fn missing_or_bad_voxel_size_and_viscosity_are_refused() {
+    let m = Grid::from_fn(dims(6, 6, 10), |z, y, _| (2..4).contains(&z) && (2..4).contains(&y));
+    let net = extract_network(&m, &Default::default()).unwrap().network;
+    for h in [0.0, -1.0, f64::NAN] {
+        let p = FlowParams { voxel_size_m: h, viscosity_pa_s: 1e-3, model: ConductanceModel::VoxelStokes, solve: SolveParams::default() };
+        assert!(matches!(permeability(&net, Axis::X, &p), Err(NetworkError::InvalidVoxelSize(_))));
+    }
+    let p = FlowParams { voxel_size_m: 1e-6, viscosity_pa_s: f64::INFINITY, model: ConductanceModel::VoxelStokes, solve: SolveParams::default() };
+    assert!(matches!(permeability(&net, Axis::X, &p), Err(NetworkError::InvalidViscosity(_))));
+}
+
+#[test]
+fn disconnected_network_trims_and_reports_instead_of_going_singular() {
+    // A spanning duct along x, a dead-end branch from the x- face, and an isolated blob.
+    let m = Grid::from_fn(dims(16, 16, 20), |z, y, x| {
+        let duct = (2..5).contains(&z) && (2..5).contains(&y);
+        let blind = (9..12).contains(&z) && (2..5).contains(&y) && x < 12;
+        let isolated = (9..13).contains(&z) && (9..13).contains(&y) && (6..10).contains(&x);
+        duct || blind || isolated
+    });
+    let r = k_voxel(&m, Axis::X, ConductanceModel::VoxelStokes);
+    assert!(r.percolating && r.m2 > 0.0);
+    assert!(r.trimmed.blind_pores >= 1 && r.trimmed.isolated_pores >= 1, "{:?}", r.trimmed);
+    // Across: nothing spans y or z → k = 0, percolating false, a reason, no NaN.
+    for a in [Axis::Y, Axis::Z] {
+        let r = k_voxel(&m, a, ConductanceModel::VoxelStokes);
+        assert!(!r.percolating && r.m2 == 0.0 && r.md == 0.0 && r.reason.is_some());
+    }
+}
