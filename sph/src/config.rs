@@ -32,7 +32,8 @@ pub enum SoundSpeed {
     /// `reference_velocity` / `reference_length` when given; otherwise L is the smallest extent
     /// of the domain box (or of the fluid's bounding box) and U is the largest of the initial
     /// fluid speed, the wall speed and the plane-Poiseuille peak |f|L²/(8ν) — an upper bound for
-    /// a pore of size L.
+    /// a pore of size L. The result is raised to (C_a/C_v)·ν/w when that is larger: the time
+    /// step stays viscous-limited, and pressure relaxes faster (see [`crate::sound_speed`]).
     Auto {
         /// Characteristic length L (m), e.g. channel width or pore diameter.
         reference_length: Option<f64>,

@@ -5,6 +5,13 @@
 //! pressure scales. At low Reynolds number the viscous and force terms dominate by far, which
 //! is why the common c = 10·U_max (the first term alone, δ = 0.01) fails there: with
 //! U = |f|L²/(8ν), |f|L/δ exceeds U²/δ by 64ν²/(|f|L³) = 8/Re.
+//!
+//! At low Re a second floor applies: in the viscous (overdamped) regime density perturbations
+//! relax at the rate c²/ν, so Morris's minimum c can leave the flow creeping towards steady
+//! state for thousands of viscous time steps. Any c up to c_free = (C_a/C_v)·ν/w costs nothing —
+//! the viscous limit C_v·w²/ν still sets dt — so the automatic choice is
+//! max(c_Morris, c_free). (PySPH's reference runs call the same value "c0 = 2ν/h: dt
+//! unchanged".)
 
 use crate::config::{SimConfig, SoundSpeed};
 use crate::error::SphError;
@@ -29,9 +36,16 @@ pub fn morris_sound_speed(s: &FlowScales, delta: f64) -> f64 {
     c2.sqrt()
 }
 
+/// The largest sound speed (m/s) that leaves the time step viscous-limited:
+/// (C_a/C_v)·ν/w for kernel width w (m).
+pub fn free_sound_speed(cfg: &SimConfig, width: f64) -> f64 {
+    cfg.cfl.acoustic / cfg.cfl.viscous * cfg.kinematic_viscosity() / width
+}
+
 /// The sound speed for `cfg`, with `extent` the smallest extent of the domain (or fluid) box
-/// (m) and `max_speed` the largest initial fluid or wall speed (m/s). Returns (c, L).
-pub(crate) fn choose(cfg: &SimConfig, extent: f64, max_speed: f64) -> Result<(f64, f64), SphError> {
+/// (m), `max_speed` the largest initial fluid or wall speed (m/s) and `width` the kernel width
+/// (m). Returns (c, L).
+pub(crate) fn choose(cfg: &SimConfig, extent: f64, max_speed: f64, width: f64) -> Result<(f64, f64), SphError> {
     let nu = cfg.kinematic_viscosity();
     let force = cfg.body_force.as_ref().map_or(0.0, |f| f.iter().map(|x| x * x).sum::<f64>().sqrt());
     let (length, velocity) = match cfg.sound_speed {
@@ -53,7 +67,7 @@ pub(crate) fn choose(cfg: &SimConfig, extent: f64, max_speed: f64) -> Result<(f6
              give sound_speed.reference_velocity or a fixed sound speed",
         ));
     }
-    Ok((c, length))
+    Ok((c.max(free_sound_speed(cfg, width)), length))
 }
 
 #[cfg(test)]
@@ -73,6 +87,6 @@ mod tests {
     #[test]
     fn no_scale_is_an_error() {
         let cfg = SimConfig { dx: 1e-3, ..Default::default() };
-        assert!(matches!(choose(&cfg, 1.0, 0.0), Err(SphError::Config { field: "sound_speed", .. })));
+        assert!(matches!(choose(&cfg, 1.0, 0.0, 1e-3), Err(SphError::Config { field: "sound_speed", .. })));
     }
 }

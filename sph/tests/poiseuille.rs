@@ -26,7 +26,8 @@ struct Outcome {
 }
 
 fn poiseuille<const D: usize>(kernel: KernelKind, h_over_dx: f64) -> Outcome {
-    let (nx, nz) = (8, 8);
+    // Periodic lengths of 6 Δx: the minimum for the quintic's 3 Δx support (two supports).
+    let (nx, nz) = if D == 2 { (8, 1) } else { (6, 6) };
     let mut f = vec![0.0; D];
     f[0] = F;
     let cfg = SimConfig { body_force: Some(f), kernel, h_over_dx, ..morris_config(D, N, nx, nz) };
