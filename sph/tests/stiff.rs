@@ -75,7 +75,7 @@ fn very_high_sound_speed_is_stable_and_accurate() {
 /// A channel only 3 particles wide (the kernel support spans the whole gap): must stay stable
 /// and bounded. Accuracy is not expected: every particle is within one support of both walls,
 /// so the wall-region error measured at 20 across (≈ 0.6 % there, growing like Δx/L) is now
-/// first order in 1/3. Measured k/k_exact = 1.28 (01:50 UTC); the bound 1.5 only asks for the
+/// first order in 1/3. Measured k/k_exact = 1.28 (01:25 UTC); the bound 1.5 only asks for the
 /// right order of magnitude.
 #[test]
 fn three_particle_channel_is_stable() {
