@@ -157,8 +157,14 @@ pub struct SimConfig {
     /// Stop with [`SphError::BlowUp`] when max |ρ−ρ0|/ρ0 exceeds this (default 0.2): the weakly
     /// compressible model is no longer meaningful there.
     pub density_error: f64,
-    /// Re-sort particles in Morton (Z-) order every this many steps (default 20; ≥ 1).
+    /// Re-sort particles in Morton (Z-) order at the first neighbour-list rebuild after this
+    /// many steps (default 20; ≥ 1).
     pub resort_interval: u64,
+    /// Verlet skin as a fraction of the support radius (default 0.1): neighbour lists are
+    /// built at support·(1 + skin) and rebuilt only once some particle has moved skin·support/2.
+    /// Creeping flow moves particles ~1e-3 Δx per step, so lists live for hundreds of steps; the
+    /// price is (1 + skin)^D more candidate pairs in each sum. 0 rebuilds every step.
+    pub neighbour_skin: f64,
     /// Default stopping rule for scenes (what [`crate::Simulation::run`] callers usually pass).
     pub stop: StopRule,
 }
@@ -182,6 +188,7 @@ impl Default for SimConfig {
             density_warning: 0.01,
             density_error: 0.2,
             resort_interval: 20,
+            neighbour_skin: 0.1,
             stop: StopRule::default(),
         }
     }
@@ -223,6 +230,9 @@ impl SimConfig {
         positive("cfl.force", self.cfl.force)?;
         positive("density_warning", self.density_warning)?;
         positive("density_error", self.density_error)?;
+        if !(self.neighbour_skin.is_finite() && self.neighbour_skin >= 0.0) {
+            return Err(SphError::config("neighbour_skin", format!("must be finite and ≥ 0, got {}", self.neighbour_skin)));
+        }
         if self.resort_interval == 0 {
             return Err(SphError::config("resort_interval", "must be ≥ 1"));
         }

@@ -21,7 +21,6 @@ use rayon::prelude::*;
 use crate::config::ViscosityModel;
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
-use crate::particles::{Fluid, Walls};
 use crate::space::{norm2, Space};
 
 /// Constants of the force evaluation.
@@ -37,12 +36,26 @@ pub(crate) struct ForceParams<const D: usize> {
     pub background_pressure: Option<f64>,
 }
 
-/// State of the particle on the other side of a pair.
-struct Other<'a, const D: usize> {
-    x: &'a [f64; D],
-    v: &'a [f64; D],
-    rho: f64,
-    p: f64,
+/// What a pair term needs of the particle on the other side, packed into one cache line
+/// (D = 3: 8 × f64 = 64 bytes) so each neighbour costs one memory fetch.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+pub(crate) struct PairState<const D: usize> {
+    pub x: [f64; D],
+    pub v: [f64; D],
+    /// p/ρ² (Pa·m⁶/kg²).
+    pub p_rho2: f64,
+    /// 1/ρ (m³/kg).
+    pub inv_rho: f64,
+}
+
+/// Packs positions, velocities, densities and pressures into `out` (resized, reused).
+pub(crate) fn pack<const D: usize>(x: &[[f64; D]], v: &[[f64; D]], rho: &[f64], p: &[f64], out: &mut Vec<PairState<D>>) {
+    out.resize(x.len(), PairState { x: [0.0; D], v: [0.0; D], p_rho2: 0.0, inv_rho: 0.0 });
+    out.par_iter_mut().enumerate().for_each(|(i, s)| {
+        let inv = 1.0 / rho[i];
+        *s = PairState { x: x[i], v: v[i], p_rho2: p[i] * inv * inv, inv_rho: inv };
+    });
 }
 
 /// Per-particle sums, accumulated pair by pair.
@@ -52,73 +65,63 @@ struct Sums<const D: usize> {
 }
 
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn pair<const D: usize>(
-    s: &mut Sums<D>,
-    xi: &[f64; D],
-    vi: &[f64; D],
-    rhoi: f64,
-    pi_r2: f64,
-    o: Other<'_, D>,
-    k: &Kernel,
-    space: &Space<D>,
-    prm: &ForceParams<D>,
-) {
-    let d = space.delta(xi, o.x);
+fn pair<const D: usize>(s: &mut Sums<D>, me: &PairState<D>, o: &PairState<D>, k: &Kernel, space: &Space<D>, prm: &ForceParams<D>) {
+    let d = space.delta(&me.x, &o.x);
     let r2 = norm2(&d);
-    let r = r2.sqrt();
-    if r <= 0.0 {
-        // Coincident particles: the pair direction is undefined and every term vanishes by
-        // symmetry (W'(0) = 0 for the smooth kernels).
+    if r2 <= 0.0 || r2 >= k.support_radius() * k.support_radius() {
+        // Beyond the support (Verlet-skin pairs) nothing acts; coincident particles have no
+        // pair direction and every term vanishes by symmetry (W'(0) = 0 for smooth kernels).
         return;
     }
+    let r = r2.sqrt();
     let dw = k.dw_dr(r);
     let fr = dw / r; // ∇_i W = fr · r_ij
-    let pres = -prm.mass * (pi_r2 + o.p / (o.rho * o.rho)) * fr;
+    let pres = -prm.mass * (me.p_rho2 + o.p_rho2) * fr;
     let visc = match prm.model {
-        ViscosityModel::Morris => prm.mass * 2.0 * prm.mu / (rhoi * o.rho) * (r * dw) / (r2 + prm.eta2),
+        // r·W'/(r² + η²); with η = 0 this is W'/r = fr, no extra division.
+        ViscosityModel::Morris => {
+            let g = if prm.eta2 == 0.0 { fr } else { r * dw / (r2 + prm.eta2) };
+            prm.mass * 2.0 * prm.mu * me.inv_rho * o.inv_rho * g
+        }
         // (v_j − v_i)∇²W = −∇²W (v_i − v_j)
-        ViscosityModel::LaplacianW => -prm.mass * prm.mu / (rhoi * o.rho) * k.laplacian(r),
+        ViscosityModel::LaplacianW => -prm.mass * prm.mu * me.inv_rho * o.inv_rho * k.laplacian(r),
     };
     for a in 0..D {
-        s.acc[a] += pres * d[a] + visc * (vi[a] - o.v[a]);
+        s.acc[a] += pres * d[a] + visc * (me.v[a] - o.v[a]);
     }
     if let Some(pb) = prm.background_pressure {
-        let vi2 = prm.mass / rhoi;
-        let vj2 = prm.mass / o.rho;
-        let c = -(pb / prm.mass) * (vi2 * vi2 + vj2 * vj2) * fr;
+        let vi = prm.mass * me.inv_rho;
+        let vj = prm.mass * o.inv_rho;
+        let c = -(pb / prm.mass) * (vi * vi + vj * vj) * fr;
         for a in 0..D {
             s.shift[a] += c * d[a];
         }
     }
 }
 
-/// Fills `fluid.acc` (and `fluid.shift` when the transport velocity is on) from the current
-/// positions, densities, pressures and `vel_eval` velocities.
+/// Fills `acc` (and `shift` when the transport velocity is on) from the packed fluid states
+/// (positions, `vel_eval` velocities, densities, pressures) and, with walls, the packed wall
+/// states and fluid→wall lists.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn accelerations<const D: usize>(
-    fluid: &mut Fluid<D>,
-    walls: Option<(&Walls<D>, &NeighbourList)>,
+    acc: &mut [[f64; D]],
+    shift: Option<&mut [[f64; D]]>,
+    fluid: &[PairState<D>],
+    walls: Option<(&[PairState<D>], &NeighbourList)>,
     nff: &NeighbourList,
     kernel: &Kernel,
     space: &Space<D>,
     prm: &ForceParams<D>,
 ) {
-    let Fluid { pos, vel_eval, acc, rho, p, shift, .. } = fluid;
-    let (pos, vel, rho, p) = (&*pos, &*vel_eval, &*rho, &*p);
     let eval = |i: usize| -> Sums<D> {
         let mut s = Sums { acc: prm.body, shift: [0.0; D] };
-        let (xi, vi, rhoi) = (&pos[i], &vel[i], rho[i]);
-        let pi_r2 = p[i] / (rhoi * rhoi);
+        let me = &fluid[i];
         for &j in nff.of(i) {
-            let j = j as usize;
-            let o = Other { x: &pos[j], v: &vel[j], rho: rho[j], p: p[j] };
-            pair(&mut s, xi, vi, rhoi, pi_r2, o, kernel, space, prm);
+            pair(&mut s, me, &fluid[j as usize], kernel, space, prm);
         }
         if let Some((w, nfw)) = walls {
             for &j in nfw.of(i) {
-                let j = j as usize;
-                let o = Other { x: &w.pos[j], v: &w.vel[j], rho: w.rho[j], p: w.p[j] };
-                pair(&mut s, xi, vi, rhoi, pi_r2, o, kernel, space, prm);
+                pair(&mut s, me, &w[j as usize], kernel, space, prm);
             }
         }
         s

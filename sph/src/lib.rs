@@ -27,6 +27,7 @@
 //! # Ok::<(), poresph_sph::SphError>(())
 //! ```
 
+pub mod bench;
 pub mod cells;
 pub mod config;
 mod density;

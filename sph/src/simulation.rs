@@ -4,8 +4,9 @@
 //! 1. dt from the acoustic, viscous and force limits ([`crate::timestep`]);
 //! 2. kick: v ← v + dt/2·a;
 //! 3. drift: r ← r + dt·v (or the transport velocity v + dt/2·a_b), wrapped on periodic axes;
-//! 4. evaluate at the new positions ([`Simulation::evaluate`]): cell list (Morton re-sort every
-//!    `resort_interval` steps), neighbour lists, summation density + EOS, Adami wall
+//! 4. evaluate at the new positions (`Simulation::evaluate`): neighbour lists when a particle
+//!    has used up half the Verlet skin (cell list, Morton re-sort at most every
+//!    `resort_interval` steps), summation density + EOS, Adami wall
 //!    extrapolation, accelerations — with the velocity predicted to the end of the step,
 //!    v + dt/2·a_old, in the viscous and wall terms (second order for the viscous decay);
 //! 5. kick: v ← v + dt/2·a_new;
@@ -16,13 +17,13 @@ use crate::cells::CellList;
 use crate::config::{SimConfig, StopRule};
 use crate::density::{summation_density, Eos};
 use crate::error::SphError;
-use crate::forces::{accelerations, ForceParams};
+use crate::forces::{accelerations, pack, ForceParams, PairState};
 use crate::kernel::Kernel;
 use crate::monitor::{check, fluid_totals, DtLimit, FluidTotals, RunSummary, SteadyDetector, StepStats};
 use crate::neighbours::{Cutoff, NeighbourList};
 use crate::particles::{Fluid, WallParticles, Walls};
 use crate::sound_speed;
-use crate::space::Space;
+use crate::space::{norm2, Space};
 use crate::timestep::TimeStepLimits;
 use crate::walls::extrapolate;
 
@@ -34,6 +35,8 @@ struct WallSet<const D: usize> {
     nwf: NeighbourList,
     /// Wall neighbours of each fluid particle.
     nfw: NeighbourList,
+    /// Packed wall states for the force pass.
+    pack: Vec<PairState<D>>,
 }
 
 /// A weakly compressible SPH simulation in D = 2 or 3 dimensions.
@@ -54,11 +57,18 @@ pub struct Simulation<const D: usize> {
     walls: Option<WallSet<D>>,
     cells: CellList<D>,
     nff: NeighbourList,
+    /// Packed fluid states for the force pass (reused buffer).
+    fluid_pack: Vec<PairState<D>>,
     totals: FluidTotals<D>,
     totals_buf: Vec<FluidTotals<D>>,
     time: f64,
     steps: u64,
     evaluations: u64,
+    /// Evaluation count at the last Morton re-sort.
+    last_resort: u64,
+    list_builds: u64,
+    /// Fluid positions at the last neighbour-list build (same slot order).
+    list_pos: Vec<[f64; D]>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -177,8 +187,8 @@ impl<const D: usize> Simulation<D> {
                 space.wrap(x);
             }
             let mut cells = CellList::new();
-            cells.build(&w.pos, support, &space);
-            WallSet { walls: w, cells, nwf: NeighbourList::new(), nfw: NeighbourList::new() }
+            cells.build(&w.pos, support * (1.0 + config.neighbour_skin), &space);
+            WallSet { walls: w, cells, nwf: NeighbourList::new(), nfw: NeighbourList::new(), pack: Vec::new() }
         });
 
         let sim_vol0 = config.dx.powi(D as i32);
@@ -198,11 +208,15 @@ impl<const D: usize> Simulation<D> {
             walls,
             cells: CellList::new(),
             nff: NeighbourList::new(),
+            fluid_pack: Vec::new(),
             totals: FluidTotals { ke2: 0.0, vol: 0.0, vvol: [0.0; D], vmax2: 0.0, amax2: 0.0, dev: 0.0, dev_slot: 0, bad: None },
             totals_buf: Vec::new(),
             time: 0.0,
             steps: 0,
             evaluations: 0,
+            last_resort: 0,
+            list_builds: 0,
+            list_pos: Vec::new(),
         };
         sim.evaluate();
         sim.totals = fluid_totals(&sim.fluid, sim.mass, sim.config.density, sim.vol0, &mut sim.totals_buf);
@@ -221,23 +235,13 @@ impl<const D: usize> Simulation<D> {
         Ok(sim)
     }
 
-    /// Stage 4 of the step: neighbour search, density, walls, forces at the current positions
-    /// and `vel_eval` velocities.
+    /// Stage 4 of the step: neighbour lists (rebuilt only when needed), density, walls, forces
+    /// at the current positions and `vel_eval` velocities.
     fn evaluate(&mut self) {
-        let support = self.kernel.support_radius();
-        self.cells.build(&self.fluid.pos, support, &self.space);
-        if self.evaluations % self.config.resort_interval == 0 {
-            let order = self.cells.morton_order();
-            self.fluid.permute(&order);
-            self.cells.build(&self.fluid.pos, support, &self.space);
+        if self.lists_stale() {
+            self.rebuild_lists();
         }
         self.evaluations += 1;
-        let cut = Cutoff::Uniform(support);
-        self.nff.build(&self.fluid.pos, &self.fluid.pos, &self.cells, &self.space, cut, true);
-        if let Some(ws) = self.walls.as_mut() {
-            ws.nfw.build(&self.fluid.pos, &ws.walls.pos, &ws.cells, &self.space, cut, false);
-            ws.nwf.build(&ws.walls.pos, &self.fluid.pos, &self.cells, &self.space, cut, false);
-        }
         let mass = self.mass;
         summation_density(
             &mut self.fluid,
@@ -251,14 +255,63 @@ impl<const D: usize> Simulation<D> {
         if let Some(ws) = self.walls.as_mut() {
             extrapolate(&mut ws.walls, &ws.nwf, &self.fluid, &self.kernel, &self.space, &self.forces.body, self.eos);
         }
+        let f = &self.fluid;
+        pack(&f.pos, &f.vel_eval, &f.rho, &f.p, &mut self.fluid_pack);
+        if let Some(ws) = self.walls.as_mut() {
+            let w = &ws.walls;
+            pack(&w.pos, &w.vel, &w.rho, &w.p, &mut ws.pack);
+        }
         accelerations(
-            &mut self.fluid,
-            self.walls.as_ref().map(|w| (&w.walls, &w.nfw)),
+            &mut self.fluid.acc,
+            self.fluid.shift.as_deref_mut(),
+            &self.fluid_pack,
+            self.walls.as_ref().map(|w| (&w.pack[..], &w.nfw)),
             &self.nff,
             &self.kernel,
             &self.space,
             &self.forces,
         );
+    }
+
+    /// Verlet-list test: the lists hold every pair within support·(1 + skin) at the last
+    /// build, so they still hold every pair within the support while no particle has moved
+    /// more than skin·support/2 since (a pair closes by at most twice the largest
+    /// displacement).
+    fn lists_stale(&self) -> bool {
+        if self.list_pos.len() != self.fluid.len() {
+            return true;
+        }
+        let limit = 0.5 * self.config.neighbour_skin * self.kernel.support_radius();
+        let limit2 = limit * limit;
+        let space = &self.space;
+        use rayon::prelude::*;
+        self.fluid.pos.par_iter().zip(self.list_pos.par_iter()).any(|(x, x0)| norm2(&space.delta(x, x0)) >= limit2)
+    }
+
+    /// Cell list, Morton re-sort (when `resort_interval` steps have passed), and the
+    /// fluid–fluid, fluid–wall and wall–fluid lists at radius support·(1 + skin).
+    fn rebuild_lists(&mut self) {
+        let radius = self.kernel.support_radius() * (1.0 + self.config.neighbour_skin);
+        self.cells.build(&self.fluid.pos, radius, &self.space);
+        if self.list_builds == 0 || self.evaluations >= self.last_resort + self.config.resort_interval {
+            let order = self.cells.morton_order();
+            self.fluid.permute(&order);
+            self.cells.build(&self.fluid.pos, radius, &self.space);
+            self.last_resort = self.evaluations;
+        }
+        self.list_builds += 1;
+        let cut = Cutoff::Uniform(radius);
+        self.nff.build(&self.fluid.pos, &self.fluid.pos, &self.cells, &self.space, cut, true);
+        if let Some(ws) = self.walls.as_mut() {
+            ws.nfw.build(&self.fluid.pos, &ws.walls.pos, &ws.cells, &self.space, cut, false);
+            ws.nwf.build(&ws.walls.pos, &self.fluid.pos, &self.cells, &self.space, cut, false);
+        }
+        self.list_pos.clone_from(&self.fluid.pos);
+    }
+
+    /// Number of neighbour-list builds so far (the Verlet skin makes them rarer than steps).
+    pub fn neighbour_list_builds(&self) -> u64 {
+        self.list_builds
     }
 
     /// The time-step limits for the current state.
@@ -507,6 +560,10 @@ impl<const D: usize> Simulation<D> {
     /// Wall extrapolated pressures (Pa), input order.
     pub fn wall_pressures(&self) -> Option<&[f64]> {
         self.walls.as_ref().map(|w| &w.walls.p[..])
+    }
+    /// Directed fluid–fluid neighbour pairs in the current lists.
+    pub fn fluid_fluid_pairs(&self) -> usize {
+        self.nff.pairs()
     }
     /// Total fluid mass (kg; kg/m in 2-D): constant by construction.
     pub fn fluid_mass(&self) -> f64 {
