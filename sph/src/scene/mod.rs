@@ -5,6 +5,8 @@
 //! [`seeding`] (fluid and wall particles on a lattice) → the solver; [`reference`] gives the
 //! analytic or published permeability the run is scored against.
 
+pub mod bench;
+pub mod cases;
 pub mod domain;
 pub mod geometry;
 pub mod layout;

@@ -32,6 +32,7 @@ pub fn sim_config(spec: &SceneSpec) -> SimConfig {
 /// Steady state (tolerance from the scene, the solver's default window) or the scene's step /
 /// time limit; [`DEFAULT_MAX_STEPS`] when neither limit is given.
 pub fn stop_rule(spec: &SceneSpec) -> StopRule {
+    // Without any limit a scene that never settles would run forever.
     let max_steps = match (spec.run.max_steps, spec.run.max_time) {
         (None, None) => Some(DEFAULT_MAX_STEPS),
         (s, _) => s,
@@ -39,7 +40,7 @@ pub fn stop_rule(spec: &SceneSpec) -> StopRule {
     StopRule {
         end_time: spec.run.max_time,
         max_steps,
-        steady: Some(SteadyRule { tolerance: spec.run.steady_tolerance, window: None }),
+        steady: spec.run.stop_at_steady.then_some(SteadyRule { tolerance: spec.run.steady_tolerance, window: None }),
     }
 }
 

@@ -163,7 +163,8 @@ pub enum CylinderLatticeSpec {
     Hexagonal,
 }
 
-/// Stopping rule: steady state, or a step or time limit, whichever comes first.
+/// Stopping rule: steady state, or a step or time limit, whichever comes first (without any
+/// limit, [`crate::scene::simulate::DEFAULT_MAX_STEPS`]).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RunSpec {
@@ -175,6 +176,13 @@ pub struct RunSpec {
     /// 0.05 L_char²/ν (the solver's [`crate::SteadyRule`]); default 1e-4.
     #[serde(default = "default_steady_tolerance")]
     pub steady_tolerance: f64,
+    /// Stop at steady state (default true); false runs to the step or time limit.
+    #[serde(default = "default_true")]
+    pub stop_at_steady: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 fn default_steady_tolerance() -> f64 {
@@ -183,7 +191,7 @@ fn default_steady_tolerance() -> f64 {
 
 impl Default for RunSpec {
     fn default() -> Self {
-        RunSpec { max_steps: None, max_time: None, steady_tolerance: default_steady_tolerance() }
+        RunSpec { max_steps: None, max_time: None, steady_tolerance: default_steady_tolerance(), stop_at_steady: true }
     }
 }
 

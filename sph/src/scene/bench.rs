@@ -1,0 +1,153 @@
+//! Timed runs of the [`cases`](super::cases) and their convergence study: error against the
+//! reference at several resolutions and the observed order from the log–log slope.
+
+use super::cases::{poiseuille_linf_error, BenchCase};
+use super::layout::SceneError;
+use super::simulate::{prepare, stop_rule};
+use super::spec::GeometrySpec;
+use serde::Serialize;
+use std::time::Instant;
+
+/// One timed run (SI units; times are wall-clock seconds of the solver loop only).
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchRun {
+    /// Case name.
+    pub case: &'static str,
+    /// Spatial dimension.
+    pub dimension: usize,
+    /// Particles across the characteristic length.
+    pub resolution: usize,
+    /// Fluid + wall particles.
+    pub particles: usize,
+    /// Fluid particles.
+    pub fluid_particles: usize,
+    /// Wall particles.
+    pub wall_particles: usize,
+    /// Time steps taken.
+    pub steps: u64,
+    /// Simulated time (s).
+    pub t_final_s: f64,
+    /// Whether the steady-state rule fired.
+    pub steady: bool,
+    /// Wall-clock time of the time loop (s).
+    pub wall_s: f64,
+    /// Wall-clock time of seeding and solver set-up (s).
+    pub setup_s: f64,
+    /// Rayon worker threads used.
+    pub threads: usize,
+    /// SPH permeability k = μ q/(ρ0 f) (m²).
+    pub permeability_m2: Option<f64>,
+    /// Reference permeability (m²).
+    pub reference_m2: Option<f64>,
+    /// Where the reference comes from.
+    pub reference_source: Option<&'static str>,
+    /// k / k_ref − 1.
+    pub rel_error: Option<f64>,
+    /// Plane Poiseuille only: max |u − u_exact| / u_max over the fluid (PySPH's `linf_rel`).
+    pub profile_linf_rel: Option<f64>,
+    /// (fluid + wall particles) × steps / wall_s.
+    pub particle_steps_per_s: f64,
+    /// `particle_steps_per_s / threads`.
+    pub particle_steps_per_s_per_thread: f64,
+    /// Sound speed used (m/s).
+    pub sound_speed_m_per_s: f64,
+    /// Largest |ρ − ρ0|/ρ0 during the run.
+    pub max_density_deviation: f64,
+}
+
+/// Runs `case` at `resolution` to its stop rule and times it.
+pub fn run_case(case: BenchCase, resolution: usize) -> Result<BenchRun, SceneError> {
+    match case.dimension() {
+        2 => run_dim::<2>(case, resolution),
+        _ => run_dim::<3>(case, resolution),
+    }
+}
+
+fn run_dim<const D: usize>(case: BenchCase, resolution: usize) -> Result<BenchRun, SceneError> {
+    let spec = case.scene(resolution);
+    let t0 = Instant::now();
+    let mut prepared = prepare::<D>(&spec)?;
+    let setup_s = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let summary = prepared.simulation.run(stop_rule(&spec), |_| {})?;
+    let wall_s = t1.elapsed().as_secs_f64();
+    let sim = &prepared.simulation;
+    let seeding = &prepared.layout.seeding;
+    let walls = seeding.walls.as_ref().map_or(0, Vec::len);
+    let particles = seeding.fluid.len() + walls;
+    let reference = prepared.layout.reference;
+    let profile_linf_rel = match spec.geometry {
+        GeometrySpec::Plates { gap } if matches!(case, BenchCase::Poiseuille2d | BenchCase::Poiseuille3d) => {
+            let y0 = 0.5 * (spec.domain.size[1] - gap);
+            Some(poiseuille_linf_error(sim.fluid_positions(), sim.fluid_velocities(), y0, gap, spec.driving.body_force, spec.fluid.viscosity / spec.fluid.density))
+        }
+        _ => None,
+    };
+    let threads = rayon::current_num_threads();
+    let throughput = particles as f64 * summary.steps as f64 / wall_s.max(1e-12);
+    Ok(BenchRun {
+        case: case.name(),
+        dimension: D,
+        resolution,
+        particles,
+        fluid_particles: seeding.fluid.len(),
+        wall_particles: walls,
+        steps: summary.steps,
+        t_final_s: summary.time,
+        steady: summary.steady,
+        wall_s,
+        setup_s,
+        threads,
+        permeability_m2: summary.permeability,
+        reference_m2: reference.map(|r| r.permeability_m2),
+        reference_source: reference.map(|r| r.source),
+        rel_error: summary.permeability.zip(reference).map(|(k, r)| k / r.permeability_m2 - 1.0),
+        profile_linf_rel,
+        particle_steps_per_s: throughput,
+        particle_steps_per_s_per_thread: throughput / threads as f64,
+        sound_speed_m_per_s: summary.sound_speed,
+        max_density_deviation: summary.max_density_deviation,
+    })
+}
+
+/// Observed order of convergence: −slope of the least-squares line through
+/// (ln resolution, ln |rel_error|). `None` with fewer than two runs with a non-zero error.
+pub fn observed_order(runs: &[BenchRun]) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = runs
+        .iter()
+        .filter_map(|r| r.rel_error.filter(|e| *e != 0.0 && e.is_finite()).map(|e| ((r.resolution as f64).ln(), e.abs().ln())))
+        .collect();
+    least_squares_slope(&pts).map(|s| -s)
+}
+
+/// Slope of ln |rel_error| against ln wall_s (error per cost; negative is good).
+pub fn error_vs_time_slope(runs: &[BenchRun]) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = runs
+        .iter()
+        .filter_map(|r| r.rel_error.filter(|e| *e != 0.0 && e.is_finite() && r.wall_s > 0.0).map(|e| (r.wall_s.ln(), e.abs().ln())))
+        .collect();
+    least_squares_slope(&pts)
+}
+
+fn least_squares_slope(pts: &[(f64, f64)]) -> Option<f64> {
+    if pts.len() < 2 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slope_of_a_power_law() {
+        let pts: Vec<(f64, f64)> = [10.0f64, 20.0, 40.0].iter().map(|&n| (n.ln(), (3.0 * n.powf(-2.0)).ln())).collect();
+        assert!((least_squares_slope(&pts).unwrap() + 2.0).abs() < 1e-12);
+        assert!(least_squares_slope(&pts[..1]).is_none());
+    }
+}
