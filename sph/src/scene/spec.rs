@@ -50,6 +50,41 @@ pub struct SolverSpec {
     /// Target density variation δ of the automatic sound speed (default 0.01).
     #[serde(default = "default_delta")]
     pub target_density_variation: f64,
+    /// Artificial sound speed: `"step-matched"` (default), `"morris"`, or a number in m/s.
+    #[serde(default)]
+    pub sound_speed: SoundSpeedSpec,
+}
+
+/// How a scene picks the artificial sound speed c.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum SoundSpeedSpec {
+    /// A fixed c (m/s).
+    Fixed(f64),
+    /// A rule.
+    Rule(SoundSpeedRule),
+}
+
+/// Sound-speed rules.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum SoundSpeedRule {
+    /// Morris 1997 §2.4 only: c² = max(U²/δ, νU/(Lδ), |f|L/δ) with L = L_char and
+    /// U = |f|L²/(8ν).
+    Morris,
+    /// The larger of Morris's c and the c at which the acoustic step equals the viscous step,
+    /// c = (CFL_acoustic / CFL_viscous) ν / w (w the kernel width, h for the splines). At low Re
+    /// the viscous step limits anyway, so this c costs no extra steps, while it shrinks the
+    /// density variation and, in porous media, the pressure-diffusion settling time
+    /// ~ ν / (k c²) that otherwise dominates the time to steady state. The default.
+    #[default]
+    StepMatched,
+}
+
+impl Default for SoundSpeedSpec {
+    fn default() -> Self {
+        SoundSpeedSpec::Rule(SoundSpeedRule::StepMatched)
+    }
 }
 
 fn default_kernel() -> crate::KernelKind {
@@ -64,7 +99,7 @@ fn default_delta() -> f64 {
 
 impl Default for SolverSpec {
     fn default() -> Self {
-        SolverSpec { kernel: default_kernel(), h_over_dx: default_h_over_dx(), target_density_variation: default_delta() }
+        SolverSpec { kernel: default_kernel(), h_over_dx: default_h_over_dx(), target_density_variation: default_delta(), sound_speed: SoundSpeedSpec::default() }
     }
 }
 
@@ -304,6 +339,9 @@ impl SceneSpec {
         positive("run.steady_tolerance", self.run.steady_tolerance)?;
         positive("solver.h_over_dx", self.solver.h_over_dx)?;
         fraction("solver.target_density_variation", self.solver.target_density_variation)?;
+        if let SoundSpeedSpec::Fixed(c) = self.solver.sound_speed {
+            positive("solver.sound_speed", c)?;
+        }
         if self.output.series_every == 0 {
             return Err(field("output.series_every", "must be at least 1 step"));
         }
