@@ -287,22 +287,24 @@ fn print_bench(runs: &[BenchRun], order: Option<f64>, time_slope: Option<f64>) {
     let mut out = std::io::stdout().lock();
     let _ = writeln!(
         out,
-        "{:>5} {:>9} {:>8} {:>10} {:>13} {:>13} {:>10} {:>10} {:>14}",
-        "res", "particles", "steps", "wall [s]", "k [m²]", "k_ref [m²]", "rel.err", "u_linf", "p-steps/s"
+        "{:>5} {:>9} {:>8} {:>10} {:>10} {:>13} {:>13} {:>10} {:>10} {:>14} {:>14}",
+        "res", "particles", "steps", "wall [s]", "cpu [s]", "k [m²]", "k_ref [m²]", "rel.err", "u_linf", "p-steps/s", "p-steps/cpu-s"
     );
     for r in runs {
         let _ = writeln!(
             out,
-            "{:>5} {:>9} {:>8} {:>10.3} {:>13} {:>13} {:>10} {:>10} {:>14.4e}",
+            "{:>5} {:>9} {:>8} {:>10.3} {:>10} {:>13} {:>13} {:>10} {:>10} {:>14.4e} {:>14}",
             r.resolution,
             r.particles,
             r.steps,
             r.wall_s,
+            opt(r.cpu_s, |c| format!("{c:.3}")),
             opt(r.permeability_m2, |k| format!("{k:.6e}")),
             opt(r.reference_m2, |k| format!("{k:.6e}")),
             opt(r.rel_error, |e| format!("{:+.3}%", e * 100.0)),
             opt(r.profile_linf_rel, |e| format!("{:.3}%", e * 100.0)),
-            r.particle_steps_per_s
+            r.particle_steps_per_s,
+            opt(r.particle_steps_per_cpu_s, |p| format!("{p:.4e}"))
         );
     }
     if let Some(r) = runs.first() {

@@ -31,6 +31,11 @@ pub struct BenchRun {
     pub steady: bool,
     /// Wall-clock time of the time loop (s).
     pub wall_s: f64,
+    /// CPU time of the whole process during the time loop (s; all threads; Linux only).
+    pub cpu_s: Option<f64>,
+    /// (fluid + wall particles) × steps / cpu_s: throughput per CPU-second, comparable
+    /// across loaded machines and with single-threaded codes.
+    pub particle_steps_per_cpu_s: Option<f64>,
     /// Wall-clock time of seeding and solver set-up (s).
     pub setup_s: f64,
     /// Rayon worker threads used.
@@ -68,9 +73,10 @@ fn run_dim<const D: usize>(case: BenchCase, resolution: usize) -> Result<BenchRu
     let t0 = Instant::now();
     let mut prepared = prepare::<D>(&spec)?;
     let setup_s = t0.elapsed().as_secs_f64();
-    let t1 = Instant::now();
+    let (t1, c1) = (Instant::now(), process_cpu_seconds());
     let summary = prepared.simulation.run(stop_rule(&spec), |_| {})?;
     let wall_s = t1.elapsed().as_secs_f64();
+    let cpu_s = c1.zip(process_cpu_seconds()).map(|(a, b)| b - a);
     let sim = &prepared.simulation;
     let seeding = &prepared.layout.seeding;
     let walls = seeding.walls.as_ref().map_or(0, Vec::len);
@@ -96,6 +102,8 @@ fn run_dim<const D: usize>(case: BenchCase, resolution: usize) -> Result<BenchRu
         t_final_s: summary.time,
         steady: summary.steady,
         wall_s,
+        cpu_s,
+        particle_steps_per_cpu_s: cpu_s.filter(|c| *c > 0.0).map(|c| particles as f64 * summary.steps as f64 / c),
         setup_s,
         threads,
         permeability_m2: summary.permeability,
@@ -108,6 +116,18 @@ fn run_dim<const D: usize>(case: BenchCase, resolution: usize) -> Result<BenchRu
         sound_speed_m_per_s: summary.sound_speed,
         max_density_deviation: summary.max_density_deviation,
     })
+}
+
+/// User + system CPU time of this process (s) from `/proc/self/stat` (fields 14–15, in
+/// USER_HZ = 100 ticks/s, fixed by the Linux ABI); `None` where that file does not exist.
+pub fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The command name (field 2) may contain spaces; fields after it start past the last ')'.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let mut fields = rest.split_whitespace().skip(11);
+    let utime: f64 = fields.next()?.parse().ok()?;
+    let stime: f64 = fields.next()?.parse().ok()?;
+    Some((utime + stime) / 100.0)
 }
 
 /// Observed order of convergence: −slope of the least-squares line through
@@ -149,5 +169,17 @@ mod tests {
         let pts: Vec<(f64, f64)> = [10.0f64, 20.0, 40.0].iter().map(|&n| (n.ln(), (3.0 * n.powf(-2.0)).ln())).collect();
         assert!((least_squares_slope(&pts).unwrap() + 2.0).abs() < 1e-12);
         assert!(least_squares_slope(&pts[..1]).is_none());
+    }
+
+    #[test]
+    fn cpu_time_is_read_and_grows() {
+        if let Some(a) = process_cpu_seconds() {
+            let mut x = 0.0f64;
+            for i in 0..20_000_000 {
+                x += (i as f64).sqrt();
+            }
+            assert!(x > 0.0);
+            assert!(process_cpu_seconds().unwrap() >= a);
+        }
     }
 }
