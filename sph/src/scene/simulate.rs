@@ -2,14 +2,15 @@
 //! its seeded particles, and the stopping rule.
 
 use super::layout::{layout, Layout, SceneError};
-use super::spec::SceneSpec;
-use crate::{Domain, SimConfig, Simulation, SoundSpeed, SteadyRule, StopRule, WallParticles};
+use super::spec::{SceneSpec, SoundSpeedRule, SoundSpeedSpec};
+use crate::sound_speed::{morris_sound_speed, FlowScales};
+use crate::{Cfl, Domain, SimConfig, Simulation, SoundSpeed, SteadyRule, StopRule, WallParticles};
 
 /// Safety limit on steps when a scene gives neither `run.max_steps` nor `run.max_time`.
 pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
 
 /// The solver configuration of a scene: fluid, body force along x, Δx, kernel, the box (min 0,
-/// max = size), the automatic Morris sound speed with L = L_char, and the scene's stop rule.
+/// max = size), the sound speed of [`sound_speed`] and the scene's stop rule.
 pub fn sim_config(spec: &SceneSpec) -> SimConfig {
     let d = spec.dimension;
     let mut body_force = vec![0.0; d];
@@ -22,16 +23,38 @@ pub fn sim_config(spec: &SceneSpec) -> SimConfig {
         h_over_dx: spec.solver.h_over_dx,
         kernel: spec.solver.kernel,
         domain: Some(Domain { min: vec![0.0; d], max: spec.domain.size.clone(), periodic: spec.domain.periodic.clone() }),
-        sound_speed: SoundSpeed::Auto { reference_length: Some(spec.characteristic_length()), reference_velocity: None },
+        sound_speed: SoundSpeed::Fixed(sound_speed(spec)),
         target_density_variation: spec.solver.target_density_variation,
         stop: stop_rule(spec),
         ..Default::default()
     }
 }
 
+/// The scene's sound speed c (m/s), see [`SoundSpeedRule`]. Morris's bound uses L = L_char and
+/// U = |f| L²/(8ν) (the plane-Poiseuille peak for a pore of size L, an upper bound).
+pub fn sound_speed(spec: &SceneSpec) -> f64 {
+    let rule = match spec.solver.sound_speed {
+        SoundSpeedSpec::Fixed(c) => return c,
+        SoundSpeedSpec::Rule(r) => r,
+    };
+    let nu = spec.fluid.viscosity / spec.fluid.density;
+    let (l, f) = (spec.characteristic_length(), spec.driving.body_force);
+    let scales = FlowScales { length: l, velocity: f * l * l / (8.0 * nu), force: f, nu };
+    let morris = morris_sound_speed(&scales, spec.solver.target_density_variation);
+    match rule {
+        SoundSpeedRule::Morris => morris,
+        SoundSpeedRule::StepMatched => {
+            let cfl = Cfl::default();
+            let width = spec.solver.kernel.width(spec.solver.h_over_dx * spec.spacing());
+            morris.max(cfl.acoustic / cfl.viscous * nu / width)
+        }
+    }
+}
+
 /// Steady state (tolerance from the scene, the solver's default window) or the scene's step /
 /// time limit; [`DEFAULT_MAX_STEPS`] when neither limit is given.
 pub fn stop_rule(spec: &SceneSpec) -> StopRule {
+    // Without any limit a scene that never settles would run forever.
     let max_steps = match (spec.run.max_steps, spec.run.max_time) {
         (None, None) => Some(DEFAULT_MAX_STEPS),
         (s, _) => s,
@@ -39,7 +62,7 @@ pub fn stop_rule(spec: &SceneSpec) -> StopRule {
     StopRule {
         end_time: spec.run.max_time,
         max_steps,
-        steady: Some(SteadyRule { tolerance: spec.run.steady_tolerance, window: None }),
+        steady: spec.run.stop_at_steady.then_some(SteadyRule { tolerance: spec.run.steady_tolerance, window: None }),
     }
 }
 
