@@ -12,7 +12,7 @@
 //!    m(p + o)). The wall voxel is the first voxel centre on the solid side of it: p itself if
 //!    p is already on the solid side, else its neighbour p ± o towards the solid.
 
-use super::deriche::gradient;
+use super::deriche::{gradient, Gradient};
 use super::histogram::Histogram;
 use super::otsu::otsu_threshold;
 use super::{as_f32, PoreIs, SegmentError};
@@ -70,14 +70,13 @@ pub struct WallStats {
 }
 
 /// Detects pore walls in `samples` (see the module doc for the steps).
+///
+/// Memory: 5 bytes per voxel (|∇I| and the quantised gradient direction) plus three boolean
+/// masks, and the gradient of one z slab at a time (see [`SLAB_BUDGET_BYTES`]).
 pub fn detect_walls(samples: &Samples, params: &EdgeParams) -> Result<Walls, SegmentError> {
     let dims = samples.dims();
-    let g = gradient(&as_f32(samples), params.alpha)?;
-    let mag: Vec<f32> = (g.gx.as_slice(), g.gy.as_slice(), g.gz.as_slice())
-        .into_par_iter()
-        .map(|(x, y, z)| (x * x + y * y + z * z).sqrt())
-        .collect();
-    let candidate = non_maximum_suppression(dims, &g, &mag);
+    let (mag, dir) = slabbed_magnitude_and_direction(samples, params.alpha, SLAB_BUDGET_BYTES)?;
+    let candidate = non_maximum_suppression(dims, &mag, &dir);
     let cand_mag: Vec<f32> = mag.par_iter().zip(&candidate).filter(|(_, &c)| c).map(|(&m, _)| m).collect();
     if cand_mag.is_empty() {
         return Err(SegmentError::Constant { value: samples.value_f64(0) });
@@ -93,7 +92,7 @@ pub fn detect_walls(samples: &Samples, params: &EdgeParams) -> Result<Walls, Seg
         return Err(SegmentError::Parameter(format!("hysteresis thresholds need 0 ≤ low ≤ high, got low {low}, high {high}")));
     }
     let edges = hysteresis(dims, &mag, &candidate, high, low);
-    let walls = wall_side(dims, &g, &mag, &edges, params.pore_is);
+    let walls = wall_side(dims, &mag, &dir, &edges, params.pore_is);
     let stats = WallStats {
         alpha: params.alpha,
         high,
@@ -109,25 +108,83 @@ pub fn detect_walls(samples: &Samples, params: &EdgeParams) -> Result<Walls, Seg
     })
 }
 
-/// Nearest 26-neighbour offset (dz, dy, dx) to the gradient direction at `i`; zero for g = 0.
-#[inline]
-fn offset(g: &super::deriche::Gradient, i: usize) -> [i64; 3] {
-    let (x, y, z) = (g.gx.as_slice()[i], g.gy.as_slice()[i], g.gz.as_slice()[i]);
-    let n = (x * x + y * y + z * z).sqrt();
-    if n == 0.0 {
-        return [0, 0, 0];
+/// Memory for the gradient of one z slab (four f32 copies of the slab). Volumes whose whole
+/// gradient fits are done in one piece; larger ones in z slabs with a margin on both sides.
+pub const SLAB_BUDGET_BYTES: usize = 512 << 20;
+
+/// |∇I| and direction codes of the whole volume, computed slab by slab along z. Each slab is
+/// padded by m = ⌈30/α⌉ slices on both sides, so the recursive filters' truncation at the slab
+/// ends weighs r^m = e^(−30) ≈ 1e-13 of the signal: the result equals the one-piece gradient to
+/// f32 rounding.
+pub(crate) fn slabbed_magnitude_and_direction(
+    samples: &Samples,
+    alpha: f64,
+    budget_bytes: usize,
+) -> Result<(Vec<f32>, Vec<u8>), SegmentError> {
+    let d = samples.dims();
+    let margin = (30.0 / alpha).ceil().max(2.0) as usize;
+    let fit = budget_bytes / (16 * d.slice_len()).max(1);
+    if fit >= d.nz {
+        return Ok(magnitude_and_direction(gradient(as_f32(samples), alpha)?));
     }
-    [(z / n).round() as i64, (y / n).round() as i64, (x / n).round() as i64]
+    let core = fit.saturating_sub(2 * margin).max(margin);
+    let slice = d.slice_len();
+    let (mut mag, mut dir) = (vec![0.0f32; d.len()], vec![13u8; d.len()]);
+    for z0 in (0..d.nz).step_by(core) {
+        let z1 = (z0 + core).min(d.nz);
+        let (lo, hi) = (z0.saturating_sub(margin), (z1 + margin).min(d.nz));
+        let (m, c) = magnitude_and_direction(gradient(slab_f32(samples, lo, hi), alpha)?);
+        let (a, b) = ((z0 - lo) * slice, (z1 - lo) * slice);
+        mag[z0 * slice..z1 * slice].copy_from_slice(&m[a..b]);
+        dir[z0 * slice..z1 * slice].copy_from_slice(&c[a..b]);
+    }
+    Ok((mag, dir))
 }
 
-/// Linear index of (z, y, x) + `o`, clamped to the grid (replicated border).
+/// Slices `lo..hi` of `samples` as f32.
+fn slab_f32(samples: &Samples, lo: usize, hi: usize) -> Grid<f32> {
+    let d = samples.dims();
+    let dims = Dims::new(hi - lo, d.ny, d.nx).expect("non-empty slab");
+    let range = lo * d.slice_len()..hi * d.slice_len();
+    let data: Vec<f32> = match samples {
+        Samples::U8(g) => g.as_slice()[range].par_iter().map(|&v| v as f32).collect(),
+        Samples::U16(g) => g.as_slice()[range].par_iter().map(|&v| v as f32).collect(),
+        Samples::F32(g) => g.as_slice()[range].to_vec(),
+    };
+    Grid::from_vec(dims, data).expect("slab length")
+}
+
+/// |∇I| and the nearest 26-neighbour direction of ∇I, coded as `9(oz+1) + 3(oy+1) + (ox+1)`
+/// (13 = no direction, for ∇I = 0). Consumes the gradient to free it.
+fn magnitude_and_direction(g: Gradient) -> (Vec<f32>, Vec<u8>) {
+    (g.gx.as_slice(), g.gy.as_slice(), g.gz.as_slice())
+        .into_par_iter()
+        .map(|(&x, &y, &z)| {
+            let n = (x * x + y * y + z * z).sqrt();
+            if n == 0.0 {
+                return (0.0, 13);
+            }
+            let c = |v: f32| ((v / n).round() as i64 + 1) as u8;
+            (n, 9 * c(z) + 3 * c(y) + c(x))
+        })
+        .unzip()
+}
+
+/// The offset (dz, dy, dx) of a direction code.
+#[inline]
+fn offset(code: u8) -> [i64; 3] {
+    let c = code as i64;
+    [c / 9 - 1, (c / 3) % 3 - 1, c % 3 - 1]
+}
+
+/// Linear index of (z, y, x) + `sign`·`o`, clamped to the grid (replicated border).
 #[inline]
 fn shifted(d: Dims, (z, y, x): (usize, usize, usize), o: [i64; 3], sign: i64) -> usize {
     let c = |v: usize, dv: i64, n: usize| (v as i64 + sign * dv).clamp(0, n as i64 - 1) as usize;
     d.index(c(z, o[0], d.nz), c(y, o[1], d.ny), c(x, o[2], d.nx))
 }
 
-fn non_maximum_suppression(d: Dims, g: &super::deriche::Gradient, mag: &[f32]) -> Vec<bool> {
+fn non_maximum_suppression(d: Dims, mag: &[f32], dir: &[u8]) -> Vec<bool> {
     (0..d.len())
         .into_par_iter()
         .map(|i| {
@@ -135,7 +192,7 @@ fn non_maximum_suppression(d: Dims, g: &super::deriche::Gradient, mag: &[f32]) -
             if m <= 0.0 {
                 return false;
             }
-            let o = offset(g, i);
+            let o = offset(dir[i]);
             let p = d.coords(i);
             m > mag[shifted(d, p, o, -1)] && m >= mag[shifted(d, p, o, 1)]
         })
@@ -166,7 +223,7 @@ fn hysteresis(d: Dims, mag: &[f32], candidate: &[bool], high: f64, low: f64) -> 
     edge
 }
 
-fn wall_side(d: Dims, g: &super::deriche::Gradient, mag: &[f32], edges: &[bool], pore_is: PoreIs) -> Vec<bool> {
+fn wall_side(d: Dims, mag: &[f32], dir: &[u8], edges: &[bool], pore_is: PoreIs) -> Vec<bool> {
     // The gradient points towards brighter voxels; solid is bright when pores are dark.
     let towards_solid: i64 = match pore_is {
         PoreIs::Dark => 1,
@@ -174,7 +231,7 @@ fn wall_side(d: Dims, g: &super::deriche::Gradient, mag: &[f32], edges: &[bool],
     };
     let mut walls = vec![false; d.len()];
     for (i, _) in edges.iter().enumerate().filter(|(_, &e)| e) {
-        let o = offset(g, i);
+        let o = offset(dir[i]);
         let p = d.coords(i);
         let (mm, m0, mp) = (mag[shifted(d, p, o, -1)] as f64, mag[i] as f64, mag[shifted(d, p, o, 1)] as f64);
         let curv = mm - 2.0 * m0 + mp;
@@ -184,4 +241,24 @@ fn wall_side(d: Dims, g: &super::deriche::Gradient, mag: &[f32], edges: &[bool],
         walls[w] = true;
     }
     walls
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slabs_give_the_one_piece_gradient() {
+        // 60 z slices of a pseudo-random texture. At α = 3 the margin is 10 slices; a budget of
+        // 12 slices gives cores of 10 (the minimum, one margin), i.e. six slabs of ≤ 30 slices.
+        // (With a 1-slice margin this test fails: the comparison sees truncation.)
+        let d = Dims::new(60, 9, 7).unwrap();
+        let img = Samples::U8(Grid::from_fn(d, |z, y, x| ((z * 37 + y * 101 + x * 53) * 2654435761usize % 251) as u8));
+        let (m1, c1) = slabbed_magnitude_and_direction(&img, 3.0, usize::MAX).unwrap();
+        let (m2, c2) = slabbed_magnitude_and_direction(&img, 3.0, 12 * 16 * d.slice_len()).unwrap();
+        let max = m1.iter().cloned().fold(0.0, f32::max);
+        // Truncation weight e^-30 ≈ 1e-13; what remains is f32 rounding of the recursions.
+        assert!(m1.iter().zip(&m2).all(|(a, b)| (a - b).abs() <= 1e-5 * max));
+        assert_eq!(c1, c2);
+    }
 }
