@@ -16,7 +16,7 @@ pub struct Args {
     /// Output raw volume (uint8, 1 = pore, 0 = solid); the sidecar goes next to it as <stem>.json.
     #[arg(short, long, global = true, value_name = "OUT.raw")]
     pub output: Option<PathBuf>,
-    /// Voxel edge length in metres, written to the sidecar (default 1e-6 m).
+    /// Voxel edge length in metres, written to the sidecar.
     #[arg(long, global = true, default_value_t = 1e-6)]
     pub voxel_size: f64,
 }

@@ -13,7 +13,7 @@ use serde_json::json;
 pub struct Blobs {
     /// Box shape `[nz, ny, nx]`, voxels.
     pub dims: [usize; 3],
-    /// Target porosity in [0, 1]; met to within one voxel (exact quantile threshold).
+    /// Target porosity in [0, 1]; met exactly (quantile threshold) unless filtered values tie.
     pub porosity: f64,
     /// Blob size control as in porespy: σ = mean(dims) / (40 · blobiness) voxels; larger
     /// blobiness gives smaller, more numerous blobs.
@@ -33,7 +33,9 @@ pub fn blobs(p: &Blobs) -> Result<Sample, GenerateError> {
     }
     let sigma = (dims.nz + dims.ny + dims.nx) as f64 / 3.0 / (40.0 * p.blobiness);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(p.seed);
-    let mut field: Vec<f32> = (0..dims.len()).map(|_| rng.random::<f32>()).collect();
+    // Centred noise: the filtered field then clusters around 0, where f32 is fine-grained, not
+    // around 0.5 (ulp 6e-8), where a 512³ field has so many ties that the threshold misses φ.
+    let mut field: Vec<f32> = (0..dims.len()).map(|_| rng.random::<f32>() - 0.5).collect();
     gaussian_filter(&mut field, dims, sigma);
     // The k smallest values become pore: k = round(φ N) voxels exactly (ties have probability 0).
     let k = (p.porosity * dims.len() as f64).round() as usize;
@@ -49,7 +51,7 @@ pub fn blobs(p: &Blobs) -> Result<Sample, GenerateError> {
         kind: "blobs",
         parameters: json!({
             "dims": p.dims, "target_porosity": p.porosity, "blobiness": p.blobiness, "sigma_voxels": sigma,
-            "seed": p.seed, "rng": "xoshiro256++ (rand 0.10), uniform [0,1) noise",
+            "seed": p.seed, "rng": "xoshiro256++ (rand 0.10), uniform noise on [-0.5, 0.5)",
             "filter": "gaussian, truncate 4 sigma, reflect boundaries (scipy.ndimage conventions)",
         }),
         analytic: None,
