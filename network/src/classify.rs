@@ -247,7 +247,7 @@ fn measure(labels: &Labels) -> Vec<Component> {
                     let mut x0 = 0usize;
                     while x0 < row.len() {
                         let id = row[x0];
-                        let x1 = x0 + row[x0..].iter().position(|&v| v != id).unwrap_or(row.len() - x0) - 1;
+                        let x1 = x0 + run_length(&row[x0..], id) - 1;
                         if id != 0 {
                             let acc = if id > old_max {
                                 &mut dense[(id - old_max - 1) as usize]
@@ -290,6 +290,21 @@ fn measure(labels: &Labels) -> Vec<Component> {
             Component { id: i as u32 + 1, voxels: a.voxels, bbox: BoundingBox { min: a.min, max: a.max }, faces: Faces(faces) }
         })
         .collect()
+}
+
+/// Length of the leading run of `id` in `s` (≥ 1 when `s[0] == id`); compares 8 labels at a
+/// time (one SIMD compare) through long runs.
+#[inline]
+fn run_length(s: &[u32], id: u32) -> usize {
+    let same = [id; 8];
+    let mut n = 0;
+    for c in s.chunks_exact(8) {
+        if c != same {
+            break;
+        }
+        n += 8;
+    }
+    n + s[n..].iter().position(|&v| v != id).unwrap_or(s.len() - n)
 }
 
 #[cfg(test)]

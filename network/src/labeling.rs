@@ -351,7 +351,23 @@ fn scan_slab(mask: &[bool], out: &mut [u32], dims: Dims, nzs: usize, connectivit
 /// The first run of `true` at or after `start`: `(x0, x1)` inclusive.
 #[inline]
 fn next_run(row: &[bool], start: usize) -> Option<(usize, usize)> {
-    let x0 = start + row.get(start..)?.iter().position(|&b| b)?;
-    let len = row[x0..].iter().position(|&b| !b).unwrap_or(row.len() - x0);
+    let x0 = start + first_where(&row[start.min(row.len())..], true)?;
+    let len = first_where(&row[x0..], false).unwrap_or(row.len() - x0);
     Some((x0, x0 + len - 1))
+}
+
+/// Index of the first element equal to `value`. Skips 8 elements at a time (one 8-byte
+/// compare) over the long uniform stretches that make up most of a segmented image.
+#[inline]
+fn first_where(s: &[bool], value: bool) -> Option<usize> {
+    let other = [!value; 8];
+    let mut chunks = s.chunks_exact(8);
+    let mut skipped = 0;
+    for c in chunks.by_ref() {
+        if c != other {
+            break;
+        }
+        skipped += 8;
+    }
+    s[skipped..].iter().position(|&b| b == value).map(|i| skipped + i)
 }

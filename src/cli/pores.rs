@@ -82,7 +82,12 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let solid = solid.map(|(c, _)| c);
     spinner.finish_and_clear();
 
-    let porosity = mask.fraction_true();
+    // Count pore voxels from the classification when there is one: saves a pass over the mask.
+    let porosity = match (&pore, &solid) {
+        (Some(p), _) => p.phase.fraction,
+        (None, Some(s)) => (s.dims.len() as u64 - s.phase.voxels) as f64 / s.dims.len() as f64,
+        (None, None) => mask.fraction_true(),
+    };
     let report = Report { image: &args.image, voxel_size_m, connectivity, porosity, pore: pore.as_ref(), solid: solid.as_ref() };
     match args.json.as_deref() {
         Some(p) if p == Path::new("-") => println!("{}", serde_json::to_string_pretty(&report.json())?),
