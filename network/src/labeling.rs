@@ -6,20 +6,21 @@
 //!
 //! Algorithm: slab-parallel two-pass union-find over x-runs.
 //! 1. The z axis is cut into slabs, one rayon task each. A slab is scanned plane by plane, row by
-//!    row; every maximal run of phase voxels along x gets a provisional label from the runs it
-//!    touches in the already-scanned neighbour rows (which rows and how far the touch reaches
-//!    depends on the connectivity, see [`NeighbourRow`]). Touching runs with different labels are
-//!    merged in a slab-local union-find whose root is always the smallest label, so local
-//!    components come out numbered in C order of their first voxel.
-//! 2. The slabs are stitched: each voxel of a slab's first plane is united (global union-find,
-//!    root = smallest id) with its neighbours in the previous slab's last plane.
+//!    row, into maximal runs of phase voxels along x; each run gets a provisional label from the
+//!    runs it touches in the already-scanned neighbour rows (which rows and how far the touch
+//!    reaches depends on the connectivity, see [`NeighbourRow`]). Touching runs with different
+//!    labels are merged in a slab-local union-find whose root is always the smallest label, so
+//!    local components come out numbered in C order of their first voxel.
+//! 2. The slabs are stitched: the runs of each slab's first plane are united (global union-find,
+//!    root = smallest id) with the touching runs of the previous slab's last plane.
 //! 3. Roots are numbered in increasing global id, which is the C order of first voxels because
-//!    slabs follow z and local ids follow C order within a slab. A per-slab lookup table then
-//!    rewrites the provisional labels in place, in parallel.
+//!    slabs follow z and local ids follow C order within a slab. The label volume is then written
+//!    once, run by run, in parallel per slab.
 //!
-//! Memory: the 4-byte label per voxel, the runs of two planes per slab and the union-find arrays
-//! (one `u32` per provisional label). No per-voxel graph nodes. Time: O(N) plus a near-constant
-//! union-find factor; the x-run formulation visits each run, not each voxel, in the merge logic.
+//! Memory: the 4-byte label per voxel, 12 bytes per run (a few MB for a segmented rock; at worst,
+//! for salt-and-pepper noise, about 3 bytes per voxel) and one `u32` per provisional label in
+//! the union-finds. No per-voxel graph nodes. Time: O(N) for the run scan and the write, plus a
+//! near-constant union-find factor per touching run pair.
 
 use crate::grid::{Dims, Grid};
 use rayon::prelude::*;
@@ -124,16 +125,35 @@ struct Run {
     label: u32,
 }
 
-/// The runs of one plane, row by row: row `y` is `runs[row_start[y]..row_start[y + 1]]`.
-#[derive(Default)]
-struct PlaneRuns {
+/// The runs of a slab, row by row: row `r = z · ny + y` (z local to the slab) is
+/// `runs[row_start[r]..row_start[r + 1]]`.
+struct SlabRuns {
     runs: Vec<Run>,
     row_start: Vec<usize>,
 }
 
-impl PlaneRuns {
-    fn row(&self, y: usize) -> &[Run] {
-        &self.runs[self.row_start[y]..self.row_start[y + 1]]
+impl SlabRuns {
+    fn row(&self, r: usize) -> &[Run] {
+        &self.runs[self.row_start[r]..self.row_start[r + 1]]
+    }
+}
+
+/// Calls `touch(i, j)` for every run `a[i]` of one row that touches a run `b[j]` of an earlier
+/// neighbour row, i.e. `b[j]` overlaps `[x0 − reach, x1 + reach]`. Linear merge of two sorted
+/// run lists.
+#[inline]
+fn touching_runs(a: &[Run], b: &[Run], reach: u32, mut touch: impl FnMut(usize, usize)) {
+    let mut p = 0;
+    for (i, r) in a.iter().enumerate() {
+        while p < b.len() && b[p].x1 + reach < r.x0 {
+            p += 1;
+        }
+        for (j, q) in b[p..].iter().enumerate() {
+            if q.x0 > r.x1 + reach {
+                break;
+            }
+            touch(i, p + j);
+        }
     }
 }
 
@@ -191,8 +211,9 @@ impl UnionFind {
     }
 }
 
-/// Result of scanning one slab: provisional label → slab-local component number (1-based).
+/// Result of scanning one slab: its runs and provisional label → slab-local component number.
 struct SlabScan {
+    runs: SlabRuns,
     local: Vec<u32>,
     components: u32,
 }
@@ -203,26 +224,16 @@ struct SlabScan {
 /// in C order of each component's first voxel, whatever the thread count.
 pub fn label(mask: &Grid<bool>, connectivity: Connectivity) -> Labels {
     let dims = mask.dims();
-    let plane = dims.slice_len();
+    let (ny, plane) = (dims.ny, dims.slice_len());
     let slabs = slab_bounds(dims.nz, rayon::current_num_threads());
-    let mut labels = vec![0u32; dims.len()];
+    let m = mask.as_slice();
 
     // Pass 1: each slab on its own.
-    let mut chunks: Vec<&mut [u32]> = Vec::with_capacity(slabs.len());
-    let mut rest = labels.as_mut_slice();
-    for &(z0, z1) in &slabs {
-        let (head, tail) = rest.split_at_mut((z1 - z0) * plane);
-        chunks.push(head);
-        rest = tail;
-    }
-    let m = mask.as_slice();
-    let scans: Vec<SlabScan> = chunks
-        .into_par_iter()
-        .zip(slabs.par_iter())
-        .map(|(out, &(z0, z1))| scan_slab(&m[z0 * plane..z1 * plane], out, dims, z1 - z0, connectivity))
-        .collect();
+    let scans: Vec<SlabScan> =
+        slabs.par_iter().map(|&(z0, z1)| scan_slab(&m[z0 * plane..z1 * plane], dims, z1 - z0, connectivity)).collect();
 
-    // Pass 2: stitch slab boundaries in a global union-find over slab-local components.
+    // Pass 2: stitch slab boundaries in a global union-find over slab-local components: runs of
+    // a slab's first plane against the runs of the previous slab's last plane.
     let mut offset = Vec::with_capacity(scans.len());
     let mut total = 0u32;
     for s in &scans {
@@ -230,56 +241,45 @@ pub fn label(mask: &Grid<bool>, connectivity: Connectivity) -> Labels {
         total += s.components;
     }
     let mut global = UnionFind::new(total as usize + 1);
-    for s in 1..slabs.len() {
-        let z = slabs[s].0;
-        let below = |i: usize| offset[s - 1] + scans[s - 1].local[labels[i] as usize];
-        let here = |i: usize| offset[s] + scans[s].local[labels[i] as usize];
-        for y in 0..dims.ny {
-            for x in 0..dims.nx {
-                let i = dims.index(z, y, x);
-                if !m[i] {
+    for s in 1..scans.len() {
+        let (here, below) = (&scans[s], &scans[s - 1]);
+        let last = (slabs[s - 1].1 - slabs[s - 1].0 - 1) * ny;
+        for y in 0..ny {
+            for nr in connectivity.backward_rows().iter().filter(|nr| nr.dz < 0) {
+                let yy = y as i64 + nr.dy as i64;
+                if yy < 0 || yy >= ny as i64 {
                     continue;
                 }
-                let mut a = global.find(here(i));
-                for dy in -1i32..=1 {
-                    for dx in -1i32..=1 {
-                        if !connectivity.contains(-1, dy, dx) {
-                            continue;
-                        }
-                        let (ny, nx) = (y as i64 + dy as i64, x as i64 + dx as i64);
-                        if ny < 0 || nx < 0 || ny >= dims.ny as i64 || nx >= dims.nx as i64 {
-                            continue;
-                        }
-                        let j = dims.index(z - 1, ny as usize, nx as usize);
-                        if m[j] {
-                            let b = global.find(below(j));
-                            if b != a {
-                                a = global.union_roots(a, b);
-                            }
-                        }
+                let (a, b) = (here.runs.row(y), below.runs.row(last + yy as usize));
+                touching_runs(a, b, nr.reach, |i, j| {
+                    let ra = global.find(offset[s] + here.local[a[i].label as usize]);
+                    let rb = global.find(offset[s - 1] + below.local[b[j].label as usize]);
+                    if ra != rb {
+                        global.union_roots(ra, rb);
                     }
-                }
+                });
             }
         }
     }
 
-    // Pass 3: final ids in C order of first voxel, rewritten in place per slab.
+    // Pass 3: final ids in C order of first voxel, written run by run, in parallel per slab.
     let (final_id, count) = global.number_sets();
-    let tables: Vec<Vec<u32>> = scans
-        .iter()
-        .zip(&offset)
-        .map(|(s, &off)| s.local.iter().map(|&c| if c == 0 { 0 } else { final_id[(off + c) as usize] }).collect())
-        .collect();
-    labels
-        .par_chunks_mut(plane)
-        .enumerate()
-        .for_each(|(z, out)| {
-            let s = slabs.partition_point(|&(_, z1)| z1 <= z);
-            let table = &tables[s];
-            for v in out.iter_mut() {
-                *v = table[*v as usize];
+    let mut labels = vec![0u32; dims.len()];
+    let mut chunks: Vec<&mut [u32]> = Vec::with_capacity(slabs.len());
+    let mut rest = labels.as_mut_slice();
+    for &(z0, z1) in &slabs {
+        let (head, tail) = rest.split_at_mut((z1 - z0) * plane);
+        chunks.push(head);
+        rest = tail;
+    }
+    chunks.into_par_iter().zip(scans.par_iter().zip(&offset)).for_each(|(out, (scan, &off))| {
+        for r in 0..scan.runs.row_start.len() - 1 {
+            for run in scan.runs.row(r) {
+                let id = final_id[(off + scan.local[run.label as usize]) as usize];
+                out[r * dims.nx + run.x0 as usize..=r * dims.nx + run.x1 as usize].fill(id);
             }
-        });
+        }
+    });
     Labels { grid: Grid::from_vec(dims, labels).expect("length matches dims"), count }
 }
 
@@ -289,63 +289,57 @@ fn slab_bounds(nz: usize, threads: usize) -> Vec<(usize, usize)> {
     (0..n).map(|s| (s * nz / n, (s + 1) * nz / n)).collect()
 }
 
-/// Scans slab `mask` (`nzs` planes of `dims`) into provisional labels in `out`.
-fn scan_slab(mask: &[bool], out: &mut [u32], dims: Dims, nzs: usize, connectivity: Connectivity) -> SlabScan {
+/// Scans slab `mask` (`nzs` planes of `dims`) into runs with provisional labels.
+fn scan_slab(mask: &[bool], dims: Dims, nzs: usize, connectivity: Connectivity) -> SlabScan {
     let (ny, nx) = (dims.ny, dims.nx);
-    let plane = dims.slice_len();
-    let neighbour_rows = connectivity.backward_rows();
     let mut uf = UnionFind::new(1);
-    let mut prev = PlaneRuns::default();
-    let mut cur = PlaneRuns::default();
-    let mut cursor = [0usize; 4];
+    let mut runs = SlabRuns { runs: Vec::new(), row_start: Vec::with_capacity(nzs * ny + 1) };
+    let mut row_labels: Vec<u32> = Vec::new();
     for z in 0..nzs {
-        cur.runs.clear();
-        cur.row_start.clear();
         for y in 0..ny {
-            cur.row_start.push(cur.runs.len());
-            let row_off = z * plane + y * nx;
-            let row = &mask[row_off..row_off + nx];
-            cursor.iter_mut().for_each(|c| *c = 0);
+            let r = z * ny + y;
+            let start = runs.runs.len();
+            runs.row_start.push(start);
+            let row = &mask[r * nx..(r + 1) * nx];
             let mut x = 0usize;
             while let Some((x0, x1)) = next_run(row, x) {
                 x = x1 + 1;
-                let (rx0, rx1) = (x0 as u32, x1 as u32);
-                let mut lab = 0u32;
-                for (k, nr) in neighbour_rows.iter().enumerate() {
-                    let yy = y as i64 + nr.dy as i64;
-                    if yy < 0 || yy >= ny as i64 || (nr.dz < 0 && z == 0) {
-                        continue;
-                    }
-                    let runs = if nr.dz == 0 {
-                        // Row y−1 of the current plane: already complete.
-                        &cur.runs[cur.row_start[yy as usize]..cur.row_start[yy as usize + 1]]
+                runs.runs.push(Run { x0: x0 as u32, x1: x1 as u32, label: 0 });
+            }
+            // Provisional labels from the touching runs of earlier rows (all complete).
+            let current = &runs.runs[start..];
+            row_labels.clear();
+            row_labels.resize(current.len(), 0);
+            for nr in connectivity.backward_rows() {
+                let yy = y as i64 + nr.dy as i64;
+                if yy < 0 || yy >= ny as i64 || (nr.dz < 0 && z == 0) {
+                    continue;
+                }
+                let nb = ((z as i64 + nr.dz as i64) as usize) * ny + yy as usize;
+                let earlier = &runs.runs[runs.row_start[nb]..runs.row_start[nb + 1]];
+                touching_runs(current, earlier, nr.reach, |i, j| {
+                    let root = uf.find(earlier[j].label);
+                    let lab = row_labels[i];
+                    row_labels[i] = if lab == 0 {
+                        root
                     } else {
-                        prev.row(yy as usize)
-                    };
-                    let p = &mut cursor[k];
-                    while *p < runs.len() && runs[*p].x1 + nr.reach < rx0 {
-                        *p += 1;
-                    }
-                    for r in &runs[*p..] {
-                        if r.x0 > rx1 + nr.reach {
-                            break;
+                        let lab = uf.find(lab);
+                        if lab == root {
+                            root
+                        } else {
+                            uf.union_roots(lab, root)
                         }
-                        let root = uf.find(r.label);
-                        lab = if lab == 0 || lab == root { root } else { uf.union_roots(lab, root) };
-                    }
-                }
-                if lab == 0 {
-                    lab = uf.push();
-                }
-                cur.runs.push(Run { x0: rx0, x1: rx1, label: lab });
-                out[row_off + x0..=row_off + x1].fill(lab);
+                    };
+                });
+            }
+            for (run, &lab) in runs.runs[start..].iter_mut().zip(row_labels.iter()) {
+                run.label = if lab == 0 { uf.push() } else { lab };
             }
         }
-        cur.row_start.push(cur.runs.len());
-        std::mem::swap(&mut prev, &mut cur);
     }
+    runs.row_start.push(runs.runs.len());
     let (local, components) = uf.number_sets();
-    SlabScan { local, components }
+    SlabScan { runs, local, components }
 }
 
 /// The first run of `true` at or after `start`: `(x0, x1)` inclusive.
