@@ -67,7 +67,11 @@ impl Volume {
     pub fn pore_mask(&self) -> Option<Grid<bool>> {
         let pv = self.pore_value?;
         Some(match &self.samples {
-            Samples::U8(g) => g.map(|&v| v as f64 == pv),
+            // Compare in the sample type (vectorises); a non-integer pore value matches nothing.
+            Samples::U8(g) => match u8::try_from(pv as i64).ok().filter(|&p| p as f64 == pv) {
+                Some(p) => g.map(|&v| v == p),
+                None => g.map(|_| false),
+            },
             Samples::U16(g) => g.map(|&v| v as f64 == pv),
             Samples::F32(g) => g.map(|&v| v as f64 == pv),
         })

@@ -226,7 +226,7 @@ fn measure(labels: &Labels) -> Vec<Component> {
     let bounds: Vec<(usize, usize)> = (0..nslabs).map(|s| (s * dims.nz / nslabs, (s + 1) * dims.nz / nslabs)).collect();
     let slab_max: Vec<u32> = bounds
         .par_iter()
-        .map(|&(z0, z1)| data[z0 * plane..z1 * plane].par_iter().copied().max().unwrap_or(0))
+        .map(|&(z0, z1)| data[z0 * plane..z1 * plane].chunks(1 << 16).map(|c| c.iter().copied().max().unwrap_or(0)).max().unwrap_or(0))
         .collect();
     let mut first_new = Vec::with_capacity(nslabs);
     let mut running = 0u32;
