@@ -7,6 +7,7 @@
 pub mod cli;
 pub mod export;
 pub mod io;
+pub mod report;
 pub mod volume;
 
 pub use poresph_network as network;

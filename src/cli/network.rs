@@ -1,12 +1,191 @@
-//! `poresph network`.
+//! `poresph network`: extract a pore network from a segmented image and solve for
+//! permeability along the requested axes; print a summary, write JSON / Markdown / exports.
 
+use super::common::InputArgs;
 use super::Global;
+use crate::export::{csv, network_vtk, statoil};
+use crate::report::network::{ImageSummary, NetworkReport, NetworkSummary, BOUNDARY};
+use crate::report::plots::histogram_png;
+use anyhow::{bail, Context};
+use poresph_network::conductance::ConductanceModel;
+use poresph_network::grid::Axis;
+use poresph_network::permeability::{permeability, FlowParams};
+use poresph_network::pipeline::extract_network;
+use poresph_network::solve::SolveParams;
+use poresph_network::watershed::WatershedParams;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// Arguments of `poresph network`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Segmented image (raw + JSON sidecar, or as the input flags describe).
+    pub image: PathBuf,
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Flow axis: x, y, z or all.
+    #[arg(long, default_value = "all")]
+    pub axis: String,
+    /// Dynamic viscosity in Pa·s (k does not depend on it; Q does). Default: water, 1.0e-3.
+    #[arg(long, default_value_t = 1.0e-3)]
+    pub viscosity: f64,
+    /// Conduit model: voxel-stokes (default), hagen-poiseuille, shape-factor, seed, seed:ALPHA.
+    #[arg(long, default_value = "voxel-stokes")]
+    pub conductance: String,
+    /// Write the JSON report here ('-' = stdout instead of the text summary).
+    #[arg(long)]
+    pub json: Option<String>,
+    /// Write the network as VTK PolyData (.vtp) for ParaView.
+    #[arg(long)]
+    pub vtk: Option<PathBuf>,
+    /// Write the Statoil/pnflow files PREFIX_node1.dat … PREFIX_link2.dat.
+    #[arg(long)]
+    pub statoil: Option<PathBuf>,
+    /// Write PREFIX_pores.csv and PREFIX_throats.csv.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Write a Markdown report (with PNG histograms next to it).
+    #[arg(long)]
+    pub report: Option<PathBuf>,
+}
+
+fn parse_axes(s: &str) -> anyhow::Result<Vec<Axis>> {
+    if s.eq_ignore_ascii_case("all") {
+        return Ok(Axis::ALL.to_vec());
+    }
+    s.split(',').map(|a| a.trim().parse::<Axis>().map_err(anyhow::Error::msg)).collect()
+}
 
 /// Runs `poresph network`.
-pub fn run(_args: Args, _global: &Global) -> anyhow::Result<()> {
-    anyhow::bail!("'poresph network' is not built yet")
+pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
+    let axes = parse_axes(&args.axis).context("--axis")?;
+    let model: ConductanceModel = args.conductance.parse().map_err(anyhow::Error::msg).context("--conductance")?;
+    anyhow::ensure!(
+        args.viscosity.is_finite() && args.viscosity > 0.0,
+        "--viscosity must be a positive value in Pa·s, got {}",
+        args.viscosity
+    );
+    let path = &args.image;
+    let progress = Progress::new(global);
+    let mut timing = BTreeMap::new();
+    let t0 = Instant::now();
+
+    progress.stage("reading image");
+    let t = Instant::now();
+    let volume = args.input.read(path).with_context(|| format!("reading {}", path.display()))?;
+    let Some(h) = volume.voxel_size_m else {
+        bail!(
+            "{}: no voxel size (the sidecar's voxel_size_m is missing or null); pass --voxel-size in metres, e.g. --voxel-size 2.25e-6. \
+             poresph does not assume 1 m: permeability scales with its square",
+            path.display()
+        );
+    };
+    let Some(mask) = volume.pore_mask() else {
+        bail!("{}: grayscale image without pore_value; segment it first (poresph segment) or pass --pore-value", path.display());
+    };
+    timing.insert("load".to_string(), t.elapsed().as_secs_f64());
+
+    progress.stage("labels, distance transform, watershed, extraction");
+    let ex = extract_network(&mask, &WatershedParams::default()).with_context(|| format!("{}", path.display()))?;
+    for (k, v) in &ex.timing_s {
+        timing.insert(k.to_string(), *v);
+    }
+    let net = &ex.network;
+
+    let params = FlowParams { voxel_size_m: h, viscosity_pa_s: args.viscosity, model, solve: SolveParams::default() };
+    let mut perm = BTreeMap::new();
+    let mut trimmed = BTreeMap::new();
+    for &axis in &axes {
+        progress.stage(&format!("solving flow along {axis}"));
+        let t = Instant::now();
+        let r = permeability(net, axis, &params).with_context(|| format!("{}", path.display()))?;
+        timing.insert(format!("solve_{axis}"), t.elapsed().as_secs_f64());
+        trimmed.insert(axis, r.trimmed.clone());
+        perm.insert(axis, r);
+    }
+    let d = mask.dims();
+    let report = NetworkReport {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        image: ImageSummary {
+            path: path.display().to_string(),
+            dims: d.zyx(),
+            voxel_size_m: h,
+            porosity: mask.fraction_true(),
+            pore_components: ex.components,
+        },
+        network: NetworkSummary {
+            pores: net.pores.len(),
+            throats: net.throats.len(),
+            conductance: model.name(),
+            boundary: BOUNDARY.to_string(),
+        },
+        viscosity_pa_s: args.viscosity,
+        trimmed,
+        permeability: perm,
+        timing_s: timing,
+    };
+
+    progress.stage("writing outputs");
+    write_outputs(&args, &report, net, h)?;
+    let mut report = report;
+    report.timing_s.insert("total".to_string(), t0.elapsed().as_secs_f64());
+    progress.finish();
+
+    match args.json.as_deref() {
+        Some("-") => println!("{}", serde_json::to_string_pretty(&report)?),
+        Some(p) => {
+            std::fs::write(p, serde_json::to_string_pretty(&report)?).with_context(|| format!("writing {p}"))?;
+            print!("{}", report.summary_text());
+        }
+        None => print!("{}", report.summary_text()),
+    }
+    Ok(())
+}
+
+fn write_outputs(args: &Args, report: &NetworkReport, net: &poresph_network::extract::Network, h: f64) -> anyhow::Result<()> {
+    if let Some(p) = &args.vtk {
+        network_vtk::network_polydata(net, h).write(p).with_context(|| format!("writing {}", p.display()))?;
+    }
+    if let Some(p) = &args.statoil {
+        statoil::write_statoil(p, net, h).with_context(|| format!("writing Statoil files {}_*.dat", p.display()))?;
+    }
+    if let Some(p) = &args.csv {
+        csv::write_tables(p, net, h).with_context(|| format!("writing CSV tables {}_*.csv", p.display()))?;
+    }
+    if let Some(p) = &args.report {
+        let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "report".into());
+        let dir = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let pore_png = format!("{stem}_pore_radius.png");
+        let throat_png = format!("{stem}_throat_radius.png");
+        let um = |v: &[f64]| v.iter().map(|r| r * h * 1e6).collect::<Vec<_>>();
+        histogram_png(&dir.join(&pore_png), "Pore inscribed radius", "radius (µm)", &um(&net.pores.inscribed_radius), 30)?;
+        histogram_png(&dir.join(&throat_png), "Throat inscribed radius", "radius (µm)", &um(&net.throats.inscribed_radius), 30)?;
+        let md = report.markdown(&[("pore radius histogram", pore_png), ("throat radius histogram", throat_png)]);
+        std::fs::write(p, md).with_context(|| format!("writing {}", p.display()))?;
+    }
+    Ok(())
+}
+
+/// Stage spinner on a terminal; silent when quiet or piped.
+struct Progress(Option<indicatif::ProgressBar>);
+
+impl Progress {
+    fn new(global: &Global) -> Self {
+        Progress(global.show_progress().then(|| {
+            let pb = indicatif::ProgressBar::new_spinner();
+            pb.enable_steady_tick(std::time::Duration::from_millis(120));
+            pb
+        }))
+    }
+    fn stage(&self, msg: &str) {
+        if let Some(pb) = &self.0 {
+            pb.set_message(msg.to_string());
+        }
+    }
+    fn finish(&self) {
+        if let Some(pb) = &self.0 {
+            pb.finish_and_clear();
+        }
+    }
 }

@@ -1,0 +1,151 @@
+//! The `poresph network` report: one serialisable document (JSON) and its Markdown rendering.
+//! Every permeability comes with the voxel size, L and A it was computed with, so a unit
+//! mistake is visible on the page.
+
+use poresph_network::grid::Axis;
+use poresph_network::permeability::AxisResult;
+use poresph_network::trim::TrimReport;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// What was read.
+#[derive(Clone, Debug, Serialize)]
+pub struct ImageSummary {
+    /// Input file.
+    pub path: String,
+    /// `[nz, ny, nx]`.
+    pub dims: [usize; 3],
+    /// Voxel edge (m).
+    pub voxel_size_m: f64,
+    /// Pore fraction of the image.
+    pub porosity: f64,
+    /// 26-connected pore components.
+    pub pore_components: u32,
+}
+
+/// Size of the extracted network.
+#[derive(Clone, Debug, Serialize)]
+pub struct NetworkSummary {
+    /// Pore bodies.
+    pub pores: usize,
+    /// Throats.
+    pub throats: usize,
+    /// Conductance model name.
+    pub conductance: String,
+    /// The boundary convention in words.
+    pub boundary: String,
+}
+
+/// The whole report.
+#[derive(Clone, Debug, Serialize)]
+pub struct NetworkReport {
+    /// poresph version.
+    pub version: String,
+    /// Input image.
+    pub image: ImageSummary,
+    /// Network size and model.
+    pub network: NetworkSummary,
+    /// Viscosity used (Pa·s).
+    pub viscosity_pa_s: f64,
+    /// What trimming removed, per axis.
+    pub trimmed: BTreeMap<Axis, TrimReport>,
+    /// Results per axis.
+    pub permeability: BTreeMap<Axis, AxisResult>,
+    /// Wall time per stage (s).
+    pub timing_s: BTreeMap<String, f64>,
+}
+
+/// Boundary convention, as echoed in every report.
+pub const BOUNDARY: &str = "image faces normal to the flow axis are reservoirs (p = dP at the low face, 0 at the high face); \
+every pore touching a face voxel connects to it through a conduit from its centroid to the face plane; the other faces are \
+no-flow; L = image length along the axis, A = full image cross-section (solid included)";
+
+impl NetworkReport {
+    /// One line per axis for the terminal.
+    pub fn summary_text(&self) -> String {
+        let mut s = String::new();
+        let im = &self.image;
+        let _ = writeln!(
+            s,
+            "{}: {}x{}x{} voxels (z,y,x), voxel {:.4e} m, porosity {:.4}, {} pore components",
+            im.path, im.dims[0], im.dims[1], im.dims[2], im.voxel_size_m, im.porosity, im.pore_components
+        );
+        let _ = writeln!(
+            s,
+            "network: {} pores, {} throats, conductance model {}, viscosity {:.3e} Pa·s",
+            self.network.pores, self.network.throats, self.network.conductance, self.viscosity_pa_s
+        );
+        for (axis, r) in &self.permeability {
+            if r.percolating {
+                let _ = writeln!(
+                    s,
+                    "k_{axis} = {:.4e} m² = {:.4} mD  (L = {:.4e} m, A = {:.4e} m², flux balance {:.1e}, formation factor {:.3}, {} pores kept)",
+                    r.m2,
+                    r.md,
+                    r.length_m,
+                    r.area_m2,
+                    r.flux_balance,
+                    r.formation_factor.unwrap_or(0.0),
+                    r.trimmed.pores_kept
+                );
+            } else {
+                let _ = writeln!(s, "k_{axis} = 0 m² (not percolating: {})", r.reason.as_deref().unwrap_or("?"));
+            }
+        }
+        s
+    }
+
+    /// Markdown page; `plots` are file names of PNGs placed next to it.
+    pub fn markdown(&self, plots: &[(&str, String)]) -> String {
+        let mut s = String::new();
+        let im = &self.image;
+        let _ = writeln!(s, "# Pore-network permeability: {}\n", im.path);
+        let _ = writeln!(s, "| quantity | value |\n|---|---|");
+        let _ = writeln!(s, "| dims (z, y, x) | {} × {} × {} voxels |", im.dims[0], im.dims[1], im.dims[2]);
+        let _ = writeln!(s, "| voxel size | {:.4e} m |", im.voxel_size_m);
+        let _ = writeln!(s, "| porosity | {:.4} |", im.porosity);
+        let _ = writeln!(s, "| pore components (26-connected) | {} |", im.pore_components);
+        let _ = writeln!(s, "| pores / throats | {} / {} |", self.network.pores, self.network.throats);
+        let _ = writeln!(s, "| conductance model | `{}` |", self.network.conductance);
+        let _ = writeln!(s, "| viscosity | {:.3e} Pa·s |\n", self.viscosity_pa_s);
+        let _ = writeln!(s, "Boundary convention: {}.\n", self.network.boundary);
+        let _ = writeln!(s, "## Permeability per axis\n");
+        let _ = writeln!(
+            s,
+            "| axis | percolating | k (m²) | k (mD) | formation factor | L (m) | A (m²) | flux balance | pores kept | isolated / blind pores trimmed | solver |"
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
+        for (axis, r) in &self.permeability {
+            let _ = writeln!(
+                s,
+                "| {axis} | {} | {:.4e} | {:.4} | {} | {:.4e} | {:.4e} | {:.1e} | {} | {} / {} | {} |",
+                r.percolating,
+                r.m2,
+                r.md,
+                r.formation_factor.map(|f| format!("{f:.3}")).unwrap_or_else(|| "–".into()),
+                r.length_m,
+                r.area_m2,
+                r.flux_balance,
+                r.trimmed.pores_kept,
+                r.trimmed.isolated_pores,
+                r.trimmed.blind_pores,
+                r.solver
+            );
+            if let Some(why) = &r.reason {
+                let _ = writeln!(s, "\n*{axis}: {why}*\n");
+            }
+        }
+        if !plots.is_empty() {
+            let _ = writeln!(s, "\n## Size distributions\n");
+            for (title, file) in plots {
+                let _ = writeln!(s, "![{title}]({file})\n");
+            }
+        }
+        let _ = writeln!(s, "\n## Timing\n\n| stage | wall time (s) |\n|---|---|");
+        for (k, v) in &self.timing_s {
+            let _ = writeln!(s, "| {k} | {v:.3} |");
+        }
+        s
+    }
+}
