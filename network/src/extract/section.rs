@@ -13,10 +13,11 @@
 //!
 //! Discretisation: cell-centred 5-point Laplacian on the voxel squares subdivided m × m, walls
 //! by the mirror ghost (second order for voxel-aligned walls), solved by Jacobi-preconditioned
-//! CG to a relative residual of 1e-10, at m and 2m, then Richardson-extrapolated assuming
+//! CG to a relative residual of 1e-9, at m and 2m, then Richardson-extrapolated assuming
 //! second order: Q = (4 Q_2m − Q_m)/3, with m = ⌈16/√A⌉ clamped to 1…8, so the finer level
 //! spans ≳ 32 cells across (a one-voxel throat gets 16 × 16) and sections above 256 voxel²
-//! cost no more than 5 solves at voxel resolution. Measured on a staircase disc of R = 6
+//! cost no more than 5 solves at voxel resolution; above 1024 voxel² (≥ 32 voxels across) one
+//! voxel-resolution solve is used, whose staircase error is ≲ 0.5 %. Measured on a staircase disc of R = 6
 //! (A = 113, m = 2): +0.6 % against a 16-cells-per-voxel reference; at m = 1: +1.7 %. The staircase outline is the geometry: this is the
 //! Stokes flow through the voxelised section, not through a smooth shape it approximates.
 
@@ -37,12 +38,16 @@ impl Section {
 
     /// Wetted perimeter (wall edges) in voxels; the whole outline if no edge is a wall.
     pub fn perimeter(&self) -> f64 {
-        let walls: usize = self.walls.iter().map(|w| w.iter().filter(|&&b| b).count()).sum();
+        let walls = self.wall_edges();
         if walls > 0 {
             walls as f64
         } else {
             self.outline_edges() as f64
         }
+    }
+
+    fn wall_edges(&self) -> usize {
+        self.walls.iter().map(|w| w.iter().filter(|&&b| b).count()).sum()
     }
 
     fn outline_edges(&self) -> usize {
@@ -60,7 +65,22 @@ impl Section {
         if self.cells.is_empty() {
             return 0.0;
         }
+        let q = self.stokes_unbounded();
+        if self.outline_edges() == self.wall_edges() {
+            return q;
+        }
+        // Open edges: bound by the all-wall duct of the same area that carries the most flow,
+        // the circle (Saint-Venant's torsion theorem), Q ≤ A²/(8π). Without it an interface cut
+        // through open pore space, walled on only a few edges, would get an unbounded Q.
+        q.min(self.area() * self.area() / (8.0 * std::f64::consts::PI))
+    }
+
+    fn stokes_unbounded(&self) -> f64 {
         let a = self.cells.len();
+        if a > 1024 {
+            // ≥ 32 voxels across: the voxel-resolution solve is within ~0.5 % already.
+            return self.solve_refined(1);
+        }
         let m = ((16.0 / (a as f64).sqrt()).ceil() as usize).clamp(1, 8);
         let q1 = self.solve_refined(m);
         let q2 = self.solve_refined(2 * m);
@@ -131,7 +151,7 @@ impl Section {
             }
         };
         let b = vec![h2; n];
-        let w = pcg_small(n, &apply, &diag, &b, 1e-10, 20 * n + 100);
+        let w = pcg_small(n, &apply, &diag, &b, 1e-9, 20 * n + 100);
         w.iter().sum::<f64>() * h2
     }
 }
@@ -212,8 +232,11 @@ mod tests {
                 sec.walls.push([false, false, v == 0, v == h - 1]);
             }
         }
-        let q = sec.stokes_conductance();
+        let q = sec.stokes_unbounded();
         let exact = (w * h * h * h) as f64 / 12.0;
         assert!((q / exact - 1.0).abs() < 1e-8, "{q} vs {exact}");
+        // The network value is bounded by the circle of equal area (open edges present).
+        let bound = (w * h * w * h) as f64 / (8.0 * std::f64::consts::PI);
+        assert_eq!(sec.stokes_conductance(), bound);
     }
 }
