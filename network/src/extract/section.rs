@@ -13,7 +13,8 @@
 //!
 //! Discretisation: cell-centred 5-point Laplacian on the voxel squares subdivided m × m, walls
 //! by the mirror ghost (second order for voxel-aligned walls), solved by Jacobi-preconditioned
-//! CG to a relative residual of 1e-9, at m and 2m, then Richardson-extrapolated assuming
+//! CG to a relative residual of 1e-6 (Q = bᵀw is a variational functional: its error is
+//! quadratic in the energy-norm error, ≲ 1e-8 relative here), at m and 2m, then Richardson-extrapolated assuming
 //! second order: Q = (4 Q_2m − Q_m)/3, with m = ⌈16/√A⌉ clamped to 1…8, so the finer level
 //! spans ≳ 32 cells across (a one-voxel throat gets 16 × 16) and sections above 256 voxel²
 //! cost no more than 5 solves at voxel resolution; above 1024 voxel² (≥ 32 voxels across) one
@@ -151,7 +152,7 @@ impl Section {
             }
         };
         let b = vec![h2; n];
-        let w = pcg_small(n, &apply, &diag, &b, 1e-9, 20 * n + 100);
+        let w = pcg_small(n, &apply, &diag, &b, 1e-6, 20 * n + 100);
         w.iter().sum::<f64>() * h2
     }
 }

@@ -1,0 +1,94 @@
+//! End-to-end `poresph network`: JSON keys, exports, and the bad-input messages.
+
+use assert_cmd::Command;
+use std::path::{Path, PathBuf};
+
+/// Writes a raw uint8 volume (1 = pore) of dims [nz, ny, nx] with a sidecar.
+fn write_sample(dir: &Path, name: &str, dims: [usize; 3], voxel: Option<f64>, f: impl Fn(usize, usize, usize) -> bool) -> PathBuf {
+    let [nz, ny, nx] = dims;
+    let mut data = Vec::with_capacity(nz * ny * nx);
+    for z in 0..nz {
+        for y in 0..ny {
+            for x in 0..nx {
+                data.push(f(z, y, x) as u8);
+            }
+        }
+    }
+    let raw = dir.join(format!("{name}.raw"));
+    std::fs::write(&raw, data).unwrap();
+    let side = serde_json::json!({"dims": dims, "dtype": "uint8", "voxel_size_m": voxel, "pore_value": 1});
+    std::fs::write(dir.join(format!("{name}.json")), side.to_string()).unwrap();
+    raw
+}
+
+fn duct(z: usize, y: usize, _x: usize) -> bool {
+    (3..9).contains(&z) && (2..8).contains(&y)
+}
+
+#[test]
+fn json_report_has_the_documented_keys_and_exports_are_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = write_sample(dir.path(), "duct", [12, 10, 16], Some(1e-6), duct);
+    let prefix = dir.path().join("net");
+    let out = Command::cargo_bin("poresph")
+        .unwrap()
+        .args(["network", raw.to_str().unwrap(), "--json", "-", "--quiet"])
+        .arg("--vtk")
+        .arg(dir.path().join("net.vtp"))
+        .arg("--statoil")
+        .arg(&prefix)
+        .arg("--csv")
+        .arg(&prefix)
+        .arg("--report")
+        .arg(dir.path().join("report.md"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["image"]["dims"], serde_json::json!([12, 10, 16]));
+    assert_eq!(v["image"]["voxel_size_m"], 1e-6);
+    assert!(v["image"]["porosity"].as_f64().unwrap() > 0.0);
+    assert!(v["network"]["pores"].as_u64().unwrap() >= 1);
+    for a in ["x", "y", "z"] {
+        assert!(v["trimmed"][a].is_object());
+        let k = &v["permeability"][a];
+        assert!(k["m2"].is_number() && k["mD"].is_number() && k["percolating"].is_boolean() && k["flux_balance"].is_number());
+    }
+    assert_eq!(v["permeability"]["x"]["percolating"], true);
+    assert_eq!(v["permeability"]["y"]["percolating"], false);
+    assert_eq!(v["permeability"]["y"]["m2"], 0.0);
+    assert!(v["timing_s"]["watershed"].is_number());
+    for f in ["net.vtp", "net_node1.dat", "net_node2.dat", "net_link1.dat", "net_link2.dat", "net_pores.csv", "net_throats.csv", "report.md", "report_pore_radius.png", "report_throat_radius.png"] {
+        assert!(dir.path().join(f).exists(), "{f} missing");
+    }
+}
+
+#[test]
+fn missing_voxel_size_is_refused_with_the_file_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = write_sample(dir.path(), "novox", [6, 6, 8], None, duct);
+    let out = Command::cargo_bin("poresph").unwrap().args(["network", raw.to_str().unwrap()]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("novox.raw") && err.contains("--voxel-size") && err.contains("does not assume 1 m"), "{err}");
+}
+
+#[test]
+fn all_solid_image_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = write_sample(dir.path(), "solid", [5, 5, 5], Some(1e-6), |_, _, _| false);
+    let out = Command::cargo_bin("poresph").unwrap().args(["network", raw.to_str().unwrap()]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("solid.raw") && err.contains("no pore voxels"), "{err}");
+}
+
+#[test]
+fn non_percolating_axis_reports_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = write_sample(dir.path(), "duct", [12, 10, 16], Some(1e-6), duct);
+    let out = Command::cargo_bin("poresph").unwrap().args(["network", raw.to_str().unwrap(), "--axis", "z", "-q"]).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("k_z = 0 m² (not percolating: no cluster of pores connects the z- face to the z+ face"), "{text}");
+}
