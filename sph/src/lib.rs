@@ -3,6 +3,8 @@
 //! The crate knows nothing of CT files: geometry arrives as an occupancy function or a voxel
 //! mask from the caller.
 #![warn(missing_docs)]
+// Component loops `for k in 0..D` over several [f64; D] at once read like the formulas.
+#![allow(clippy::needless_range_loop)]
 //!
 //! # Pipeline
 //! Particles (fluid positions + optional [`WallParticles`]) and a [`SimConfig`] go into

@@ -93,6 +93,7 @@ fn poiseuille_3d_quintic_within_1_percent_of_morris() {
 /// - a remainder from the wall region (Adami extrapolation with the Shepard-averaged fluid
 ///   velocity on a short stencil; not isolated further): measured +1.8 % at h = 1.3 Δx, +1.35 %
 ///   at 1.5 Δx, +0.9 % at 2 Δx (mean velocity over the lattice prediction, 01:40 UTC).
+///
 /// Bound: mean velocity within 1/S·(1 + 2.5 %), profile error below 5 % of the peak.
 #[test]
 fn poiseuille_2d_wendland_error_is_lattice_factor_plus_wall_extrapolation() {

@@ -7,7 +7,7 @@ mod common;
 
 use common::*;
 use poresph_sph::{
-    Domain, KernelKind, Quantity, SimConfig, Simulation, SoundSpeed, SphError, StopRule, WallParticles,
+    Domain, KernelKind, SimConfig, Simulation, SoundSpeed, SphError, StopRule, WallParticles,
 };
 
 const L: f64 = 1e-3;
