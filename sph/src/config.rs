@@ -40,6 +40,14 @@ pub enum SoundSpeed {
         /// Characteristic velocity U (m/s).
         reference_velocity: Option<f64>,
     },
+    /// Morris's bound alone, without the raise to the viscous-free value (same fields as
+    /// `Auto`): for comparison with codes that use it; slower to settle at low Re.
+    Morris {
+        /// Characteristic length L (m).
+        reference_length: Option<f64>,
+        /// Characteristic velocity U (m/s).
+        reference_velocity: Option<f64>,
+    },
     /// A fixed sound speed (m/s). Too small a value shows up as density deviation warnings.
     Fixed(f64),
 }
@@ -244,7 +252,8 @@ impl SimConfig {
         }
         match self.sound_speed {
             SoundSpeed::Fixed(c) => positive("sound_speed", c)?,
-            SoundSpeed::Auto { reference_length, reference_velocity } => {
+            SoundSpeed::Auto { reference_length, reference_velocity }
+            | SoundSpeed::Morris { reference_length, reference_velocity } => {
                 if let Some(l) = reference_length {
                     positive("sound_speed.reference_length", l)?;
                 }

@@ -48,14 +48,13 @@ pub fn free_sound_speed(cfg: &SimConfig, width: f64) -> f64 {
 pub(crate) fn choose(cfg: &SimConfig, extent: f64, max_speed: f64, width: f64) -> Result<(f64, f64), SphError> {
     let nu = cfg.kinematic_viscosity();
     let force = cfg.body_force.as_ref().map_or(0.0, |f| f.iter().map(|x| x * x).sum::<f64>().sqrt());
-    let (length, velocity) = match cfg.sound_speed {
-        SoundSpeed::Auto { reference_length, reference_velocity } => {
-            let l = reference_length.unwrap_or(extent);
-            let u = reference_velocity.unwrap_or_else(|| (force * l * l / (8.0 * nu)).max(max_speed));
-            (l, u)
-        }
+    let (length, velocity, raise) = match cfg.sound_speed {
+        SoundSpeed::Auto { reference_length, reference_velocity } => (reference_length, reference_velocity, true),
+        SoundSpeed::Morris { reference_length, reference_velocity } => (reference_length, reference_velocity, false),
         SoundSpeed::Fixed(c) => return Ok((c, extent)),
     };
+    let length = length.unwrap_or(extent);
+    let velocity = velocity.unwrap_or_else(|| (force * length * length / (8.0 * nu)).max(max_speed));
     if !(length.is_finite() && length > 0.0) {
         return Err(SphError::config("sound_speed.reference_length", "cannot estimate a reference length: give one"));
     }
@@ -67,7 +66,8 @@ pub(crate) fn choose(cfg: &SimConfig, extent: f64, max_speed: f64, width: f64) -
              give sound_speed.reference_velocity or a fixed sound speed",
         ));
     }
-    Ok((c.max(free_sound_speed(cfg, width)), length))
+    let free = if raise { free_sound_speed(cfg, width) } else { 0.0 };
+    Ok((c.max(free), length))
 }
 
 #[cfg(test)]
@@ -82,6 +82,18 @@ mod tests {
         let c = morris_sound_speed(&s, 0.01);
         assert!((c - 1e-5f64.sqrt()).abs() < 1e-12);
         assert!(c > 25.0 * 10.0 * 1.25e-5 * 0.99);
+    }
+
+    #[test]
+    fn auto_raises_to_the_viscous_free_value_and_morris_does_not() {
+        // Morris Poiseuille, w = 5e-5 m: c_Morris = √(fL/δ) = 3.16e-3 m/s, c_free = 2ν/w = 0.04 m/s.
+        let base = SimConfig { dx: 5e-5, density: 1000.0, viscosity: 1e-3, body_force: Some(vec![1e-4, 0.0]), ..Default::default() };
+        let auto = SimConfig { sound_speed: SoundSpeed::Auto { reference_length: Some(1e-3), reference_velocity: None }, ..base.clone() };
+        let morris = SimConfig { sound_speed: SoundSpeed::Morris { reference_length: Some(1e-3), reference_velocity: None }, ..base };
+        let (ca, _) = choose(&auto, 1.0, 0.0, 5e-5).unwrap();
+        let (cm, _) = choose(&morris, 1.0, 0.0, 5e-5).unwrap();
+        assert!((ca - 0.04).abs() < 1e-12, "{ca}");
+        assert!((cm - 1e-5f64.sqrt()).abs() < 1e-12, "{cm}");
     }
 
     #[test]
