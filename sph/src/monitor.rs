@@ -201,11 +201,19 @@ pub(crate) fn check<const D: usize>(
             kind: "fluid",
             quantity: Quantity::DensityDeviation,
             value: t.dev,
-            hint: format!(
-                "; above the {:.0} % limit: the sound speed c = {c:.4e} m/s is too low (Mach {mach:.3}) \
-                 or particles collapsed",
-                density_error * 100.0
-            ),
+            hint: if mach > 1.0 {
+                format!(
+                    "; above the {:.0} % limit with particles faster than sound (Mach {mach:.3}): the time step \
+                     is too large for the forces (check the CFL factors)",
+                    density_error * 100.0
+                )
+            } else {
+                format!(
+                    "; above the {:.0} % limit: the sound speed c = {c:.4e} m/s is too low (Mach {mach:.3}) \
+                     or particles collapsed",
+                    density_error * 100.0
+                )
+            },
         });
     }
     Ok(())

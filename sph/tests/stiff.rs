@@ -170,3 +170,25 @@ fn coincident_particles_are_refused_with_the_particle_named() {
         Ok(_) => panic!("overlapping start must be refused"),
     }
 }
+
+/// A run that must blow up (all CFL factors ≥ 10, forty to eighty times the stable ones, on the
+/// jittered lattice) stops with `BlowUp` naming the step, the particle and the quantity,
+/// instead of carrying NaN on.
+#[test]
+fn unstable_time_step_stops_with_a_named_blow_up() {
+    let dx = 1e-4;
+    let mut cfg = periodic_cfg(16, dx);
+    cfg.cfl.acoustic = 20.0;
+    cfg.cfl.viscous = 10.0;
+    cfg.cfl.force = 20.0;
+    let mut sim = Simulation::new(cfg, lattice(16, dx, 0.4), None).unwrap();
+    match sim.run(StopRule { end_time: None, max_steps: Some(2000), steady: None }, |_| {}) {
+        Err(e @ SphError::BlowUp { step, particle, .. }) => {
+            eprintln!("{e}");
+            assert!(step >= 1 && particle < 256);
+            assert!(e.to_string().contains(&format!("step {step}")));
+        }
+        Err(e) => panic!("wrong error {e}"),
+        Ok(s) => panic!("an unstable step must not finish quietly: max Δρ/ρ0 {}", s.max_density_deviation),
+    }
+}
