@@ -43,15 +43,18 @@ pub(crate) fn summation_density<const D: usize>(
 ) {
     let pos = &fluid.pos;
     let w0 = kernel.w(0.0);
+    let s2 = kernel.support_radius() * kernel.support_radius();
+    // Verlet-skin pairs beyond the support are skipped before the square root.
+    let w = |r2: f64| if r2 < s2 { kernel.w(r2.sqrt()) } else { 0.0 };
     fluid.rho.par_iter_mut().zip(fluid.p.par_iter_mut()).enumerate().for_each(|(i, (rho, p))| {
         let xi = &pos[i];
         let mut s = w0;
         for &j in nff.of(i) {
-            s += kernel.w(norm2(&space.delta(xi, &pos[j as usize])).sqrt());
+            s += w(norm2(&space.delta(xi, &pos[j as usize])));
         }
-        if let Some((w, nfw)) = walls {
+        if let Some((walls, nfw)) = walls {
             for &j in nfw.of(i) {
-                s += kernel.w(norm2(&space.delta(xi, &w.pos[j as usize])).sqrt());
+                s += w(norm2(&space.delta(xi, &walls.pos[j as usize])));
             }
         }
         *rho = mass * s;

@@ -31,6 +31,8 @@ pub(crate) struct ForceParams<const D: usize> {
     pub body: [f64; D],
     /// Morris regulariser η² (m²).
     pub eta2: f64,
+    /// Square of the kernel support radius (m²).
+    pub support2: f64,
     pub model: ViscosityModel,
     /// Background pressure p_b for the transport-velocity shift, when enabled.
     pub background_pressure: Option<f64>,
@@ -68,7 +70,7 @@ struct Sums<const D: usize> {
 fn pair<const D: usize>(s: &mut Sums<D>, me: &PairState<D>, o: &PairState<D>, k: &Kernel, space: &Space<D>, prm: &ForceParams<D>) {
     let d = space.delta(&me.x, &o.x);
     let r2 = norm2(&d);
-    if r2 <= 0.0 || r2 >= k.support_radius() * k.support_radius() {
+    if r2 <= 0.0 || r2 >= prm.support2 {
         // Beyond the support (Verlet-skin pairs) nothing acts; coincident particles have no
         // pair direction and every term vanishes by symmetry (W'(0) = 0 for smooth kernels).
         return;

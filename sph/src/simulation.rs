@@ -173,6 +173,7 @@ impl<const D: usize> Simulation<D> {
             mu: config.viscosity,
             body,
             eta2: kernel.viscosity_regulariser2(),
+            support2: support * support,
             model: config.viscosity_model,
             background_pressure: config
                 .transport_velocity
