@@ -1,0 +1,81 @@
+//! The run loop (stop rules, steady state) and the Darcy read-out of a [`Simulation`].
+
+use super::Simulation;
+use crate::config::StopRule;
+use crate::error::SphError;
+use crate::monitor::{RunSummary, SteadyDetector, StepStats};
+
+impl<const D: usize> Simulation<D> {
+    /// Steps until a [`StopRule`] fires, calling `observer` after every step. The end time is
+    /// hit exactly (the last step is shortened).
+    pub fn run(&mut self, stop: StopRule, mut observer: impl FnMut(&StepStats<D>)) -> Result<RunSummary<D>, SphError> {
+        if stop.end_time.is_none() && stop.max_steps.is_none() && stop.steady.is_none() {
+            return Err(SphError::config("stop", "no stopping rule: give end_time, max_steps or steady"));
+        }
+        let mut detector = stop.steady.map(|s| {
+            let window = s.window.unwrap_or(0.05 * self.reference_length * self.reference_length / self.nu);
+            SteadyDetector::new(s.tolerance, window, self.time)
+        });
+        let (mut steps, mut warn_steps, mut max_dev, mut steady) = (0u64, 0u64, self.totals.dev, false);
+        loop {
+            if let Some(t_end) = stop.end_time {
+                // Relative slack so round-off in the accumulated time cannot add a tiny step.
+                if self.time >= t_end * (1.0 - 1e-12) {
+                    break;
+                }
+            }
+            if stop.max_steps.is_some_and(|m| steps >= m) {
+                break;
+            }
+            let cap = stop.end_time.map_or(f64::INFINITY, |t| t - self.time);
+            let s = self.step_capped(cap)?;
+            steps += 1;
+            max_dev = max_dev.max(s.max_density_deviation);
+            warn_steps += s.density_warning as u64;
+            observer(&s);
+            if let Some(d) = detector.as_mut() {
+                if d.update(s.time, &s.mean_velocity) {
+                    steady = true;
+                    break;
+                }
+            }
+        }
+        let q = self.superficial_velocity();
+        Ok(RunSummary {
+            steps,
+            time: self.time,
+            steady,
+            mean_velocity: self.totals.mean_velocity(),
+            superficial_velocity: q,
+            permeability: self.permeability(),
+            max_density_deviation: max_dev,
+            density_warning_steps: warn_steps,
+            sound_speed: self.sound_speed,
+        })
+    }
+
+    /// Superficial velocity q = Σ_f V_f v_f / V_box, V_f = Δx^D ρ0/ρ_f (m/s); `None` without a
+    /// domain box.
+    pub fn superficial_velocity(&self) -> Option<[f64; D]> {
+        let vb = self.box_volume?;
+        let mut q = [0.0; D];
+        for k in 0..D {
+            q[k] = self.totals.vvol[k] / vb;
+        }
+        Some(q)
+    }
+
+    /// Darcy permeability along the body force, k = μ (q·f̂)/(ρ0 |f|) (m²); `None` without a
+    /// domain box or a body force.
+    pub fn permeability(&self) -> Option<f64> {
+        let q = self.superficial_velocity()?;
+        let f = &self.forces.body;
+        let fn2: f64 = f.iter().map(|x| x * x).sum();
+        if fn2 == 0.0 {
+            return None;
+        }
+        let qf: f64 = (0..D).map(|k| q[k] * f[k]).sum::<f64>() / fn2.sqrt();
+        Some(self.config.viscosity * qf / (self.config.density * fn2.sqrt()))
+    }
+
+}
