@@ -31,3 +31,22 @@ impl TimeStepLimits {
         self.acoustic.min(self.viscous).min(self.force)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn picks_the_smallest_limit() {
+        let cfl = Cfl::default();
+        // w = 1e-5 m, c = 1 m/s, ν = 1e-6 m²/s: acoustic 2.5e-6 s, viscous 1.25e-5 s.
+        let l = TimeStepLimits::new(&cfl, 1e-5, 1.0, 0.0, 1e-6, 0.0);
+        assert!((l.dt() - 2.5e-6).abs() < 1e-18 && l.force.is_infinite());
+        // |a| = 1e4 m/s²: force limit 0.25·√(1e-9) = 7.9e-6 s, still above acoustic.
+        let l = TimeStepLimits::new(&cfl, 1e-5, 1.0, 0.0, 1e-6, 1e4);
+        assert!(l.force > l.acoustic && l.dt() == l.acoustic);
+        // ν = 1e-4: viscous 1.25e-7 s wins.
+        let l = TimeStepLimits::new(&cfl, 1e-5, 1.0, 0.0, 1e-4, 1e4);
+        assert!((l.dt() - 1.25e-7).abs() < 1e-20);
+    }
+}
