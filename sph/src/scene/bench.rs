@@ -23,6 +23,8 @@ pub struct BenchRun {
     pub fluid_particles: usize,
     /// Wall particles.
     pub wall_particles: usize,
+    /// Fraction of in-box lattice nodes seeded as fluid.
+    pub lattice_porosity: f64,
     /// Time steps taken.
     pub steps: u64,
     /// Simulated time (s).
@@ -98,6 +100,7 @@ fn run_dim<const D: usize>(case: BenchCase, resolution: usize) -> Result<BenchRu
         particles,
         fluid_particles: seeding.fluid.len(),
         wall_particles: walls,
+        lattice_porosity: seeding.porosity(),
         steps: summary.steps,
         t_final_s: summary.time,
         steady: summary.steady,

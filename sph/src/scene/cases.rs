@@ -107,14 +107,14 @@ impl BenchCase {
                 2,
                 vec![1.0, 1.0],
                 vec![true, true],
-                GeometrySpec::CylinderArray { lattice: CylinderLatticeSpec::Square, solid_fraction, cell: 1.0 },
+                GeometrySpec::CylinderArray { lattice: CylinderLatticeSpec::Square, solid_fraction, cell: 1.0, match_volume: true },
                 RunSpec::default(),
             ),
             BenchCase::SpheresSc3d { solid_fraction } => (
                 3,
                 vec![1.0, 1.0, 1.0],
                 vec![true; 3],
-                GeometrySpec::SphereArray { lattice: CubicLatticeSpec::Sc, solid_fraction, cell: 1.0 },
+                GeometrySpec::SphereArray { lattice: CubicLatticeSpec::Sc, solid_fraction, cell: 1.0, match_volume: true },
                 RunSpec::default(),
             ),
         };

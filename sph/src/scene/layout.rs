@@ -2,7 +2,7 @@
 //! seeding and the reference permeability the run is scored against.
 
 use super::domain::Domain;
-use super::geometry::{CubicLattice, CylinderArray, CylinderLattice, Duct, Occupancy, Plates, PoreSpace, SphereArray, Tube};
+use super::geometry::{volume_matched_radius, CubicLattice, CylinderArray, CylinderLattice, Duct, Occupancy, Plates, PoreSpace, SphereArray, Tube};
 use super::reference;
 use super::seeding::{seed, SeedError, Seeding};
 use super::spec::{CubicLatticeSpec, CylinderLatticeSpec, FieldError, GeometrySpec, SceneSpec};
@@ -58,6 +58,21 @@ fn whole_cells(size: f64, cell: f64, axis: usize) -> Result<usize, SceneError> {
     Ok(n as usize)
 }
 
+/// Distance from every in-box lattice node `(j + ½) Δx` to the nearest obstacle centre.
+fn node_distances<const D: usize>(domain: &Domain<D>, spacing: f64, dist: impl Fn([f64; D]) -> f64) -> Vec<f64> {
+    let dims: [usize; D] = std::array::from_fn(|i| (domain.size[i] / spacing).round().max(1.0) as usize);
+    let total: usize = dims.iter().product();
+    (0..total)
+        .map(|mut k| {
+            dist(std::array::from_fn(|i| {
+                let c = k % dims[i];
+                k /= dims[i];
+                (c as f64 + 0.5) * spacing
+            }))
+        })
+        .collect()
+}
+
 /// Validates `spec`, places its geometry in the box and seeds particles at Δx = L_char /
 /// resolution with walls `ceil(support_in_spacings)` layers deep (support = kernel support
 /// radius / Δx). `D` must equal `spec.dimension`.
@@ -71,6 +86,7 @@ pub fn layout<const D: usize>(spec: &SceneSpec, support_in_spacings: f64) -> Res
     let domain = Domain { size, periodic };
     let centre = domain.centre();
     let spacing = spec.spacing();
+    let match_volume = spec.geometry.match_volume();
     let need_periodic = |axes: &[usize], kind: &str| -> Result<(), SceneError> {
         match axes.iter().find(|&&i| !periodic[i]) {
             Some(&i) => Err(bad(&format!("domain.periodic[{i}]"), format!("a {kind} needs this axis periodic"))),
@@ -105,7 +121,7 @@ pub fn layout<const D: usize>(spec: &SceneSpec, support_in_spacings: f64) -> Res
             let k = Reference { permeability_m2: reference::duct_box(width, height, domain.cross_section(0)), source: "rectangular duct series (0.0351442537 s^4 for a square)/A_box" };
             (Box::new(Duct { axis: 0, centre, half_width }), Some(k))
         }
-        GeometrySpec::SphereArray { lattice, solid_fraction: c, cell } => {
+        GeometrySpec::SphereArray { lattice, solid_fraction: c, cell, .. } => {
             need_periodic(&[0, 1, 2], "sphere array")?;
             for axis in 0..3 {
                 whole_cells(size[axis], cell, axis)?;
@@ -115,16 +131,20 @@ pub fn layout<const D: usize>(spec: &SceneSpec, support_in_spacings: f64) -> Res
                 CubicLatticeSpec::Bcc => CubicLattice::Bcc,
                 CubicLatticeSpec::Fcc => CubicLattice::Fcc,
             };
-            let array = SphereArray::with_solid_fraction(lattice, cell, c).ok_or_else(|| {
+            let mut array = SphereArray::with_solid_fraction(lattice, cell, c).ok_or_else(|| {
                 bad("geometry.solid_fraction", format!("{c} is not below the touching fraction {:.4}", lattice.touching_fraction()))
             })?;
+            if match_volume {
+                let d = node_distances(&domain, spacing, |p| array.centre_distance(&p[..3]));
+                array.radius = volume_matched_radius(d, c).unwrap_or(array.radius);
+            }
             let k = (lattice == CubicLattice::Sc)
                 .then(|| reference::sc_spheres_k_over_l2(c))
                 .flatten()
                 .map(|k| Reference { permeability_m2: k * cell * cell, source: "Zick & Homsy 1982 Table 2 (SC), Sangani-Acrivos series between rows" });
             (Box::new(array), k)
         }
-        GeometrySpec::CylinderArray { lattice, solid_fraction: c, cell } => {
+        GeometrySpec::CylinderArray { lattice, solid_fraction: c, cell, .. } => {
             need_periodic(&[0, 1], "cylinder array")?;
             whole_cells(size[0], cell, 0)?;
             let (lattice, cell_xy) = match lattice {
@@ -139,8 +159,12 @@ pub fn layout<const D: usize>(spec: &SceneSpec, support_in_spacings: f64) -> Res
                     (CylinderLattice::Hexagonal, [cell, size[1] / rows])
                 }
             };
-            let array = CylinderArray::with_solid_fraction(lattice, cell_xy, c)
+            let mut array = CylinderArray::with_solid_fraction(lattice, cell_xy, c)
                 .ok_or_else(|| bad("geometry.solid_fraction", format!("{c} makes neighbouring cylinders touch")))?;
+            if match_volume {
+                let d = node_distances(&domain, spacing, |p| array.centre_distance([p[0], p[1]]));
+                array.radius = volume_matched_radius(d, c).unwrap_or(array.radius);
+            }
             let k = (lattice == CylinderLattice::Square)
                 .then(|| reference::square_cylinders_k_over_l2(c))
                 .flatten()
@@ -184,7 +208,7 @@ mod tests {
 
     #[test]
     fn arrays_need_whole_cells_and_periodic_axes() {
-        let g = GeometrySpec::SphereArray { lattice: CubicLatticeSpec::Sc, solid_fraction: 0.125, cell: 1e-3 };
+        let g = GeometrySpec::SphereArray { lattice: CubicLatticeSpec::Sc, solid_fraction: 0.125, cell: 1e-3, match_volume: true };
         let s = spec(3, vec![1e-3, 1e-3, 1e-3], vec![true; 3], g.clone(), 8.0);
         let l = layout::<3>(&s, 3.0).unwrap();
         assert!((l.reference.unwrap().permeability_m2 / 0.03985034e-6 - 1.0).abs() < 1e-5);
@@ -193,7 +217,7 @@ mod tests {
         assert!(err.contains("domain.size[0]"), "{err}");
         let s = spec(3, vec![1e-3, 1e-3, 1e-3], vec![true, false, true], g, 8.0);
         assert!(layout::<3>(&s, 3.0).unwrap_err().to_string().contains("domain.periodic[1]"));
-        let hex = GeometrySpec::CylinderArray { lattice: CylinderLatticeSpec::Hexagonal, solid_fraction: 0.3, cell: 1e-3 };
+        let hex = GeometrySpec::CylinderArray { lattice: CylinderLatticeSpec::Hexagonal, solid_fraction: 0.3, cell: 1e-3, match_volume: false };
         let s = spec(2, vec![1e-3, 1.75e-3], vec![true, true], hex, 20.0);
         let l = layout::<2>(&s, 3.0).unwrap();
         assert!(l.reference.is_none());

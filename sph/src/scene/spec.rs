@@ -162,6 +162,10 @@ pub enum GeometrySpec {
         solid_fraction: f64,
         /// Cubic cell side L (m); the box holds a whole number of cells.
         cell: f64,
+        /// Seed with the radius at which the lattice staircase holds exactly the solid fraction
+        /// c (default true; see `geometry::volume_matched_radius`); false uses the nominal radius.
+        #[serde(default = "default_true")]
+        match_volume: bool,
     },
     /// Parallel cylinders along z on a lattice in x–y (disks in 2-D), flow transverse.
     /// Characteristic length: the cell side L.
@@ -173,6 +177,9 @@ pub enum GeometrySpec {
         /// Lattice spacing L (m) along x; the box holds a whole number of cells along x (and
         /// along y for square arrays; hexagonal rows of height ≈ √3 L fill the box height).
         cell: f64,
+        /// As for sphere arrays: match the lattice solid fraction to c (default true).
+        #[serde(default = "default_true")]
+        match_volume: bool,
     },
 }
 
@@ -284,6 +291,16 @@ fn fraction(name: &str, v: f64) -> Result<(), FieldError> {
         return Err(field(name, format!("must be below 1, got {v}")));
     }
     Ok(())
+}
+
+impl GeometrySpec {
+    /// Whether an array geometry is seeded with the volume-matched radius.
+    pub fn match_volume(&self) -> bool {
+        match self {
+            GeometrySpec::SphereArray { match_volume, .. } | GeometrySpec::CylinderArray { match_volume, .. } => *match_volume,
+            _ => false,
+        }
+    }
 }
 
 impl SceneSpec {

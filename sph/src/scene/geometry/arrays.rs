@@ -60,13 +60,23 @@ impl SphereArray {
     }
 }
 
+impl SphereArray {
+    /// Distance (m) from `p` to the nearest sphere centre (minimum image); `p` has D ≤ 3
+    /// coordinates.
+    pub fn centre_distance(&self, p: &[f64]) -> f64 {
+        self.lattice
+            .basis()
+            .iter()
+            .map(|b| p.iter().zip(b).map(|(&x, &f)| periodic_sq(x, f * self.cell, self.cell)).sum::<f64>())
+            .fold(f64::INFINITY, f64::min)
+            .sqrt()
+    }
+}
+
 /// Meant for D = 3; the scene layer rejects sphere arrays in other dimensions.
 impl<const D: usize> Occupancy<D> for SphereArray {
     fn is_solid(&self, p: [f64; D]) -> bool {
-        let r2 = self.radius * self.radius;
-        self.lattice.basis().iter().any(|b| {
-            (0..D.min(3)).map(|i| periodic_sq(p[i], b[i] * self.cell, self.cell)).sum::<f64>() <= r2
-        })
+        self.centre_distance(&p[..D.min(3)]) <= self.radius
     }
 }
 
@@ -128,13 +138,37 @@ impl CylinderArray {
     }
 }
 
+impl CylinderArray {
+    /// Distance (m) from `p` (x, y) to the nearest cylinder axis (minimum image).
+    pub fn centre_distance(&self, p: [f64; 2]) -> f64 {
+        self.basis()
+            .iter()
+            .map(|b| periodic_sq(p[0], b[0] * self.cell[0], self.cell[0]) + periodic_sq(p[1], b[1] * self.cell[1], self.cell[1]))
+            .fold(f64::INFINITY, f64::min)
+            .sqrt()
+    }
+}
+
 impl<const D: usize> Occupancy<D> for CylinderArray {
     fn is_solid(&self, p: [f64; D]) -> bool {
-        let r2 = self.radius * self.radius;
-        self.basis().iter().any(|b| {
-            periodic_sq(p[0], b[0] * self.cell[0], self.cell[0]) + periodic_sq(p[1], b[1] * self.cell[1], self.cell[1]) <= r2
-        })
+        self.centre_distance([p[0], p[1]]) <= self.radius
     }
+}
+
+/// Radius at which a staircase of lattice nodes holds the intended solid volume: given the
+/// distance of every in-box lattice node to its nearest obstacle centre and the solid fraction
+/// c, the radius midway between the k-th and (k+1)-th smallest distance, k = round(c · nodes),
+/// so exactly k nodes are solid (up to ties between equidistant nodes). Without it the node count
+/// of a lattice sphere of radius a swings by several per cent with a/Δx, and the permeability
+/// with it. `None` for an empty list.
+pub fn volume_matched_radius(mut distances: Vec<f64>, c: f64) -> Option<f64> {
+    let n = distances.len();
+    if n == 0 {
+        return None;
+    }
+    distances.sort_unstable_by(f64::total_cmp);
+    let k = ((c * n as f64).round() as usize).clamp(1, n - 1);
+    Some(0.5 * (distances[k - 1] + distances[k]))
 }
 
 #[cfg(test)]

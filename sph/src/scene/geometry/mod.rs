@@ -9,7 +9,7 @@ mod arrays;
 mod channels;
 mod voxel_mask;
 
-pub use arrays::{CubicLattice, CylinderArray, CylinderLattice, SphereArray};
+pub use arrays::{volume_matched_radius, CubicLattice, CylinderArray, CylinderLattice, SphereArray};
 pub use channels::{Duct, Plates, Tube};
 pub use voxel_mask::VoxelMask;
 
