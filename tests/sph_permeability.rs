@@ -9,13 +9,15 @@
 //! 0.05 L²/ν: the mean velocity then sits within ~0.1 % of its limit, far below the 5 % budget.
 //!
 //! What is asserted, and why:
-//! - at least three resolutions, |error| strictly decreasing: the discretisation converges;
-//!   the resolutions of each study share one placement of the obstacle centre on the particle
-//!   lattice (res ≡ 0 mod 4 for spheres, every res for the cylinders here), because the
-//!   staircase of a lattice-seeded curved wall otherwise adds an error that oscillates with
-//!   res mod 4 (measured: SC c = 0.125 at res 8/10/12/14 gives −20/+2/−10/+3 %);
+//! - at least three resolutions, |error| strictly decreasing: the discretisation converges.
+//!   The staircase of a lattice-seeded curved wall adds an error that oscillates with how the
+//!   obstacle centre sits on the lattice (res mod 4). For the spheres that oscillation is as
+//!   large as the trend at affordable resolutions (measured, volume-matched radius, c = 0.125:
+//!   res 8/10/12/14/16 → −19.6/+2.1/−9.9/+2.8/−5.4 %), so the study uses one placement class,
+//!   res ≡ 0 mod 4 (12, 16, 20). For the cylinders the trend dominates from res 20 on
+//!   (res 10/15/20/30/40 → −20.8/+8.9/+2.6/−1.9/−0.3 %), so 20/30/40 are used as they come;
 //! - |error| ≤ 5 % at the finest resolution: the bound for resolutions a test can
-//!   afford (radius ≈ 5 Δx spheres, 10 Δx cylinders); the bench command goes finer.
+//!   afford (sphere radius 6.2 Δx, cylinder radius 10 Δx); `poresph sph bench` goes finer.
 
 use poresph::sph::scene::cases::BenchCase;
 use poresph::sph::scene::prepare;
@@ -52,6 +54,6 @@ fn square_cylinder_array_converges_to_sangani_acrivos() {
 #[test]
 fn simple_cubic_sphere_array_converges_to_zick_homsy() {
     let case = BenchCase::SpheresSc3d { solid_fraction: 0.125 };
-    let errors: Vec<(usize, f64)> = [8, 12, 16].iter().map(|&n| (n, rel_error::<3>(case, n))).collect();
+    let errors: Vec<(usize, f64)> = [12, 16, 20].iter().map(|&n| (n, rel_error::<3>(case, n))).collect();
     assert_converges(&errors);
 }

@@ -125,6 +125,8 @@ fn snapshot<const D: usize>(sim: &Simulation<D>, dir: &Path, index: usize) -> an
         fluid_density: sim.fluid_densities(),
         fluid_pressure: sim.fluid_pressures(),
         wall_positions: sim.wall_positions(),
+        wall_density: sim.wall_densities(),
+        wall_pressure: sim.wall_pressures(),
     };
     let poly: PolyData = particles_polydata(&view);
     poly.write(&dir.join(format!("particles_{index:05}.vtp")))?;

@@ -16,23 +16,28 @@ pub struct ParticleView<'a, const D: usize> {
     pub fluid_pressure: &'a [f64],
     /// Wall positions (m), if the scene has walls.
     pub wall_positions: Option<&'a [[f64; D]]>,
+    /// Wall densities (kg/m³, Adami-extrapolated), same length as `wall_positions`.
+    pub wall_density: Option<&'a [f64]>,
+    /// Wall pressures (Pa, Adami-extrapolated).
+    pub wall_pressure: Option<&'a [f64]>,
 }
 
 fn to3<const D: usize>(p: &[f64; D]) -> [f64; 3] {
     std::array::from_fn(|i| if i < D { p[i] } else { 0.0 })
 }
 
-/// Builds the PolyData of one frame: arrays `velocity_m_per_s`, `density_kg_per_m3`,
-/// `pressure_Pa` (walls: zero velocity, ρ0-free zeros for density and pressure) and `wall`
-/// (0 fluid, 1 wall).
+/// Builds the PolyData of one frame: arrays `velocity_m_per_s` (walls: 0, they do not move),
+/// `density_kg_per_m3`, `pressure_Pa` (walls: the extrapolated values when given, else 0) and
+/// `wall` (0 fluid, 1 wall).
 pub fn particles_polydata<const D: usize>(view: &ParticleView<'_, D>) -> PolyData {
     let walls = view.wall_positions.unwrap_or(&[]);
     let nf = view.fluid_positions.len();
     let points: Vec<[f64; 3]> = view.fluid_positions.iter().chain(walls).map(to3).collect();
     let mut vel: Vec<[f64; 3]> = view.fluid_velocities.iter().map(to3).collect();
     vel.resize(points.len(), [0.0; 3]);
-    let pad = |v: &[f64]| {
+    let pad = |v: &[f64], w: Option<&[f64]>| {
         let mut v = v.to_vec();
+        v.extend_from_slice(w.unwrap_or(&[]));
         v.resize(points.len(), 0.0);
         v
     };
@@ -40,8 +45,8 @@ pub fn particles_polydata<const D: usize>(view: &ParticleView<'_, D>) -> PolyDat
     PolyData {
         point_data: vec![
             DataArray::vector("velocity_m_per_s", &vel),
-            DataArray::scalar("density_kg_per_m3", pad(view.fluid_density)),
-            DataArray::scalar("pressure_Pa", pad(view.fluid_pressure)),
+            DataArray::scalar("density_kg_per_m3", pad(view.fluid_density, view.wall_density)),
+            DataArray::scalar("pressure_Pa", pad(view.fluid_pressure, view.wall_pressure)),
             DataArray::scalar("wall", wall),
         ],
         points,
@@ -61,11 +66,15 @@ mod tests {
             fluid_density: &[1000.0],
             fluid_pressure: &[3.0],
             wall_positions: Some(&[[1.0, -0.5], [2.0, -0.5]]),
+            wall_density: Some(&[999.0, 998.0]),
+            wall_pressure: None,
         };
         let p = particles_polydata(&view);
         assert_eq!(p.points, vec![[1.0, 2.0, 0.0], [1.0, -0.5, 0.0], [2.0, -0.5, 0.0]]);
         assert_eq!(p.point_data[3].values, vec![0.0, 1.0, 1.0]);
         assert_eq!(p.point_data[0].values.len(), 9);
+        assert_eq!(p.point_data[1].values, vec![1000.0, 999.0, 998.0]);
+        assert_eq!(p.point_data[2].values, vec![3.0, 0.0, 0.0]);
         let mut out = Vec::new();
         p.write_to(&mut out).unwrap();
     }
