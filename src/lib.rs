@@ -6,7 +6,9 @@
 
 pub mod cli;
 pub mod export;
+pub mod generate;
 pub mod io;
+pub mod report;
 pub mod segment;
 pub mod volume;
 

@@ -4,8 +4,9 @@
 //! 1. dt from the acoustic, viscous and force limits ([`crate::timestep`]);
 //! 2. kick: v ← v + dt/2·a;
 //! 3. drift: r ← r + dt·v (or the transport velocity v + dt/2·a_b), wrapped on periodic axes;
-//! 4. evaluate at the new positions ([`Simulation::evaluate`]): cell list (Morton re-sort every
-//!    `resort_interval` steps), neighbour lists, summation density + EOS, Adami wall
+//! 4. evaluate at the new positions (`Simulation::evaluate`): neighbour lists when a particle
+//!    has used up half the Verlet skin (cell list, Morton re-sort at most every
+//!    `resort_interval` steps), summation density + EOS, Adami wall
 //!    extrapolation, accelerations — with the velocity predicted to the end of the step,
 //!    v + dt/2·a_old, in the viscous and wall terms (second order for the viscous decay);
 //! 5. kick: v ← v + dt/2·a_new;
@@ -13,18 +14,20 @@
 //!    Mach number.
 
 use crate::cells::CellList;
-use crate::config::{SimConfig, StopRule};
+use crate::config::SimConfig;
 use crate::density::{summation_density, Eos};
 use crate::error::SphError;
-use crate::forces::{accelerations, ForceParams};
+use crate::forces::{accelerations, pack, ForceParams, PairState};
 use crate::kernel::Kernel;
-use crate::monitor::{check, fluid_totals, DtLimit, FluidTotals, RunSummary, SteadyDetector, StepStats};
+use crate::monitor::{check, fluid_totals, DtLimit, FluidTotals, StepStats};
 use crate::neighbours::{Cutoff, NeighbourList};
 use crate::particles::{Fluid, WallParticles, Walls};
 use crate::sound_speed;
-use crate::space::Space;
+use crate::space::{norm2, Space};
 use crate::timestep::TimeStepLimits;
 use crate::walls::extrapolate;
+
+mod run;
 
 /// Wall particles with their own (static) cell list and the wall→fluid neighbour lists.
 struct WallSet<const D: usize> {
@@ -34,6 +37,8 @@ struct WallSet<const D: usize> {
     nwf: NeighbourList,
     /// Wall neighbours of each fluid particle.
     nfw: NeighbourList,
+    /// Packed wall states for the force pass.
+    pack: Vec<PairState<D>>,
 }
 
 /// A weakly compressible SPH simulation in D = 2 or 3 dimensions.
@@ -54,11 +59,18 @@ pub struct Simulation<const D: usize> {
     walls: Option<WallSet<D>>,
     cells: CellList<D>,
     nff: NeighbourList,
+    /// Packed fluid states for the force pass (reused buffer).
+    fluid_pack: Vec<PairState<D>>,
     totals: FluidTotals<D>,
     totals_buf: Vec<FluidTotals<D>>,
     time: f64,
     steps: u64,
     evaluations: u64,
+    /// Evaluation count at the last Morton re-sort.
+    last_resort: u64,
+    list_builds: u64,
+    /// Fluid positions at the last neighbour-list build (same slot order).
+    list_pos: Vec<[f64; D]>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -147,7 +159,7 @@ impl<const D: usize> Simulation<D> {
         let speed = |v: &[[f64; D]]| v.iter().map(|x| x.iter().map(|a| a * a).sum::<f64>().sqrt()).fold(0.0, f64::max);
         let max_speed =
             speed(&fluid_velocities).max(walls.as_ref().and_then(|w| w.velocities.as_deref()).map_or(0.0, speed));
-        let (c, reference_length) = sound_speed::choose(&config, extent, max_speed)?;
+        let (c, reference_length) = sound_speed::choose(&config, extent, max_speed, kernel.width())?;
 
         // Mass ρ0/σ0 puts a perfect lattice of spacing Δx exactly at ρ0 (see
         // `Kernel::lattice_number_density`); otherwise the lattice sum's ~1 % bias would sit in
@@ -163,6 +175,7 @@ impl<const D: usize> Simulation<D> {
             mu: config.viscosity,
             body,
             eta2: kernel.viscosity_regulariser2(),
+            support2: support * support,
             model: config.viscosity_model,
             background_pressure: config
                 .transport_velocity
@@ -177,8 +190,8 @@ impl<const D: usize> Simulation<D> {
                 space.wrap(x);
             }
             let mut cells = CellList::new();
-            cells.build(&w.pos, support, &space);
-            WallSet { walls: w, cells, nwf: NeighbourList::new(), nfw: NeighbourList::new() }
+            cells.build(&w.pos, support * (1.0 + config.neighbour_skin), &space);
+            WallSet { walls: w, cells, nwf: NeighbourList::new(), nfw: NeighbourList::new(), pack: Vec::new() }
         });
 
         let sim_vol0 = config.dx.powi(D as i32);
@@ -198,11 +211,15 @@ impl<const D: usize> Simulation<D> {
             walls,
             cells: CellList::new(),
             nff: NeighbourList::new(),
+            fluid_pack: Vec::new(),
             totals: FluidTotals { ke2: 0.0, vol: 0.0, vvol: [0.0; D], vmax2: 0.0, amax2: 0.0, dev: 0.0, dev_slot: 0, bad: None },
             totals_buf: Vec::new(),
             time: 0.0,
             steps: 0,
             evaluations: 0,
+            last_resort: 0,
+            list_builds: 0,
+            list_pos: Vec::new(),
         };
         sim.evaluate();
         sim.totals = fluid_totals(&sim.fluid, sim.mass, sim.config.density, sim.vol0, &mut sim.totals_buf);
@@ -221,23 +238,13 @@ impl<const D: usize> Simulation<D> {
         Ok(sim)
     }
 
-    /// Stage 4 of the step: neighbour search, density, walls, forces at the current positions
-    /// and `vel_eval` velocities.
+    /// Stage 4 of the step: neighbour lists (rebuilt only when needed), density, walls, forces
+    /// at the current positions and `vel_eval` velocities.
     fn evaluate(&mut self) {
-        let support = self.kernel.support_radius();
-        self.cells.build(&self.fluid.pos, support, &self.space);
-        if self.evaluations % self.config.resort_interval == 0 {
-            let order = self.cells.morton_order();
-            self.fluid.permute(&order);
-            self.cells.build(&self.fluid.pos, support, &self.space);
+        if self.lists_stale() {
+            self.rebuild_lists();
         }
         self.evaluations += 1;
-        let cut = Cutoff::Uniform(support);
-        self.nff.build(&self.fluid.pos, &self.fluid.pos, &self.cells, &self.space, cut, true);
-        if let Some(ws) = self.walls.as_mut() {
-            ws.nfw.build(&self.fluid.pos, &ws.walls.pos, &ws.cells, &self.space, cut, false);
-            ws.nwf.build(&ws.walls.pos, &self.fluid.pos, &self.cells, &self.space, cut, false);
-        }
         let mass = self.mass;
         summation_density(
             &mut self.fluid,
@@ -251,14 +258,63 @@ impl<const D: usize> Simulation<D> {
         if let Some(ws) = self.walls.as_mut() {
             extrapolate(&mut ws.walls, &ws.nwf, &self.fluid, &self.kernel, &self.space, &self.forces.body, self.eos);
         }
+        let f = &self.fluid;
+        pack(&f.pos, &f.vel_eval, &f.rho, &f.p, &mut self.fluid_pack);
+        if let Some(ws) = self.walls.as_mut() {
+            let w = &ws.walls;
+            pack(&w.pos, &w.vel, &w.rho, &w.p, &mut ws.pack);
+        }
         accelerations(
-            &mut self.fluid,
-            self.walls.as_ref().map(|w| (&w.walls, &w.nfw)),
+            &mut self.fluid.acc,
+            self.fluid.shift.as_deref_mut(),
+            &self.fluid_pack,
+            self.walls.as_ref().map(|w| (&w.pack[..], &w.nfw)),
             &self.nff,
             &self.kernel,
             &self.space,
             &self.forces,
         );
+    }
+
+    /// Verlet-list test: the lists hold every pair within support·(1 + skin) at the last
+    /// build, so they still hold every pair within the support while no particle has moved
+    /// more than skin·support/2 since (a pair closes by at most twice the largest
+    /// displacement).
+    fn lists_stale(&self) -> bool {
+        if self.list_pos.len() != self.fluid.len() {
+            return true;
+        }
+        let limit = 0.5 * self.config.neighbour_skin * self.kernel.support_radius();
+        let limit2 = limit * limit;
+        let space = &self.space;
+        use rayon::prelude::*;
+        self.fluid.pos.par_iter().zip(self.list_pos.par_iter()).any(|(x, x0)| norm2(&space.delta(x, x0)) >= limit2)
+    }
+
+    /// Cell list, Morton re-sort (when `resort_interval` steps have passed), and the
+    /// fluid–fluid, fluid–wall and wall–fluid lists at radius support·(1 + skin).
+    fn rebuild_lists(&mut self) {
+        let radius = self.kernel.support_radius() * (1.0 + self.config.neighbour_skin);
+        self.cells.build(&self.fluid.pos, radius, &self.space);
+        if self.list_builds == 0 || self.evaluations >= self.last_resort + self.config.resort_interval {
+            let order = self.cells.morton_order();
+            self.fluid.permute(&order);
+            self.cells.build(&self.fluid.pos, radius, &self.space);
+            self.last_resort = self.evaluations;
+        }
+        self.list_builds += 1;
+        let cut = Cutoff::Uniform(radius);
+        self.nff.build(&self.fluid.pos, &self.fluid.pos, &self.cells, &self.space, cut, true);
+        if let Some(ws) = self.walls.as_mut() {
+            ws.nfw.build(&self.fluid.pos, &ws.walls.pos, &ws.cells, &self.space, cut, false);
+            ws.nwf.build(&ws.walls.pos, &self.fluid.pos, &self.cells, &self.space, cut, false);
+        }
+        self.list_pos.clone_from(&self.fluid.pos);
+    }
+
+    /// Number of neighbour-list builds so far (the Verlet skin makes them rarer than steps).
+    pub fn neighbour_list_builds(&self) -> u64 {
+        self.list_builds
     }
 
     /// The time-step limits for the current state.
@@ -364,78 +420,6 @@ impl<const D: usize> Simulation<D> {
         })
     }
 
-    /// Steps until a [`StopRule`] fires, calling `observer` after every step. The end time is
-    /// hit exactly (the last step is shortened).
-    pub fn run(&mut self, stop: StopRule, mut observer: impl FnMut(&StepStats<D>)) -> Result<RunSummary<D>, SphError> {
-        if stop.end_time.is_none() && stop.max_steps.is_none() && stop.steady.is_none() {
-            return Err(SphError::config("stop", "no stopping rule: give end_time, max_steps or steady"));
-        }
-        let mut detector = stop.steady.map(|s| {
-            let window = s.window.unwrap_or(0.05 * self.reference_length * self.reference_length / self.nu);
-            SteadyDetector::new(s.tolerance, window, self.time)
-        });
-        let (mut steps, mut warn_steps, mut max_dev, mut steady) = (0u64, 0u64, self.totals.dev, false);
-        loop {
-            if let Some(t_end) = stop.end_time {
-                // Relative slack so round-off in the accumulated time cannot add a tiny step.
-                if self.time >= t_end * (1.0 - 1e-12) {
-                    break;
-                }
-            }
-            if stop.max_steps.is_some_and(|m| steps >= m) {
-                break;
-            }
-            let cap = stop.end_time.map_or(f64::INFINITY, |t| t - self.time);
-            let s = self.step_capped(cap)?;
-            steps += 1;
-            max_dev = max_dev.max(s.max_density_deviation);
-            warn_steps += s.density_warning as u64;
-            observer(&s);
-            if let Some(d) = detector.as_mut() {
-                if d.update(s.time, &s.mean_velocity) {
-                    steady = true;
-                    break;
-                }
-            }
-        }
-        let q = self.superficial_velocity();
-        Ok(RunSummary {
-            steps,
-            time: self.time,
-            steady,
-            mean_velocity: self.totals.mean_velocity(),
-            superficial_velocity: q,
-            permeability: self.permeability(),
-            max_density_deviation: max_dev,
-            density_warning_steps: warn_steps,
-            sound_speed: self.sound_speed,
-        })
-    }
-
-    /// Superficial velocity q = Σ_f V_f v_f / V_box, V_f = Δx^D ρ0/ρ_f (m/s); `None` without a
-    /// domain box.
-    pub fn superficial_velocity(&self) -> Option<[f64; D]> {
-        let vb = self.box_volume?;
-        let mut q = [0.0; D];
-        for k in 0..D {
-            q[k] = self.totals.vvol[k] / vb;
-        }
-        Some(q)
-    }
-
-    /// Darcy permeability along the body force, k = μ (q·f̂)/(ρ0 |f|) (m²); `None` without a
-    /// domain box or a body force.
-    pub fn permeability(&self) -> Option<f64> {
-        let q = self.superficial_velocity()?;
-        let f = &self.forces.body;
-        let fn2: f64 = f.iter().map(|x| x * x).sum();
-        if fn2 == 0.0 {
-            return None;
-        }
-        let qf: f64 = (0..D).map(|k| q[k] * f[k]).sum::<f64>() / fn2.sqrt();
-        Some(self.config.viscosity * qf / (self.config.density * fn2.sqrt()))
-    }
-
     /// The configuration the simulation runs with.
     pub fn config(&self) -> &SimConfig {
         &self.config
@@ -507,6 +491,10 @@ impl<const D: usize> Simulation<D> {
     /// Wall extrapolated pressures (Pa), input order.
     pub fn wall_pressures(&self) -> Option<&[f64]> {
         self.walls.as_ref().map(|w| &w.walls.p[..])
+    }
+    /// Directed fluid–fluid neighbour pairs in the current lists.
+    pub fn fluid_fluid_pairs(&self) -> usize {
+        self.nff.pairs()
     }
     /// Total fluid mass (kg; kg/m in 2-D): constant by construction.
     pub fn fluid_mass(&self) -> f64 {
