@@ -6,6 +6,7 @@ use poresph::io::{read_volume, ReadOptions};
 use serde_json::Value;
 
 #[test]
+#[allow(clippy::approx_constant)] // 1.5707963 is the ground-truth.md table value (it equals π/2 by coincidence of R and L)
 fn tube_file_and_sidecar_round_trip() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tube.raw");

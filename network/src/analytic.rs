@@ -110,7 +110,8 @@ const SC_SPHERES_K_OVER_L2: [(f64, f64); 17] = [
     (0.3, 0.010_558_54),
     (0.343, 0.007_933_101),
     (0.45, 0.003_971_47),
-    (0.5236, 0.002_520_266),
+    // Touching spheres, c = π/6 (tabulated as 0.5236).
+    (std::f64::consts::FRAC_PI_6, 0.002_520_266),
 ];
 
 /// Permeability over L² of a simple cubic array of spheres at solid fraction `c`
@@ -121,11 +122,7 @@ const SC_SPHERES_K_OVER_L2: [(f64, f64); 17] = [
 /// estimated by leaving each interior node out (doubled spacing, so pessimistic): ≤ 0.4 % for
 /// c ≤ 0.3, 0.7 % at 0.343, 1.8 % at 0.45 (test `interpolation_error_by_leave_one_out`).
 pub fn sc_spheres_k_over_l2(c: f64) -> Option<f64> {
-    // The table's last node is c = 0.5236; touching is π/6 = 0.523599: accept the rounding.
-    if c > std::f64::consts::PI / 6.0 {
-        return None;
-    }
-    sc_interpolate(&SC_SPHERES_K_OVER_L2, c.min(0.5236))
+    sc_interpolate(&SC_SPHERES_K_OVER_L2, c)
 }
 
 fn sc_interpolate(table: &[(f64, f64)], c: f64) -> Option<f64> {
@@ -201,6 +198,7 @@ mod tests {
 
     /// ground-truth.md §3 "duct embedded in a box" table (EX).
     #[test]
+    #[allow(clippy::approx_constant)] // the tube value 1.5707963 equals π/2 for R = 8, L = 32
     fn embedded_duct_examples() {
         assert!(rel(tube(8.0, 32.0 * 32.0), 1.570_796_3) < 1e-7);
         assert!(rel(square_duct(16.0, 32.0 * 32.0), 2.249_232_2) < 1e-7);
@@ -224,8 +222,10 @@ mod tests {
     /// ones stated in the function docs.
     #[test]
     fn interpolation_error_by_leave_one_out() {
+        type Table<'a> = &'a [(f64, f64)];
         type Interp = fn(&[(f64, f64)], f64) -> Option<f64>;
-        let cases: [(&[(f64, f64)], Interp, &[(f64, f64)]); 3] = [
+        // (table, interpolator, [(c up to, error bound)])
+        let cases: [(Table, Interp, Table); 3] = [
             (&SC_SPHERES_K_OVER_L2, sc_interpolate, &[(0.3, 0.004), (0.343, 0.008), (0.45, 0.02)]),
             (&SQUARE_CYLINDERS_TRANSVERSE_K_OVER_L2, transverse_interpolate, &[(0.1, 0.07), (0.5, 0.01), (0.6, 0.07), (0.7, 0.55)]),
             (&SQUARE_CYLINDERS_PARALLEL_K_OVER_L2, parallel_interpolate, &[(0.05, 0.05), (0.1, 0.02), (0.75, 0.03)]),
