@@ -1,0 +1,139 @@
+//! Accelerations of the fluid particles: pressure, viscosity, body force, and the optional
+//! transport-velocity shift.
+//!
+//! With r_ij = r_i − r_j, ∇_i W_ij = W'(r) r_ij/r, V = m/ρ:
+//! - pressure (seed eq. 8, symmetric): −m Σ_j (p_i/ρ_i² + p_j/ρ_j²) ∇_i W_ij;
+//! - viscosity, [`ViscosityModel::Morris`] (Morris 1997 eq. 8, constant μ):
+//!   m Σ_j 2μ/(ρ_iρ_j) · r W'(r)/(r² + η²) · (v_i − v_j), η from
+//!   [`Kernel::viscosity_regulariser2`];
+//! - viscosity, [`ViscosityModel::LaplacianW`] (seed eq. 9): m Σ_j μ/(ρ_iρ_j) (v_j − v_i) ∇²W_ij;
+//! - body force f (per unit mass);
+//! - transport-velocity shift (Adami 2013 eq. 13, background pressure p_b):
+//!   a_b = −(p_b/m) Σ_j (V_i² + V_j²) ∇_i W_ij.
+//!
+//! Wall neighbours enter every sum with their Adami pressure, density and extrapolated
+//! velocity (see [`crate::walls`]). Every particle gathers its own sum in a fixed neighbour
+//! order, so the result does not depend on the thread count; pairwise terms are antisymmetric,
+//! so fluid–fluid forces conserve momentum to round-off.
+
+use rayon::prelude::*;
+
+use crate::config::ViscosityModel;
+use crate::kernel::Kernel;
+use crate::neighbours::NeighbourList;
+use crate::space::{norm2, Space};
+
+/// Constants of the force evaluation.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ForceParams<const D: usize> {
+    pub mass: f64,
+    pub mu: f64,
+    pub body: [f64; D],
+    /// Morris regulariser η² (m²).
+    pub eta2: f64,
+    /// Square of the kernel support radius (m²).
+    pub support2: f64,
+    pub model: ViscosityModel,
+    /// Background pressure p_b for the transport-velocity shift, when enabled.
+    pub background_pressure: Option<f64>,
+}
+
+/// What a pair term needs of the particle on the other side, packed into one cache line
+/// (D = 3: 8 × f64 = 64 bytes) so each neighbour costs one memory fetch.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+pub(crate) struct PairState<const D: usize> {
+    pub x: [f64; D],
+    pub v: [f64; D],
+    /// p/ρ² (Pa·m⁶/kg²).
+    pub p_rho2: f64,
+    /// 1/ρ (m³/kg).
+    pub inv_rho: f64,
+}
+
+/// Packs positions, velocities, densities and pressures into `out` (resized, reused).
+pub(crate) fn pack<const D: usize>(x: &[[f64; D]], v: &[[f64; D]], rho: &[f64], p: &[f64], out: &mut Vec<PairState<D>>) {
+    out.resize(x.len(), PairState { x: [0.0; D], v: [0.0; D], p_rho2: 0.0, inv_rho: 0.0 });
+    out.par_iter_mut().enumerate().for_each(|(i, s)| {
+        let inv = 1.0 / rho[i];
+        *s = PairState { x: x[i], v: v[i], p_rho2: p[i] * inv * inv, inv_rho: inv };
+    });
+}
+
+/// Per-particle sums, accumulated pair by pair.
+struct Sums<const D: usize> {
+    acc: [f64; D],
+    shift: [f64; D],
+}
+
+#[inline(always)]
+fn pair<const D: usize>(s: &mut Sums<D>, me: &PairState<D>, o: &PairState<D>, k: &Kernel, space: &Space<D>, prm: &ForceParams<D>) {
+    let d = space.delta(&me.x, &o.x);
+    let r2 = norm2(&d);
+    if r2 <= 0.0 || r2 >= prm.support2 {
+        // Beyond the support (Verlet-skin pairs) nothing acts; coincident particles have no
+        // pair direction and every term vanishes by symmetry (W'(0) = 0 for smooth kernels).
+        return;
+    }
+    let r = r2.sqrt();
+    let dw = k.dw_dr(r);
+    let fr = dw / r; // ∇_i W = fr · r_ij
+    let pres = -prm.mass * (me.p_rho2 + o.p_rho2) * fr;
+    let visc = match prm.model {
+        // r·W'/(r² + η²); with η = 0 this is W'/r = fr, no extra division.
+        ViscosityModel::Morris => {
+            let g = if prm.eta2 == 0.0 { fr } else { r * dw / (r2 + prm.eta2) };
+            prm.mass * 2.0 * prm.mu * me.inv_rho * o.inv_rho * g
+        }
+        // (v_j − v_i)∇²W = −∇²W (v_i − v_j)
+        ViscosityModel::LaplacianW => -prm.mass * prm.mu * me.inv_rho * o.inv_rho * k.laplacian(r),
+    };
+    for a in 0..D {
+        s.acc[a] += pres * d[a] + visc * (me.v[a] - o.v[a]);
+    }
+    if let Some(pb) = prm.background_pressure {
+        let vi = prm.mass * me.inv_rho;
+        let vj = prm.mass * o.inv_rho;
+        let c = -(pb / prm.mass) * (vi * vi + vj * vj) * fr;
+        for a in 0..D {
+            s.shift[a] += c * d[a];
+        }
+    }
+}
+
+/// Fills `acc` (and `shift` when the transport velocity is on) from the packed fluid states
+/// (positions, `vel_eval` velocities, densities, pressures) and, with walls, the packed wall
+/// states and fluid→wall lists.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn accelerations<const D: usize>(
+    acc: &mut [[f64; D]],
+    shift: Option<&mut [[f64; D]]>,
+    fluid: &[PairState<D>],
+    walls: Option<(&[PairState<D>], &NeighbourList)>,
+    nff: &NeighbourList,
+    kernel: &Kernel,
+    space: &Space<D>,
+    prm: &ForceParams<D>,
+) {
+    let eval = |i: usize| -> Sums<D> {
+        let mut s = Sums { acc: prm.body, shift: [0.0; D] };
+        let me = &fluid[i];
+        for &j in nff.of(i) {
+            pair(&mut s, me, &fluid[j as usize], kernel, space, prm);
+        }
+        if let Some((w, nfw)) = walls {
+            for &j in nfw.of(i) {
+                pair(&mut s, me, &w[j as usize], kernel, space, prm);
+            }
+        }
+        s
+    };
+    match shift {
+        Some(sh) => acc.par_iter_mut().zip(sh.par_iter_mut()).enumerate().for_each(|(i, (a, b))| {
+            let s = eval(i);
+            *a = s.acc;
+            *b = s.shift;
+        }),
+        None => acc.par_iter_mut().enumerate().for_each(|(i, a)| *a = eval(i).acc),
+    }
+}

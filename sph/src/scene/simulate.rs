@@ -1,0 +1,87 @@
+//! From a scene to a running solver: the [`SimConfig`] a scene implies, the [`Simulation`] on
+//! its seeded particles, and the stopping rule.
+
+use super::layout::{layout, Layout, SceneError};
+use super::spec::{SceneSpec, SoundSpeedRule, SoundSpeedSpec};
+use crate::sound_speed::{morris_sound_speed, FlowScales};
+use crate::{Cfl, Domain, SimConfig, Simulation, SoundSpeed, SteadyRule, StopRule, WallParticles};
+
+/// Safety limit on steps when a scene gives neither `run.max_steps` nor `run.max_time`.
+pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
+
+/// The solver configuration of a scene: fluid, body force along x, Δx, kernel, the box (min 0,
+/// max = size), the sound speed of [`sound_speed`] and the scene's stop rule.
+pub fn sim_config(spec: &SceneSpec) -> SimConfig {
+    let d = spec.dimension;
+    let mut body_force = vec![0.0; d];
+    body_force[0] = spec.driving.body_force;
+    SimConfig {
+        density: spec.fluid.density,
+        viscosity: spec.fluid.viscosity,
+        body_force: Some(body_force),
+        dx: spec.spacing(),
+        h_over_dx: spec.solver.h_over_dx,
+        kernel: spec.solver.kernel,
+        domain: Some(Domain { min: vec![0.0; d], max: spec.domain.size.clone(), periodic: spec.domain.periodic.clone() }),
+        sound_speed: SoundSpeed::Fixed(sound_speed(spec)),
+        target_density_variation: spec.solver.target_density_variation,
+        stop: stop_rule(spec),
+        ..Default::default()
+    }
+}
+
+/// The scene's sound speed c (m/s), see [`SoundSpeedRule`]. Morris's bound uses L = L_char and
+/// U = |f| L²/(8ν) (the plane-Poiseuille peak for a pore of size L, an upper bound).
+pub fn sound_speed(spec: &SceneSpec) -> f64 {
+    let rule = match spec.solver.sound_speed {
+        SoundSpeedSpec::Fixed(c) => return c,
+        SoundSpeedSpec::Rule(r) => r,
+    };
+    let nu = spec.fluid.viscosity / spec.fluid.density;
+    let (l, f) = (spec.characteristic_length(), spec.driving.body_force);
+    let scales = FlowScales { length: l, velocity: f * l * l / (8.0 * nu), force: f, nu };
+    let morris = morris_sound_speed(&scales, spec.solver.target_density_variation);
+    match rule {
+        SoundSpeedRule::Morris => morris,
+        SoundSpeedRule::StepMatched => {
+            let cfl = Cfl::default();
+            let width = spec.solver.kernel.width(spec.solver.h_over_dx * spec.spacing());
+            morris.max(cfl.acoustic / cfl.viscous * nu / width)
+        }
+    }
+}
+
+/// Steady state (tolerance from the scene, the solver's default window) or the scene's step /
+/// time limit; [`DEFAULT_MAX_STEPS`] when neither limit is given.
+pub fn stop_rule(spec: &SceneSpec) -> StopRule {
+    // Without any limit a scene that never settles would run forever.
+    let max_steps = match (spec.run.max_steps, spec.run.max_time) {
+        (None, None) => Some(DEFAULT_MAX_STEPS),
+        (s, _) => s,
+    };
+    StopRule {
+        end_time: spec.run.max_time,
+        max_steps,
+        steady: spec.run.stop_at_steady.then_some(SteadyRule { tolerance: spec.run.steady_tolerance, window: None }),
+    }
+}
+
+/// A scene ready to run: its particles and reference, and the solver built on them.
+pub struct Prepared<const D: usize> {
+    /// Box, seeding and reference permeability.
+    pub layout: Layout<D>,
+    /// The solver, at t = 0.
+    pub simulation: Simulation<D>,
+}
+
+/// Validates `spec`, seeds it (walls `ceil(support/Δx)` layers deep for the scene's kernel)
+/// and builds the solver. `D` must equal `spec.dimension`.
+pub fn prepare<const D: usize>(spec: &SceneSpec) -> Result<Prepared<D>, SceneError> {
+    spec.validate()?;
+    let config = sim_config(spec);
+    let support = config.kernel.support_radius(config.h_over_dx);
+    let layout = layout::<D>(spec, support)?;
+    let walls = layout.seeding.walls.clone().map(|positions| WallParticles { positions, velocities: None });
+    let simulation = Simulation::<D>::new(config, layout.seeding.fluid.clone(), walls)?;
+    Ok(Prepared { layout, simulation })
+}
