@@ -104,16 +104,11 @@ fn line_filter(g: &Grid<f32>, axis: usize, f: impl Fn(&[f32], &mut [f32]) + Sync
     };
     let src = g.as_slice();
     // Line starts: every voxel whose coordinate along `axis` is 0.
-    let starts: Vec<usize> = (0..d.len())
-        .filter(|&i| {
-            let (z, y, x) = d.coords(i);
-            match axis {
-                0 => x == 0,
-                1 => y == 0,
-                _ => z == 0,
-            }
-        })
-        .collect();
+    let starts: Vec<usize> = match axis {
+        0 => (0..nz * ny).map(|r| r * nx).collect(),
+        1 => (0..nz).flat_map(|z| (0..nx).map(move |x| z * nx * ny + x)).collect(),
+        _ => (0..nx * ny).collect(),
+    };
     let lines: Vec<Vec<f32>> = starts
         .par_iter()
         .map(|&s| {
