@@ -56,12 +56,13 @@ fn check(c_nominal: f64, l: usize, tol: f64) {
 }
 
 #[test]
-#[ignore = "known gap: −17.6 % at c = 0.125 (issue asks 10 %); see the module docs of conductance.rs"]
+#[ignore = "known gap: −24.1 % at c = 0.125 (issue asks 10 %); see the comment in the test"]
 fn sc_array_c0125_within_10_percent_of_zick_homsy() {
     // Issue tolerance 10 % for a network model of a periodic array (one pore per cell). The
     // extraction is ideal here (8 pores, 12 window throats); the error is the pore-segment
     // model: the window section magnified to the mean pore section underrates a pore body
-    // that is wide open between the windows.
+    // that is wide open between the windows, and the window (open on its in-plane edges) is
+    // bounded by the equal-area circle (section.rs). Measured −24.1 % (−17.6 % unbounded).
     check(0.125, 24, 0.10);
 }
 

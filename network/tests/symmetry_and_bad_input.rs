@@ -26,7 +26,6 @@ fn blobs(nz: usize, ny: usize, nx: usize) -> Grid<bool> {
 }
 
 #[test]
-#[ignore = "known gap: watershed ties are broken in memory order, so a rotated sample can get a different partition (measured 2–9 % swaps)"]
 fn rotation_by_90_degrees_swaps_x_and_y() {
     let m = blobs(20, 24, 28);
     let d = m.dims();
