@@ -9,8 +9,9 @@
 //! Method: Felzenszwalb & Huttenlocher (2012), "Distance transforms of sampled functions",
 //! lower envelope of parabolas, applied separably along x, then y, then z on squared distances
 //! (exact, O(N)). Each pass is parallel over lines with rayon; the result does not depend on
-//! the thread count. Squared distances are kept in f64 during the passes (exact integers) and
-//! the output is f32 to halve memory at 2000³.
+//! the thread count. Squared distances are integers ≤ nx² + ny² + nz² < 2²⁴ up to 2300³, so
+//! they are stored exactly in f32 between passes (the envelope arithmetic runs in f64); the
+//! output is f32 too, 4 bytes per voxel.
 
 use crate::grid::{Dims, Grid};
 use rayon::prelude::*;
@@ -18,8 +19,8 @@ use rayon::prelude::*;
 /// Exact Euclidean distance (voxels) from each pore voxel to the nearest solid voxel centre.
 pub fn distance_transform(mask: &Grid<bool>) -> Grid<f32> {
     let dims = mask.dims();
-    let big = f64::INFINITY;
-    let mut d2: Vec<f64> = mask.as_slice().par_iter().map(|&p| if p { big } else { 0.0 }).collect();
+    let big = f32::INFINITY;
+    let mut d2: Vec<f32> = mask.as_slice().par_iter().map(|&p| if p { big } else { 0.0 }).collect();
     let [nz, ny, nx] = dims.zyx();
     // x pass: contiguous rows.
     d2.par_chunks_mut(nx).for_each_init(
@@ -41,7 +42,7 @@ pub fn distance_transform(mask: &Grid<bool>) -> Grid<f32> {
     Grid::from_vec(dims, out).expect("length matches dims")
 }
 
-fn transform_z(d2: &[f64], dims: Dims, slice: usize, nz: usize) -> Vec<f32> {
+fn transform_z(d2: &[f32], dims: Dims, slice: usize, nz: usize) -> Vec<f32> {
     let mut out = vec![0f32; dims.len()];
     // Each task owns one (y) row of every slice: gather the z lines of that row, transform, scatter.
     let nx = dims.nx;
@@ -49,7 +50,7 @@ fn transform_z(d2: &[f64], dims: Dims, slice: usize, nz: usize) -> Vec<f32> {
         .into_par_iter()
         .map(|y| {
             let mut s = Scratch::new(nz);
-            let mut line = vec![0f64; nz];
+            let mut line = vec![0f32; nz];
             let mut res = vec![0f32; nz * nx];
             for x in 0..nx {
                 let base = y * nx + x;
@@ -58,7 +59,7 @@ fn transform_z(d2: &[f64], dims: Dims, slice: usize, nz: usize) -> Vec<f32> {
                 }
                 s.transform_strided(&mut line, 0, 1, nz);
                 for z in 0..nz {
-                    res[z * nx + x] = line[z].sqrt() as f32;
+                    res[z * nx + x] = line[z].sqrt();
                 }
             }
             (y, res)
@@ -87,9 +88,9 @@ impl Scratch {
 
     /// In-place 1-D squared-distance transform of `data[start + k*stride]`, k < n:
     /// out[q] = min_p ((q − p)² + f[p]). Infinite f (no site) is skipped.
-    fn transform_strided(&mut self, data: &mut [f64], start: usize, stride: usize, n: usize) {
+    fn transform_strided(&mut self, data: &mut [f32], start: usize, stride: usize, n: usize) {
         for k in 0..n {
-            self.f[k] = data[start + k * stride];
+            self.f[k] = data[start + k * stride] as f64;
         }
         let f = &self.f;
         let (v, zb) = (&mut self.v, &mut self.zb);
@@ -131,7 +132,7 @@ impl Scratch {
                 j += 1;
             }
             let p = v[j] as f64;
-            data[start + q * stride] = (qf - p) * (qf - p) + f[v[j]];
+            data[start + q * stride] = ((qf - p) * (qf - p) + f[v[j]]) as f32;
         }
     }
 }
