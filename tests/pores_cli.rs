@@ -102,21 +102,39 @@ fn truncated_file_names_the_file() {
 }
 
 #[test]
-fn labels_volume_round_trips() {
+fn labels_volume_round_trips_as_uint32_tiff() {
     let dir = tempfile::tempdir().unwrap();
-    // Two pore voxels far apart along x → components 1 and 2 in C order.
+    // Two pore voxels far apart along x in slice 0 → components 1 and 2 in C order; slice 2
+    // holds a third.
     let mut data = vec![0u8; 3 * 3 * 8];
     data[1] = 1;
     data[6] = 1;
+    data[2 * 24 + 4] = 1;
     let img = write_volume(dir.path(), "two", [3, 3, 8], &data, Some(1));
-    let out = dir.path().join("labels.raw");
+    let out = dir.path().join("labels.tif");
     pores(&[&img, "--labels", out.to_str().unwrap(), "--quiet"]).success();
-    let bytes = std::fs::read(&out).unwrap();
-    let ids: Vec<u32> = bytes.chunks_exact(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
-    assert_eq!(ids.len(), 72);
-    assert_eq!((ids[1], ids[6]), (1, 2));
-    assert_eq!(ids.iter().filter(|&&v| v != 0).count(), 2);
-    let side: Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("labels.json")).unwrap()).unwrap();
-    assert_eq!(side["dtype"], "uint32");
-    assert_eq!(side["dims"], serde_json::json!([3, 3, 8]));
+    let mut dec = tiff::decoder::Decoder::new(std::fs::File::open(&out).unwrap()).unwrap();
+    let mut pages = Vec::new();
+    loop {
+        assert_eq!(dec.dimensions().unwrap(), (8, 3));
+        match dec.read_image().unwrap() {
+            tiff::decoder::DecodingResult::U32(v) => pages.push(v),
+            other => panic!("labels must be uint32, got {other:?}"),
+        }
+        if !dec.more_images() {
+            break;
+        }
+        dec.next_image().unwrap();
+    }
+    assert_eq!(pages.len(), 3);
+    assert_eq!((pages[0][1], pages[0][6], pages[2][4]), (1, 2, 3));
+    assert_eq!(pages.iter().flatten().filter(|&&v| v != 0).count(), 3);
+}
+
+#[test]
+fn labels_path_must_be_tiff() {
+    let dir = tempfile::tempdir().unwrap();
+    let img = write_volume(dir.path(), "one", [2, 2, 2], &[1u8; 8], Some(1));
+    let err = pores(&[&img, "--labels", "out.raw"]).failure().get_output().stderr.clone();
+    assert!(String::from_utf8(err).unwrap().contains(".tif"));
 }

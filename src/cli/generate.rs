@@ -3,7 +3,8 @@
 
 use super::Global;
 use crate::generate::{blobs, ducts, lattices, packs, Sample};
-use crate::io::raw_write::write_raw;
+use crate::io::raw::write_raw_u8;
+use crate::io::sidecar::write_sidecar;
 use anyhow::Context;
 use poresph_network::grid::Axis;
 use std::path::PathBuf;
@@ -186,7 +187,8 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     }
     .with_context(|| format!("{}: cannot generate the sample", out.display()))?;
     spinner.set_message(format!("writing {}", out.display()));
-    write_raw(out, &sample.to_u8(), &sample.sidecar(args.voxel_size))?;
+    write_raw_u8(out, &sample.to_u8())?;
+    write_sidecar(out, &sample.sidecar(args.voxel_size))?;
     spinner.finish_and_clear();
     if !global.quiet {
         let dims = sample.pore.dims();

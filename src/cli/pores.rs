@@ -2,8 +2,7 @@
 
 use super::common::InputArgs;
 use super::Global;
-use crate::io::raw_write::write_raw;
-use crate::io::sidecar::Sidecar;
+use crate::io::tiff::{write_stack, WriteOptions};
 use anyhow::Context;
 use poresph_network::classify::{classify, ClassTotals, Classification, Component, Faces};
 use poresph_network::grid::{Axis, Grid};
@@ -27,9 +26,9 @@ pub struct Args {
     /// Write the report as JSON to PATH ('-' = stdout, then no table is printed).
     #[arg(long, value_name = "PATH")]
     pub json: Option<PathBuf>,
-    /// Write the label volume (raw little-endian uint32, 0 = other phase, ids in C order of first
-    /// voxel) plus a JSON sidecar. Pore labels unless --phase solid.
-    #[arg(long, value_name = "OUT.raw")]
+    /// Write the label volume as a uint32 TIFF stack (page = z; 0 = other phase, ids 1..=count in
+    /// C order of first voxel), with the voxel size. Pore labels unless --phase solid.
+    #[arg(long, value_name = "OUT.tif")]
     pub labels: Option<PathBuf>,
 }
 
@@ -47,6 +46,9 @@ pub enum Phase {
 /// Runs `poresph pores`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let connectivity = args.connectivity;
+    if let Some(out) = &args.labels {
+        check_labels_path(out)?;
+    }
     let spinner = global.spinner(format!("reading {}", args.image.display()));
     let volume = args.input.read(&args.image)?;
     let voxel_size_m = volume.voxel_size_m;
@@ -67,7 +69,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     });
     if let (Some((_, labels)), Some(out)) = (&pore, labels_out) {
         spinner.set_message(format!("writing {}", out.display()));
-        write_labels(out, labels, voxel_size_m, "pore")?;
+        write_labels(out, labels, voxel_size_m)?;
     }
     let pore = pore.map(|(c, _)| c);
     let solid = (args.phase != Phase::Pore).then(|| {
@@ -77,7 +79,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         (classify(&labels, connectivity), labels)
     });
     if let (Some((_, labels)), Some(out), Phase::Solid) = (&solid, labels_out, args.phase) {
-        write_labels(out, labels, voxel_size_m, "solid")?;
+        write_labels(out, labels, voxel_size_m)?;
     }
     let solid = solid.map(|(c, _)| c);
     spinner.finish_and_clear();
@@ -106,12 +108,19 @@ pub fn parse_connectivity(s: &str) -> Result<Connectivity, String> {
     s.parse::<u32>().ok().and_then(Connectivity::from_count).ok_or_else(|| format!("'{s}' is not 6, 18 or 26"))
 }
 
-fn write_labels(out: &Path, labels: &Labels, voxel_size_m: Option<f64>, phase: &str) -> anyhow::Result<()> {
-    let mut sidecar = Sidecar { voxel_size_m, ..Default::default() };
-    sidecar.extra.insert("content".into(), json!(format!("{phase}-phase component labels, 0 = other phase, ids 1..=count in C order of first voxel")));
-    sidecar.extra.insert("components".into(), json!(labels.count));
-    sidecar.extra.insert("dims_order".into(), json!("[nz, ny, nx]; C order, x varies fastest"));
-    write_raw(out, &labels.grid, &sidecar)?;
+/// `--labels` must name a TIFF file: checked before any work is done.
+fn check_labels_path(out: &Path) -> anyhow::Result<()> {
+    let ext = out.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+    anyhow::ensure!(
+        matches!(ext.as_deref(), Some("tif" | "tiff")),
+        "{}: --labels writes a uint32 TIFF stack, give a .tif or .tiff path",
+        out.display()
+    );
+    Ok(())
+}
+
+fn write_labels(out: &Path, labels: &Labels, voxel_size_m: Option<f64>) -> anyhow::Result<()> {
+    write_stack(out, &labels.grid, &WriteOptions { voxel_size_m, ..Default::default() })?;
     Ok(())
 }
 

@@ -62,11 +62,18 @@ impl Sample {
         self.pore.map(|&p| p as u8)
     }
 
-    /// Sidecar for a voxel edge of `voxel_size_m` metres: pore_value 1, measured porosity,
+    /// Sidecar for [`to_u8`](Self::to_u8) written raw, voxel edge `voxel_size_m` metres: dims,
+    /// dtype uint8, pore_value 1, measured porosity,
     /// `generator` {kind, parameters} and `analytic` {permeability_m2, permeability_voxel2,
     /// axis, per_axis_m2, formula, source} or null.
     pub fn sidecar(&self, voxel_size_m: f64) -> Sidecar {
-        let mut s = Sidecar { voxel_size_m: Some(voxel_size_m), pore_value: Some(1.0), ..Default::default() };
+        let mut s = Sidecar {
+            dims: Some(self.pore.dims().zyx()),
+            dtype: Some("uint8".into()),
+            voxel_size_m: Some(voxel_size_m),
+            pore_value: Some(1.0),
+            ..Default::default()
+        };
         let h2 = voxel_size_m * voxel_size_m;
         s.extra.insert("dims_order".into(), json!("[nz, ny, nx]; C order, x varies fastest"));
         s.extra.insert("solid_value".into(), json!(0));

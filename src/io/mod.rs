@@ -16,7 +16,6 @@
 
 pub mod dtype;
 pub mod raw;
-pub mod raw_write;
 pub mod sidecar;
 pub mod slices;
 pub mod tiff;
