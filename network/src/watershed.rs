@@ -20,8 +20,6 @@
 use crate::grid::{Dims, Grid};
 use crate::labeling::{label, Connectivity, Labels};
 use rayon::prelude::*;
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 /// Parameters of the marker search. Defaults are SNOW's.
 #[derive(Clone, Copy, Debug)]
@@ -243,20 +241,37 @@ fn add_missing_component_markers(markers: &mut Vec<usize>, components: &Labels, 
 
 /// Priority flood (highest distance first, FIFO on ties) from `markers`; region ids follow
 /// the markers' order.
+///
+/// The distance map holds square roots of integers (or the clamp value), so the squared
+/// distance rounded to an integer orders voxels exactly as the distance does: a bucket queue
+/// with one FIFO per squared distance gives the same order as a (distance, arrival) heap in
+/// O(1) per voxel.
 fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
     let d = mask.dims();
     let m = mask.as_slice();
     let dtv = dt.as_slice();
+    let key = |i: usize| -> usize { ((dtv[i] as f64) * (dtv[i] as f64)).round() as usize };
+    let top = markers.iter().map(|&i| key(i)).max().unwrap_or(0).max(dtv.iter().map(|&v| ((v as f64) * (v as f64)).round() as usize).max().unwrap_or(0));
+    let mut buckets: Vec<Vec<usize>> = vec![Vec::new(); top + 1];
+    let mut head = vec![0usize; top + 1];
     let mut reg = vec![0u32; d.len()];
-    let mut heap: BinaryHeap<(u32, Reverse<u64>, usize)> = BinaryHeap::new();
-    let mut seq = 0u64;
+    let mut cur = 0usize;
     for (k, &i) in markers.iter().enumerate() {
         reg[i] = k as u32 + 1;
-        heap.push((dtv[i].to_bits(), Reverse(seq), i));
-        seq += 1;
+        let q = key(i);
+        buckets[q].push(i);
+        cur = cur.max(q);
     }
     let [nz, ny, nx] = d.zyx();
-    while let Some((_, _, i)) = heap.pop() {
+    loop {
+        while head[cur] == buckets[cur].len() {
+            if cur == 0 {
+                return Regions { grid: Grid::from_vec(d, reg).expect("length matches dims"), count: markers.len() as u32 };
+            }
+            cur -= 1;
+        }
+        let i = buckets[cur][head[cur]];
+        head[cur] += 1;
         let l = reg[i];
         let (z, y, x) = d.coords(i);
         for zz in z.saturating_sub(1)..(z + 2).min(nz) {
@@ -265,14 +280,14 @@ fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
                     let j = d.index(zz, yy, xx);
                     if m[j] && reg[j] == 0 {
                         reg[j] = l;
-                        heap.push((dtv[j].to_bits(), Reverse(seq), j));
-                        seq += 1;
+                        let q = key(j);
+                        buckets[q].push(j);
+                        cur = cur.max(q);
                     }
                 }
             }
         }
     }
-    Regions { grid: Grid::from_vec(d, reg).expect("length matches dims"), count: markers.len() as u32 }
 }
 
 #[cfg(test)]
