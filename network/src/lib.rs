@@ -15,7 +15,6 @@
 pub mod grid;
 pub mod labeling;
 pub mod classify;
-pub mod analytic;
 pub mod conductance;
 pub mod distance_transform;
 pub mod error;

@@ -11,17 +11,7 @@ mod common;
 use common::*;
 use poresph_network::conductance::ConductanceModel;
 use poresph_network::grid::{Axis, Grid};
-
-/// Sangani & Acrivos 1982 eq. 60, 31-term series (coefficients as quoted in ground-truth.md).
-fn k_drag_sa(c: f64) -> f64 {
-    const Q: [f64; 31] = [
-        1.000000, 1.418649, 2.012564, 2.331523, 2.564809, 2.584787, 2.873609, 3.340163, 3.536763, 3.504092, 3.253622,
-        2.689757, 2.037769, 1.809341, 1.877347, 1.534685, 0.9034708, 0.2857896, -0.5512626, -1.278724, 1.013350,
-        5.492491, 4.615388, -0.5736023, -2.865924, -4.709215, -6.870076, 0.1455304, 12.51891, 9.742811, -5.566269,
-    ];
-    let chi = (c / (std::f64::consts::PI / 6.0)).cbrt();
-    Q.iter().rev().fold(0.0, |acc, q| acc * chi + q)
-}
+use poresph_analytic as analytic;
 
 /// Mask of `cells`³ SC cells of side `l` with sphere radius `a` (voxels) at the cell corners.
 fn sc_array(l: usize, cells: usize, a: f64) -> Grid<bool> {
@@ -42,8 +32,7 @@ fn check(c_nominal: f64, l: usize, tol: f64) {
     let mask = sc_array(l, 2, a);
     let c = 1.0 - mask.fraction_true();
     // k/L² = 1/(6π (a/L) K) with a from the voxelised c (equal-volume sphere).
-    let a_eff = (3.0 * c / (4.0 * std::f64::consts::PI)).cbrt();
-    let k_exact = (l * l) as f64 / (6.0 * std::f64::consts::PI * a_eff * k_drag_sa(c));
+    let k_exact = (l * l) as f64 * analytic::sc_k_over_l2_from_drag(c, analytic::sc_spheres_drag_series(c));
     let r = k_voxel(&mask, Axis::X, ConductanceModel::VoxelStokes);
     let err = r.m2 / k_exact - 1.0;
     eprintln!("SC c = {c_nominal} (voxelised {c:.4}), L = {l}: k/L² = {:.5}, Zick–Homsy {:.5}, error {:+.2} %",

@@ -1,7 +1,7 @@
 //! Straight channels: circular tube, square duct, stack of parallel plates.
 
 use super::{coord, dims_of, invalid, mask_from_fn, per_axis, transverse, Analytic, GenerateError, Sample};
-use poresph_network::analytic;
+use poresph_analytic as analytic;
 use poresph_network::grid::Axis;
 use serde_json::json;
 

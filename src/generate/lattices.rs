@@ -2,7 +2,7 @@
 //! hexagonal lattices. The box holds a whole number of cells, so the sample is periodic.
 
 use super::{coord, invalid, mask_from_fn, per_axis, transverse, Analytic, GenerateError, Sample};
-use poresph_network::analytic;
+use poresph_analytic as analytic;
 use poresph_network::grid::{Axis, Dims};
 use serde::Serialize;
 use serde_json::json;

@@ -5,7 +5,7 @@
 //! mask, a record of the generator and its parameters, and the analytic permeability in voxel²
 //! (multiply by the voxel size squared for m²; [`Sample::sidecar`] does). Voxel `(z, y, x)` has
 //! its centre at `(z + ½, y + ½, x + ½)`; shapes are rasterised by testing voxel centres.
-//! The formulas live in [`poresph_network::analytic`] so solver tests share them.
+//! The formulas live in [`poresph_analytic`] so the network and SPH tests share them.
 
 pub mod blobs;
 pub mod ducts;

@@ -3,7 +3,7 @@
 
 use super::domain::Domain;
 use super::geometry::{volume_matched_radius, CubicLattice, CylinderArray, CylinderLattice, Duct, Occupancy, Plates, PoreSpace, SphereArray, Tube};
-use super::reference;
+use poresph_analytic as analytic;
 use super::seeding::{seed, SeedError, Seeding};
 use super::spec::{CubicLatticeSpec, CylinderLatticeSpec, FieldError, GeometrySpec, SceneSpec};
 
@@ -103,13 +103,13 @@ pub fn layout<const D: usize>(spec: &SceneSpec, support_in_spacings: f64) -> Res
         GeometrySpec::Plates { gap } => {
             fits(gap, 1, "gap")?;
             let slit = D == 2 || periodic[2];
-            let k = slit.then(|| Reference { permeability_m2: reference::plates_box(gap, size[1]), source: "plane Poiseuille k = H^3/(12 P)" });
+            let k = slit.then(|| Reference { permeability_m2: analytic::parallel_plates(gap, size[1]), source: "plane Poiseuille k = H^3/(12 P)" });
             (Box::new(Plates::centred(1, centre[1], gap)), k)
         }
         GeometrySpec::Tube { radius } => {
             fits(2.0 * radius, 1, "radius")?;
             fits(2.0 * radius, 2, "radius")?;
-            let k = Reference { permeability_m2: reference::tube_box(radius, domain.cross_section(0)), source: "Hagen-Poiseuille k = pi R^4/(8 A_box)" };
+            let k = Reference { permeability_m2: analytic::tube(radius, domain.cross_section(0)), source: "Hagen-Poiseuille k = pi R^4/(8 A_box)" };
             (Box::new(Tube { axis: 0, centre, radius }), Some(k))
         }
         GeometrySpec::Duct { width, height } => {
@@ -118,7 +118,7 @@ pub fn layout<const D: usize>(spec: &SceneSpec, support_in_spacings: f64) -> Res
             let mut half_width = [0.0; D];
             half_width[1] = 0.5 * width;
             half_width[2] = 0.5 * height;
-            let k = Reference { permeability_m2: reference::duct_box(width, height, domain.cross_section(0)), source: "rectangular duct series (0.0351442537 s^4 for a square)/A_box" };
+            let k = Reference { permeability_m2: analytic::rectangular_duct(width, height, domain.cross_section(0)), source: "rectangular duct series (0.0351442537 s^4 for a square)/A_box" };
             (Box::new(Duct { axis: 0, centre, half_width }), Some(k))
         }
         GeometrySpec::SphereArray { lattice, solid_fraction: c, cell, .. } => {
@@ -139,9 +139,9 @@ pub fn layout<const D: usize>(spec: &SceneSpec, support_in_spacings: f64) -> Res
                 array.radius = volume_matched_radius(d, c).unwrap_or(array.radius);
             }
             let k = (lattice == CubicLattice::Sc)
-                .then(|| reference::sc_spheres_k_over_l2(c))
+                .then(|| analytic::sc_spheres_k_over_l2(c))
                 .flatten()
-                .map(|k| Reference { permeability_m2: k * cell * cell, source: "Zick & Homsy 1982 Table 2 (SC), Sangani-Acrivos series between rows" });
+                .map(|k| Reference { permeability_m2: k * cell * cell, source: "Sangani & Acrivos 1982 series (c <= 0.3) and Zick & Homsy 1982 Table 2 (SC), PCHIP between rows" });
             (Box::new(array), k)
         }
         GeometrySpec::CylinderArray { lattice, solid_fraction: c, cell, .. } => {
@@ -166,7 +166,7 @@ pub fn layout<const D: usize>(spec: &SceneSpec, support_in_spacings: f64) -> Res
                 array.radius = volume_matched_radius(d, c).unwrap_or(array.radius);
             }
             let k = (lattice == CylinderLattice::Square)
-                .then(|| reference::square_cylinders_k_over_l2(c))
+                .then(|| analytic::square_cylinders_transverse_k_over_l2(c))
                 .flatten()
                 .map(|k| Reference { permeability_m2: k * cell * cell, source: "Sangani & Acrivos 1982 Table 1 (square, transverse)" });
             (Box::new(array), k)

@@ -2,7 +2,7 @@
 //!
 //! Stages, each a plain value passed to the next:
 //! [`spec`] (what the user wrote) → [`layout`]: [`domain`] (the box and its periodic axes) + [`geometry`] (where the solid is) →
-//! [`seeding`] (fluid and wall particles on a lattice) → the solver; [`reference`] gives the
+//! [`seeding`] (fluid and wall particles on a lattice) → the solver; [`poresph_analytic`] gives the
 //! analytic or published permeability the run is scored against.
 
 pub mod bench;
@@ -10,7 +10,6 @@ pub mod cases;
 pub mod domain;
 pub mod geometry;
 pub mod layout;
-pub mod reference;
 pub mod seeding;
 pub mod simulate;
 pub mod spec;

@@ -1,11 +1,13 @@
-//! Exact and tabulated permeabilities of simple periodic geometries, for checking the network
-//! and SPH solvers and for the `analytic` block of generated samples.
+//! Exact and tabulated permeabilities of ideal porous geometries, shared by the voxel
+//! generators (`poresph generate`), the pore-network tests and the SPH scenes, so every check
+//! in the project compares against one transcription of the published values.
 //!
 //! Pure geometry math, no units of their own: lengths in any unit ℓ give permeability in ℓ²
 //! (voxel units in, voxel² out; metres in, m² out). "Box" means the periodic cell cross-section,
 //! solid included, so every value is a Darcy (superficial-velocity) permeability.
 //! Formulas and tables: `../shared/reference/ground-truth.md` (sections 1–3), whose values are
 //! embedded below with their provenance; nothing here reads files.
+#![warn(missing_docs)]
 
 /// Hagen–Poiseuille tube of radius `r` in a periodic box of cross-section `box_area`:
 /// k = π r⁴ / (8 A_box) along the tube axis (Q = π r⁴ G / (8 μ); k = Q μ / (G A_box)). Exact.
@@ -21,6 +23,29 @@ pub const SQUARE_DUCT_Q_COEFF: f64 = 0.035_144_253_7;
 /// k = 0.0351442537 s⁴ / A_box along the duct axis. Exact (series solution).
 pub fn square_duct(s: f64, box_area: f64) -> f64 {
     SQUARE_DUCT_Q_COEFF * s.powi(4) / box_area
+}
+
+/// Q μ / G of a `w` × `h` rectangular duct (ℓ⁴), the series of ground-truth.md §3 [EX]:
+/// (H³ W / 12) [1 − (192 H / (π⁵ W)) Σ_{n odd} tanh(nπW / (2H)) / n⁵] with W ≥ H.
+/// Terms up to n = 199 (remainder below 1e-11 relative). For a square this is
+/// [`SQUARE_DUCT_Q_COEFF`] s⁴.
+pub fn rectangular_duct_flux(w: f64, h: f64) -> f64 {
+    use std::f64::consts::PI;
+    let (w, h) = if w >= h { (w, h) } else { (h, w) };
+    let sum: f64 = (1..200)
+        .step_by(2)
+        .map(|n| {
+            let n = n as f64;
+            (n * PI * w / (2.0 * h)).tanh() / n.powi(5)
+        })
+        .sum();
+    h.powi(3) * w / 12.0 * (1.0 - 192.0 * h / (PI.powi(5) * w) * sum)
+}
+
+/// Rectangular duct `w` × `h` in a periodic box of cross-section `box_area`:
+/// k = Q μ / (G A_box) along the duct axis. Exact (series solution).
+pub fn rectangular_duct(w: f64, h: f64, box_area: f64) -> f64 {
+    rectangular_duct_flux(w, h) / box_area
 }
 
 /// Stack of parallel plates, gap `h`, period `period` (gap plus solid layer):
@@ -79,6 +104,31 @@ fn interpolate(
 /// Radius over cell side of `n` spheres per cubic cell at solid fraction `c`: (3c/(4πn))^{1/3}.
 pub fn sphere_radius_over_cell(c: f64, spheres_per_cell: u32) -> f64 {
     (3.0 * c / (4.0 * std::f64::consts::PI * spheres_per_cell as f64)).cbrt()
+}
+
+/// Sangani & Acrivos 1982 (IJMF 8:343, eq. 60) coefficients q_s of K = Σ q_s χ^s,
+/// χ = (c / (π/6))^{1/3}, as transcribed in ground-truth.md §1.2 (from waLBerla's
+/// `DragForceSphereMEM.cpp`).
+const SA_SC_SERIES: [f64; 31] = [
+    1.000000, 1.418649, 2.012564, 2.331523, 2.564809, 2.584787, 2.873609, 3.340163, 3.536763, 3.504092,
+    3.253622, 2.689757, 2.037769, 1.809341, 1.877347, 1.534685, 0.9034708, 0.2857896, -0.5512626, -1.278724,
+    1.013350, 5.492491, 4.615388, -0.5736023, -2.865924, -4.709215, -6.870076, 0.1455304, 12.51891, 9.742811,
+    -5.566269,
+];
+
+/// Dimensionless drag K = F/(6π μ a U) of a simple cubic sphere array at solid fraction `c`,
+/// evaluated from the Sangani & Acrivos 31-term series (agrees with Zick & Homsy Table 2 to
+/// ≤ 0.02 % for c ≤ 0.216, 0.9 % at 0.343; not converged near touching). Use it where a test
+/// needs K at an arbitrary (e.g. voxelised) c without interpolation error.
+pub fn sc_spheres_drag_series(c: f64) -> f64 {
+    let chi = (c / (std::f64::consts::PI / 6.0)).cbrt();
+    SA_SC_SERIES.iter().rev().fold(0.0, |acc, q| acc * chi + q)
+}
+
+/// k/L² of a simple cubic array from its drag K: 1/(6π (a/L) K), a/L = (3c/4π)^{1/3}
+/// (ground-truth.md §1.1).
+pub fn sc_k_over_l2_from_drag(c: f64, drag: f64) -> f64 {
+    1.0 / (6.0 * std::f64::consts::PI * sphere_radius_over_cell(c, 1) * drag)
 }
 
 /// SC arrays: k/L² = 1/(6π (a/L) K) (ground-truth.md §1.1), so 1/K = 6π (a/L) k/L².
@@ -203,6 +253,27 @@ mod tests {
         assert!(rel(tube(8.0, 32.0 * 32.0), 1.570_796_3) < 1e-7);
         assert!(rel(square_duct(16.0, 32.0 * 32.0), 2.249_232_2) < 1e-7);
         assert!(rel(parallel_plates(8.0, 10.0), 4.266_666_7) < 1e-7);
+    }
+
+    /// ground-truth.md §3: square duct Q = 0.0351442537 s⁴ G/μ [V2]; W ≫ H tends to plates,
+    /// H³W/12 (1 − 0.630247 H/W).
+    #[test]
+    fn rectangular_duct_series() {
+        assert!(rel(rectangular_duct_flux(1.0, 1.0), SQUARE_DUCT_Q_COEFF) < 1e-9);
+        assert!(rel(rectangular_duct(16.0, 16.0, 32.0 * 32.0), 2.249_232_2) < 1e-7);
+        let q = rectangular_duct_flux(100.0, 1.0);
+        assert!((q / (100.0 / 12.0) - (1.0 - 0.630_247 / 100.0)).abs() < 1e-5);
+    }
+
+    /// The series reproduces Zick & Homsy Table 2 (K = 4.292 at c = 0.125, 7.442 at 0.216;
+    /// ground-truth.md §1.2, relative differences ≤ 1.7e-4) and the tabulated k/L².
+    #[test]
+    fn sa_series_matches_zick_homsy() {
+        assert!(rel(sc_spheres_drag_series(0.125), 4.292) < 2e-4);
+        assert!(rel(sc_spheres_drag_series(0.216), 7.442) < 2e-4);
+        let c = 0.2;
+        let k = sc_k_over_l2_from_drag(c, sc_spheres_drag_series(c));
+        assert!(rel(k, sc_spheres_k_over_l2(c).unwrap()) < 1e-6);
     }
 
     /// Table nodes are returned exactly; ground-truth.md §7 values #1, #2, #4, #5.
