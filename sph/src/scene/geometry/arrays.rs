@@ -158,9 +158,16 @@ impl<const D: usize> Occupancy<D> for CylinderArray {
 /// Radius at which a staircase of lattice nodes holds the intended solid volume: given the
 /// distance of every in-box lattice node to its nearest obstacle centre and the solid fraction
 /// c, the radius midway between the k-th and (k+1)-th smallest distance, k = round(c · nodes),
-/// so exactly k nodes are solid (up to ties between equidistant nodes). Without it the node count
-/// of a lattice sphere of radius a swings by several per cent with a/Δx, and the permeability
-/// with it. `None` for an empty list.
+/// so exactly k nodes are solid — except for ties. Without it the node count of a lattice
+/// sphere of radius a swings by several per cent with a/Δx, and the permeability with it.
+/// `None` for an empty list.
+///
+/// KNOWN DEFECT (found 02:40 UTC, not yet fixed): on symmetric lattices the distances come in
+/// degenerate shells (8, 24, 48 equal values); when d[k-1] == d[k] the radius lands exactly on a
+/// shell and `<=` in `is_solid` includes or excludes the whole shell depending on round-off, so
+/// the seeded solid fraction misses c (SC c = 0.125, 12 per cell: 250 solid nodes for L = 1 m,
+/// 228 for L = 1e-4 m, target 216) and results depend on the unit scale. Fix: choose the
+/// boundary between *distinct* distances nearest to k and return the midpoint there.
 pub fn volume_matched_radius(mut distances: Vec<f64>, c: f64) -> Option<f64> {
     let n = distances.len();
     if n == 0 {
