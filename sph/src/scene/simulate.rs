@@ -3,8 +3,7 @@
 
 use super::layout::{layout, Layout, SceneError};
 use super::spec::{SceneSpec, SoundSpeedRule, SoundSpeedSpec};
-use crate::sound_speed::{morris_sound_speed, FlowScales};
-use crate::{Cfl, Domain, SimConfig, Simulation, SoundSpeed, SteadyRule, StopRule, WallParticles};
+use crate::{Domain, SimConfig, Simulation, SoundSpeed, SteadyRule, StopRule, WallParticles};
 
 /// Safety limit on steps when a scene gives neither `run.max_steps` nor `run.max_time`.
 pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
@@ -23,31 +22,22 @@ pub fn sim_config(spec: &SceneSpec) -> SimConfig {
         h_over_dx: spec.solver.h_over_dx,
         kernel: spec.solver.kernel,
         domain: Some(Domain { min: vec![0.0; d], max: spec.domain.size.clone(), periodic: spec.domain.periodic.clone() }),
-        sound_speed: SoundSpeed::Fixed(sound_speed(spec)),
+        sound_speed: sound_speed(spec),
         target_density_variation: spec.solver.target_density_variation,
         stop: stop_rule(spec),
         ..Default::default()
     }
 }
 
-/// The scene's sound speed c (m/s), see [`SoundSpeedRule`]. Morris's bound uses L = L_char and
-/// U = |f| L²/(8ν) (the plane-Poiseuille peak for a pore of size L, an upper bound).
-pub fn sound_speed(spec: &SceneSpec) -> f64 {
-    let rule = match spec.solver.sound_speed {
-        SoundSpeedSpec::Fixed(c) => return c,
-        SoundSpeedSpec::Rule(r) => r,
-    };
-    let nu = spec.fluid.viscosity / spec.fluid.density;
-    let (l, f) = (spec.characteristic_length(), spec.driving.body_force);
-    let scales = FlowScales { length: l, velocity: f * l * l / (8.0 * nu), force: f, nu };
-    let morris = morris_sound_speed(&scales, spec.solver.target_density_variation);
-    match rule {
-        SoundSpeedRule::Morris => morris,
-        SoundSpeedRule::StepMatched => {
-            let cfl = Cfl::default();
-            let width = spec.solver.kernel.width(spec.solver.h_over_dx * spec.spacing());
-            morris.max(cfl.acoustic / cfl.viscous * nu / width)
-        }
+/// The solver's sound-speed choice for the scene's rule, with L = L_char: `step-matched` is the
+/// core's automatic choice (Morris's bound raised to the viscous-free value), `morris` its bound
+/// alone, a number is fixed.
+pub fn sound_speed(spec: &SceneSpec) -> SoundSpeed {
+    let reference_length = Some(spec.characteristic_length());
+    match spec.solver.sound_speed {
+        SoundSpeedSpec::Fixed(c) => SoundSpeed::Fixed(c),
+        SoundSpeedSpec::Rule(SoundSpeedRule::StepMatched) => SoundSpeed::Auto { reference_length, reference_velocity: None },
+        SoundSpeedSpec::Rule(SoundSpeedRule::Morris) => SoundSpeed::Morris { reference_length, reference_velocity: None },
     }
 }
 
