@@ -237,4 +237,38 @@ mod tests {
         let s2 = spec(2, vec![1e-3; 2], vec![true; 2], GeometrySpec::Tube { radius: 0.5e-3 }, 8.0);
         assert!(s2.validate().unwrap_err().to_string().contains("geometry.kind"));
     }
+
+    /// Solid node counts at every boundary between distinct distance shells of an SC sphere
+    /// centred in a cube of `res`³ nodes, in exact integer arithmetic: 4 d²/Δx² = Σ (2j + 1 − res)².
+    fn sc_shell_boundaries(res: i64) -> Vec<usize> {
+        let mut d2: Vec<i64> = Vec::new();
+        for i in 0..res {
+            for j in 0..res {
+                for k in 0..res {
+                    d2.push([i, j, k].iter().map(|&m| (2 * m + 1 - res).pow(2)).sum());
+                }
+            }
+        }
+        d2.sort_unstable();
+        (1..d2.len()).filter(|&i| d2[i] != d2[i - 1]).collect()
+    }
+
+    #[test]
+    fn volume_matched_solid_count_is_scale_free() {
+        let c = 0.125;
+        for res in [12usize, 16, 20] {
+            let n = res.pow(3);
+            let best = *sc_shell_boundaries(res as i64)
+                .iter()
+                .min_by(|a, b| (**a as f64 - c * n as f64).abs().total_cmp(&(**b as f64 - c * n as f64).abs()))
+                .unwrap();
+            for cell in [1.0, 1e-4, 1e-6] {
+                let g = GeometrySpec::SphereArray { lattice: CubicLatticeSpec::Sc, solid_fraction: c, cell, match_volume: true };
+                let s = spec(3, vec![cell; 3], vec![true; 3], g, res as f64);
+                let l = layout::<3>(&s, 3.0).unwrap();
+                assert_eq!(l.seeding.box_nodes, n);
+                assert_eq!(n - l.seeding.fluid.len(), best, "res {res}, L = {cell} m");
+            }
+        }
+    }
 }

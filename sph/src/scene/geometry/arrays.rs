@@ -155,27 +155,31 @@ impl<const D: usize> Occupancy<D> for CylinderArray {
     }
 }
 
+/// Relative width (of the largest node distance, i.e. of the cell size) within which two node
+/// distances count as one shell: far above round-off (~1e-16 relative), far below the smallest
+/// gap between distinct lattice distances (~Δx²/L², ≥ 1e-6 for any resolution a run can afford).
+const SHELL_TOLERANCE: f64 = 1e-9;
+
 /// Radius at which a staircase of lattice nodes holds the intended solid volume: given the
-/// distance of every in-box lattice node to its nearest obstacle centre and the solid fraction
-/// c, the radius midway between the k-th and (k+1)-th smallest distance, k = round(c · nodes),
-/// so exactly k nodes are solid — except for ties. Without it the node count of a lattice
-/// sphere of radius a swings by several per cent with a/Δx, and the permeability with it.
-/// `None` for an empty list.
+/// distance of every in-box lattice node to its nearest obstacle centre (m) and the solid
+/// fraction c, the radius (m) midway between two neighbouring *distinct* distances, at the
+/// boundary whose count of nodes inside is closest to c · nodes (ties: the smaller count).
+/// Without it the node count of a lattice sphere of radius a swings by several per cent with
+/// a/Δx, and the permeability with it.
 ///
-/// KNOWN DEFECT (found 02:40 UTC, not yet fixed): on symmetric lattices the distances come in
-/// degenerate shells (8, 24, 48 equal values); when d[k-1] == d[k] the radius lands exactly on a
-/// shell and `<=` in `is_solid` includes or excludes the whole shell depending on round-off, so
-/// the seeded solid fraction misses c (SC c = 0.125, 12 per cell: 250 solid nodes for L = 1 m,
-/// 228 for L = 1e-4 m, target 216) and results depend on the unit scale. Fix: choose the
-/// boundary between *distinct* distances nearest to k and return the midpoint there.
+/// Symmetric lattices put nodes in degenerate shells (8, 24, 48 equal distances, equal only up to
+/// round-off): distances within [`SHELL_TOLERANCE`] × the largest distance are one shell, and a
+/// shell is wholly solid or wholly fluid. The radius sits half a shell gap away from any node,
+/// so `distance <= radius` classifies every node the same way whatever the unit scale. At least
+/// one shell is solid and one fluid. `None` for an empty list or a single shell.
 pub fn volume_matched_radius(mut distances: Vec<f64>, c: f64) -> Option<f64> {
-    let n = distances.len();
-    if n == 0 {
-        return None;
-    }
     distances.sort_unstable_by(f64::total_cmp);
-    let k = ((c * n as f64).round() as usize).clamp(1, n - 1);
-    Some(0.5 * (distances[k - 1] + distances[k]))
+    let tol = SHELL_TOLERANCE * distances.last()?.abs();
+    let target = c * distances.len() as f64;
+    // Boundaries between shells: (nodes inside, last distance of the inner shell, first of the outer).
+    let boundaries = (1..distances.len()).filter(|&i| distances[i] - distances[i - 1] > tol).map(|i| (i, distances[i - 1], distances[i]));
+    let (_, inner, outer) = boundaries.min_by(|a, b| (a.0 as f64 - target).abs().total_cmp(&(b.0 as f64 - target).abs()))?;
+    Some(0.5 * (inner + outer))
 }
 
 #[cfg(test)]
@@ -207,5 +211,27 @@ mod tests {
         // Regular hexagonal spacing: all nearest neighbours at distance L.
         assert!((hex.nearest_spacing() - 1.0).abs() < 1e-12);
         assert!(CylinderArray::with_solid_fraction(CylinderLattice::Square, [1.0, 1.0], 0.8).is_none());
+    }
+
+    #[test]
+    fn volume_matched_radius_keeps_shells_whole() {
+        // 1 + 6 nodes at 0 and 1 (a centre and its six neighbours), 12 at √2, 8 at √3, with
+        // round-off noise inside each shell; 27 nodes.
+        let mut d = vec![0.0];
+        d.extend([1.0, 1.0 + 1e-15, 1.0 - 1e-15, 1.0, 1.0, 1.0]);
+        d.extend((0..12).map(|i| 2f64.sqrt() * (1.0 + (i as f64 - 6.0) * 1e-16)));
+        d.extend((0..8).map(|i| 3f64.sqrt() * (1.0 - i as f64 * 1e-16)));
+        // c · N = 0.3 · 27 = 8.1: boundaries hold 1, 7, 19 nodes; 7 is closest.
+        let r = volume_matched_radius(d.clone(), 0.3).unwrap();
+        assert!((r - 0.5 * (1.0 + 2f64.sqrt())).abs() < 1e-12, "{r}");
+        assert_eq!(d.iter().filter(|&&x| x <= r).count(), 7);
+        // c · N = 0.5 · 27 = 13.5: |19 − 13.5| < |7 − 13.5|, so the √2 shell is solid too.
+        let r = volume_matched_radius(d.clone(), 0.5).unwrap();
+        assert_eq!(d.iter().filter(|&&x| x <= r).count(), 19);
+        // Tiny c still leaves one shell solid, c near 1 one shell fluid.
+        assert_eq!(d.iter().filter(|&&x| x <= volume_matched_radius(d.clone(), 1e-6).unwrap()).count(), 1);
+        assert_eq!(d.iter().filter(|&&x| x <= volume_matched_radius(d.clone(), 0.999).unwrap()).count(), 19);
+        assert!(volume_matched_radius(vec![], 0.3).is_none());
+        assert!(volume_matched_radius(vec![2.0; 5], 0.3).is_none());
     }
 }
