@@ -157,7 +157,8 @@ impl<const D: usize> Occupancy<D> for CylinderArray {
 
 /// Relative width (of the largest node distance, i.e. of the cell size) within which two node
 /// distances count as one shell: far above round-off (~1e-16 relative), far below the smallest
-/// gap between distinct lattice distances (~Δx²/L², ≥ 1e-6 for any resolution a run can afford).
+/// gap between distinct lattice distances (squared distances differ by at least Δx²/4, so the
+/// relative gap is at least ~(Δx/L)²/8: 1e-5 even at 100 nodes per cell).
 const SHELL_TOLERANCE: f64 = 1e-9;
 
 /// Radius at which a staircase of lattice nodes holds the intended solid volume: given the
