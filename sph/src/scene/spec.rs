@@ -162,8 +162,9 @@ pub enum GeometrySpec {
         solid_fraction: f64,
         /// Cubic cell side L (m); the box holds a whole number of cells.
         cell: f64,
-        /// Seed with the radius at which the lattice staircase holds exactly the solid fraction
-        /// c (default true; see `geometry::volume_matched_radius`); false uses the nominal radius.
+        /// Seed with the radius at which the lattice staircase, in whole distance shells, holds
+        /// the solid fraction closest to c (default true; see `geometry::volume_matched_radius`);
+        /// false uses the nominal radius.
         #[serde(default = "default_true")]
         match_volume: bool,
     },
