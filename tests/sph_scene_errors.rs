@@ -48,6 +48,8 @@ fn nan_field_is_named() {
     let (code, err, _d) = run_scene(&GOOD.replace("viscosity = 0.01", "viscosity = nan"));
     assert_eq!(code, 2);
     assert!(err.contains("fluid.viscosity") && err.contains("NaN"), "{err}");
+    // Regression: the field error was both in the message and the `source`, so `{:#}` printed it twice.
+    assert_eq!(err.matches("fluid.viscosity").count(), 1, "{err}");
 }
 
 #[test]

@@ -66,12 +66,12 @@ pub enum VtkError {
         points: usize,
     },
     /// Writing failed.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Io {
         /// File being written.
         path: String,
-        /// Underlying error.
-        source: io::Error,
+        /// Underlying error (part of the message, not a `source`, so `{:#}` does not print it twice).
+        error: io::Error,
     },
 }
 
@@ -102,7 +102,7 @@ impl PolyData {
     /// Writes the `.vtp` file at `path`.
     pub fn write(&self, path: &Path) -> Result<(), VtkError> {
         self.validate()?;
-        let io_err = |source| VtkError::Io { path: path.display().to_string(), source };
+        let io_err = |error| VtkError::Io { path: path.display().to_string(), error };
         let file = std::fs::File::create(path).map_err(io_err)?;
         let mut w = io::BufWriter::new(file);
         self.write_to(&mut w).map_err(io_err)?;

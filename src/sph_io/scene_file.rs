@@ -9,12 +9,12 @@ use std::path::Path;
 #[derive(Debug, thiserror::Error)]
 pub enum SceneFileError {
     /// The file could not be read.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Read {
         /// File.
         path: String,
-        /// Underlying error.
-        source: std::io::Error,
+        /// Underlying error (part of the message, not a `source`, so `{:#}` does not print it twice).
+        error: std::io::Error,
     },
     /// Not valid TOML, an unknown key, a missing key or a wrong type.
     #[error("{path}: {message}")]
@@ -25,12 +25,12 @@ pub enum SceneFileError {
         message: String,
     },
     /// Parsed, but a value is unusable.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Invalid {
         /// File.
         path: String,
-        /// The field and its problem.
-        source: FieldError,
+        /// The field and its problem (part of the message, not a `source`).
+        error: FieldError,
     },
 }
 
@@ -38,14 +38,14 @@ pub enum SceneFileError {
 pub fn parse_scene(text: &str, origin: &str) -> Result<SceneSpec, SceneFileError> {
     let spec: SceneSpec = toml::from_str(text)
         .map_err(|e| SceneFileError::Parse { path: origin.to_string(), message: e.to_string().trim_end().to_string() })?;
-    spec.validate().map_err(|source| SceneFileError::Invalid { path: origin.to_string(), source })?;
+    spec.validate().map_err(|error| SceneFileError::Invalid { path: origin.to_string(), error })?;
     Ok(spec)
 }
 
 /// Reads, parses and validates the scene file at `path`.
 pub fn load_scene(path: &Path) -> Result<SceneSpec, SceneFileError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| SceneFileError::Read { path: origin.clone(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|error| SceneFileError::Read { path: origin.clone(), error })?;
     parse_scene(&text, &origin)
 }
 
