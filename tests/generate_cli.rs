@@ -68,3 +68,24 @@ fn bad_parameters_give_one_line_errors_naming_the_output() {
     assert_eq!(err.trim().lines().count(), 1);
     assert!(!out.exists());
 }
+
+/// Regression: a NaN centre offset slipped past the fit check (every comparison with NaN is
+/// false) and wrote an all-solid "tube" with a non-zero analytic permeability.
+#[test]
+fn nan_tube_offset_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("nan.raw");
+    let err = Command::cargo_bin("poresph")
+        .unwrap()
+        .args(["generate", "tube", "--dims", "8,16,16", "--radius", "4", "--offset", "nan,0", "-o"])
+        .arg(&out)
+        .assert()
+        .failure()
+        .code(2)
+        .get_output()
+        .stderr
+        .clone();
+    let err = String::from_utf8(err).unwrap();
+    assert!(err.contains("nan.raw") && err.contains("offset"), "{err}");
+    assert!(!out.exists());
+}

@@ -27,6 +27,9 @@ pub fn tube(p: &Tube) -> Result<Sample, GenerateError> {
     let (na, nb) = (dims.extent(a) as f64, dims.extent(b) as f64);
     let (ca, cb) = (na / 2.0 + p.offset[0], nb / 2.0 + p.offset[1]);
     let r = p.radius;
+    if !p.offset.iter().all(|o| o.is_finite()) {
+        return Err(invalid(format!("tube centre offset {:?} voxels must be finite", p.offset)));
+    }
     if r.is_nan() || r <= 0.0 || ca - r < 0.0 || ca + r > na || cb - r < 0.0 || cb + r > nb {
         return Err(invalid(format!(
             "tube of radius {r} centred at ({ca}, {cb}) does not fit inside the {na}×{nb} cross-section (needs a solid wall all round)"
