@@ -32,17 +32,6 @@ impl Global {
     pub fn show_progress(&self) -> bool {
         !self.quiet && std::io::stderr().is_terminal()
     }
-
-    /// A spinner on stderr showing `message` while a stage runs; hidden when
-    /// [`show_progress`](Self::show_progress) is false. Call `finish_and_clear` when done.
-    pub fn spinner(&self, message: impl Into<std::borrow::Cow<'static, str>>) -> indicatif::ProgressBar {
-        if !self.show_progress() {
-            return indicatif::ProgressBar::hidden();
-        }
-        let bar = indicatif::ProgressBar::new_spinner().with_message(message);
-        bar.enable_steady_tick(std::time::Duration::from_millis(120));
-        bar
-    }
 }
 
 /// Flags that say how to read an input volume; each overrides the sidecar or file tags.

@@ -1,6 +1,7 @@
 //! `poresph generate KIND ... -o OUT.raw`: synthetic binary samples (uint8, 1 = pore) with a
 //! sidecar carrying the generator, its parameters and the analytic permeability.
 
+use super::progress::Spinner;
 use super::Global;
 use crate::generate::{blobs, ducts, lattices, packs, Sample};
 use crate::io::raw::write_raw_u8;
@@ -167,7 +168,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         "--voxel-size must be a positive length in metres, got {}",
         args.voxel_size
     );
-    let spinner = global.spinner("generating");
+    let spinner = Spinner::start(global, "generating");
     let sample: Sample = match args.kind {
         Kind::Tube { dims, radius, axis, offset } => {
             ducts::tube(&ducts::Tube { dims: dims.zyx(), radius, axis, offset })
@@ -186,10 +187,10 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         Kind::Blobs { dims, porosity, blobiness, seed } => blobs::blobs(&blobs::Blobs { dims: dims.zyx(), porosity, blobiness, seed }),
     }
     .with_context(|| format!("{}: cannot generate the sample", out.display()))?;
-    spinner.set_message(format!("writing {}", out.display()));
+    spinner.stage(format!("writing {}", out.display()));
     write_raw_u8(out, &sample.to_u8())?;
     write_sidecar(out, &sample.sidecar(args.voxel_size))?;
-    spinner.finish_and_clear();
+    drop(spinner);
     if !global.quiet {
         let dims = sample.pore.dims();
         println!("{}: {} {dims}, porosity {:.6}", out.display(), sample.kind, sample.pore.fraction_true());

@@ -2,6 +2,7 @@
 //! permeability along the requested axes; print a summary, write JSON / Markdown / exports.
 
 use super::common::InputArgs;
+use super::progress::Spinner;
 use super::Global;
 use crate::export::{csv, network_vtk, statoil};
 use crate::report::network::{ImageSummary, NetworkReport, NetworkSummary, BOUNDARY};
@@ -67,11 +68,10 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         args.viscosity
     );
     let path = &args.image;
-    let progress = Progress::new(global);
+    let progress = Spinner::start(global, "reading image");
     let mut timing = BTreeMap::new();
     let t0 = Instant::now();
 
-    progress.stage("reading image");
     let t = Instant::now();
     let volume = args.input.read(path).with_context(|| format!("reading {}", path.display()))?;
     let Some(h) = volume.voxel_size_m else {
@@ -97,7 +97,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let mut perm = BTreeMap::new();
     let mut trimmed = BTreeMap::new();
     for &axis in &axes {
-        progress.stage(&format!("solving flow along {axis}"));
+        progress.stage(format!("solving flow along {axis}"));
         let t = Instant::now();
         let r = permeability(net, axis, &params).with_context(|| format!("{}", path.display()))?;
         timing.insert(format!("solve_{axis}"), t.elapsed().as_secs_f64());
@@ -130,7 +130,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     write_outputs(&args, &report, net, h)?;
     let mut report = report;
     report.timing_s.insert("total".to_string(), t0.elapsed().as_secs_f64());
-    progress.finish();
+    drop(progress);
 
     match args.json.as_deref() {
         Some("-") => println!("{}", serde_json::to_string_pretty(&report)?),
@@ -165,27 +165,4 @@ fn write_outputs(args: &Args, report: &NetworkReport, net: &poresph_network::ext
         std::fs::write(p, md).with_context(|| format!("writing {}", p.display()))?;
     }
     Ok(())
-}
-
-/// Stage spinner on a terminal; silent when quiet or piped.
-struct Progress(Option<indicatif::ProgressBar>);
-
-impl Progress {
-    fn new(global: &Global) -> Self {
-        Progress(global.show_progress().then(|| {
-            let pb = indicatif::ProgressBar::new_spinner();
-            pb.enable_steady_tick(std::time::Duration::from_millis(120));
-            pb
-        }))
-    }
-    fn stage(&self, msg: &str) {
-        if let Some(pb) = &self.0 {
-            pb.set_message(msg.to_string());
-        }
-    }
-    fn finish(&self) {
-        if let Some(pb) = &self.0 {
-            pb.finish_and_clear();
-        }
-    }
 }

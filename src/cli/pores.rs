@@ -1,6 +1,7 @@
 //! `poresph pores`: label the pore (and solid) phase and classify the components.
 
 use super::common::InputArgs;
+use super::progress::Spinner;
 use super::Global;
 use crate::io::tiff::{write_stack, WriteOptions};
 use anyhow::Context;
@@ -49,7 +50,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     if let Some(out) = &args.labels {
         check_labels_path(out)?;
     }
-    let spinner = global.spinner(format!("reading {}", args.image.display()));
+    let spinner = Spinner::start(global, format!("reading {}", args.image.display()));
     let volume = args.input.read(&args.image)?;
     let voxel_size_m = volume.voxel_size_m;
     let mask = volume.pore_mask().with_context(|| {
@@ -62,18 +63,18 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
 
     let labels_out = args.labels.as_deref();
     let pore = (args.phase != Phase::Solid).then(|| {
-        spinner.set_message("labeling the pore phase");
+        spinner.stage("labeling the pore phase");
         let labels = label(&mask, connectivity);
-        spinner.set_message("classifying pore components");
+        spinner.stage("classifying pore components");
         (classify(&labels, connectivity), labels)
     });
     if let (Some((_, labels)), Some(out)) = (&pore, labels_out) {
-        spinner.set_message(format!("writing {}", out.display()));
+        spinner.stage(format!("writing {}", out.display()));
         write_labels(out, labels, voxel_size_m)?;
     }
     let pore = pore.map(|(c, _)| c);
     let solid = (args.phase != Phase::Pore).then(|| {
-        spinner.set_message("labeling the solid phase");
+        spinner.stage("labeling the solid phase");
         let solid_mask: Grid<bool> = mask.map(|&p| !p);
         let labels = label(&solid_mask, connectivity);
         (classify(&labels, connectivity), labels)
@@ -82,7 +83,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         write_labels(out, labels, voxel_size_m)?;
     }
     let solid = solid.map(|(c, _)| c);
-    spinner.finish_and_clear();
+    drop(spinner);
 
     // Count pore voxels from the classification when there is one: saves a pass over the mask.
     let porosity = match (&pore, &solid) {
