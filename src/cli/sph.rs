@@ -13,8 +13,8 @@ use poresph_sph::{RunSummary, Simulation, StopRule};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// One millidarcy in m² (9.869233e-16, the darcy being 9.869233e-13 m²).
-const M2_PER_MILLIDARCY: f64 = 9.869233e-16;
+/// One millidarcy in m², from the network crate's darcy so the two reports agree.
+const M2_PER_MILLIDARCY: f64 = poresph_network::permeability::DARCY_M2 * 1e-3;
 
 /// Arguments of `poresph sph`.
 #[derive(clap::Args, Debug)]
