@@ -2,6 +2,7 @@
 //! permeability along the requested axes; print a summary, write JSON / Markdown / exports.
 
 use super::common::InputArgs;
+use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
 use crate::export::{csv, network_vtk, statoil};
@@ -132,13 +133,11 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     report.timing_s.insert("total".to_string(), t0.elapsed().as_secs_f64());
     drop(progress);
 
-    match args.json.as_deref() {
-        Some("-") => println!("{}", serde_json::to_string_pretty(&report)?),
-        Some(p) => {
-            std::fs::write(p, serde_json::to_string_pretty(&report)?).with_context(|| format!("writing {p}"))?;
-            print!("{}", report.summary_text());
-        }
-        None => print!("{}", report.summary_text()),
+    if let Some(p) = args.json.as_deref() {
+        write_json(Path::new(p), &report)?;
+    }
+    if args.json.as_deref() != Some("-") {
+        print!("{}", report.summary_text());
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `poresph sph run SCENE.toml` and `poresph sph bench CASE`: argument parsing, progress and
 //! report formatting around `poresph_sph::scene`. No physics here.
 
+use super::format::write_json;
 use super::Global;
 use crate::export::vtk::PolyData;
 use crate::sph_io::{load_scene, particles_polydata, ParticleView, SeriesRow, TimeSeries};
@@ -70,16 +71,6 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     }
 }
 
-fn write_json(target: &str, value: &serde_json::Value) -> anyhow::Result<()> {
-    let text = serde_json::to_string_pretty(value)?;
-    if target == "-" {
-        println!("{text}");
-    } else {
-        std::fs::write(target, text + "\n").with_context(|| format!("writing {target}"))?;
-    }
-    Ok(())
-}
-
 fn spinner(global: &Global) -> indicatif::ProgressBar {
     if global.show_progress() {
         let bar = indicatif::ProgressBar::new_spinner();
@@ -108,7 +99,7 @@ fn run_scene(args: RunArgs, global: &Global) -> anyhow::Result<()> {
         print_run(&report.json);
     }
     if let Some(target) = &args.json {
-        write_json(target, &report.json)?;
+        write_json(Path::new(target), &report.json)?;
     }
     Ok(())
 }
@@ -276,7 +267,7 @@ fn bench(args: BenchArgs, global: &Global) -> anyhow::Result<()> {
         print_bench(&runs, order, time_slope);
     }
     if let Some(target) = &args.json {
-        write_json(target, &json)?;
+        write_json(Path::new(target), &json)?;
     }
     Ok(())
 }
