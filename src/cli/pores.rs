@@ -1,6 +1,7 @@
 //! `poresph pores`: label the pore (and solid) phase and classify the components.
 
 use super::common::InputArgs;
+use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
 use crate::io::tiff::{write_stack, WriteOptions};
@@ -92,14 +93,11 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         (None, None) => mask.fraction_true(),
     };
     let report = Report { image: &args.image, voxel_size_m, connectivity, porosity, pore: pore.as_ref(), solid: solid.as_ref() };
-    match args.json.as_deref() {
-        Some(p) if p == Path::new("-") => println!("{}", serde_json::to_string_pretty(&report.json())?),
-        Some(p) => {
-            std::fs::write(p, serde_json::to_string_pretty(&report.json())?)
-                .with_context(|| format!("{}: cannot write the JSON report", p.display()))?;
-            print!("{}", report.table());
-        }
-        None => print!("{}", report.table()),
+    if let Some(p) = args.json.as_deref() {
+        write_json(p, &report.json())?;
+    }
+    if args.json.as_deref() != Some(Path::new("-")) {
+        print!("{}", report.table());
     }
     Ok(())
 }
