@@ -2,6 +2,7 @@
 //! report formatting around `poresph_sph::scene`. No physics here.
 
 use super::format::write_json;
+use super::progress::Spinner;
 use super::Global;
 use crate::export::vtk::PolyData;
 use crate::sph_io::{load_scene, particles_polydata, ParticleView, SeriesRow, TimeSeries};
@@ -71,16 +72,6 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     }
 }
 
-fn spinner(global: &Global) -> indicatif::ProgressBar {
-    if global.show_progress() {
-        let bar = indicatif::ProgressBar::new_spinner();
-        bar.set_style(indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {msg}").expect("static template"));
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
-}
-
 fn run_scene(args: RunArgs, global: &Global) -> anyhow::Result<()> {
     let spec = load_scene(&args.scene)?;
     let origin = args.scene.display().to_string();
@@ -132,7 +123,7 @@ fn run_dim<const D: usize>(spec: &SceneSpec, origin: &str, vtk: Option<&Path>, g
     let stop = stop_rule(spec);
     let every = spec.output.series_every;
     let mut series = TimeSeries::default();
-    let bar = spinner(global);
+    let bar = Spinner::start(global, "starting");
     let mut frames = 0usize;
     if let Some(dir) = vtk {
         snapshot(sim, dir, frames)?;
@@ -161,8 +152,7 @@ fn run_dim<const D: usize>(spec: &SceneSpec, origin: &str, vtk: Option<&Path>, g
                         max_density_deviation: st.max_density_deviation,
                         dt_s: st.dt,
                     });
-                    bar.set_message(format!("step {} t = {:.4e} s ū = {:.4e} m/s", st.step, st.time, st.mean_velocity[0]));
-                    bar.tick();
+                    bar.stage(format!("step {} t = {:.4e} s ū = {:.4e} m/s", st.step, st.time, st.mean_velocity[0]));
                 }
             })
             .with_context(|| format!("{origin}: running"))?;
@@ -181,7 +171,7 @@ fn run_dim<const D: usize>(spec: &SceneSpec, origin: &str, vtk: Option<&Path>, g
         }
     };
     let wall_s = clock.elapsed().as_secs_f64();
-    bar.finish_and_clear();
+    drop(bar);
     if let Some(dir) = vtk {
         snapshot(sim, dir, frames)?;
         frames += 1;
@@ -246,15 +236,14 @@ fn bench(args: BenchArgs, global: &Global) -> anyhow::Result<()> {
     let case = BenchCase::parse(&args.case, args.solid_fraction)
         .with_context(|| format!("unknown bench case '{}'; known: {}", args.case, CASE_NAMES.join(", ")))?;
     let resolutions = if args.resolution.is_empty() { case.default_resolutions() } else { args.resolution.clone() };
-    let bar = spinner(global);
+    let bar = Spinner::start(global, "starting");
     let mut runs: Vec<BenchRun> = Vec::new();
     for &n in &resolutions {
-        bar.set_message(format!("{} at resolution {n}", case.name()));
-        bar.tick();
+        bar.stage(format!("{} at resolution {n}", case.name()));
         let run = run_case(case, n).with_context(|| format!("bench {} at resolution {n}", case.name()))?;
         runs.push(run);
     }
-    bar.finish_and_clear();
+    drop(bar);
     let order = observed_order(&runs);
     let time_slope = error_vs_time_slope(&runs);
     let json = serde_json::json!({
