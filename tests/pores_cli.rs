@@ -49,16 +49,17 @@ fn write_volume(dir: &Path, name: &str, dims: [usize; 3], data: &[u8], pore_valu
     raw.display().to_string()
 }
 
+/// An all-solid image has no pore space to analyse: a one-line error naming the file, exit 2
+/// (bad input per the brief). An all-pore image is a valid (trivial) pore space: it is
+/// reported with exact zeros and ones, never NaN; asking for its solid phase alone is an error.
 #[test]
-fn all_solid_and_all_pore_images_report_zeros_not_nan() {
+fn all_solid_is_an_error_and_all_pore_reports_exact_values() {
     let dir = tempfile::tempdir().unwrap();
     let solid = write_volume(dir.path(), "solid", [4, 5, 6], &[0u8; 120], Some(1));
-    let j = json_of(&[&solid, "--json", "-"]);
-    assert_eq!(j["porosity"].as_f64().unwrap(), 0.0);
-    assert_eq!(j["components"], 0);
-    assert_eq!(j["percolating_porosity"]["x"].as_f64().unwrap(), 0.0);
-    assert_eq!(j["solid"]["components"], 1);
-    assert_eq!(j["solid"]["floating_grains"]["components"], 0);
+    let out = pores(&[&solid]).code(2).get_output().stderr.clone();
+    let msg = String::from_utf8(out).unwrap();
+    assert!(msg.contains("solid.raw") && msg.contains("all-solid"), "{msg}");
+    assert_eq!(msg.trim().lines().count(), 1, "{msg}");
 
     let pore = write_volume(dir.path(), "pore", [4, 5, 6], &[1u8; 120], Some(1));
     let j = json_of(&[&pore, "--json", "-"]);
@@ -68,6 +69,8 @@ fn all_solid_and_all_pore_images_report_zeros_not_nan() {
     // The human table must not contain NaN either.
     let table = pores(&[&pore]).success().get_output().stdout.clone();
     assert!(!String::from_utf8(table).unwrap().contains("NaN"));
+    let out = pores(&[&pore, "--phase", "solid"]).code(2).get_output().stderr.clone();
+    assert!(String::from_utf8(out).unwrap().contains("all-pore"));
 }
 
 /// A grain hanging in the middle of a pore box is a floating grain.

@@ -101,6 +101,30 @@ pub struct StopRule {
     pub steady: Option<SteadyRule>,
 }
 
+impl StopRule {
+    /// Checks that the rule can fire: at least one criterion, a finite positive end time and
+    /// window, and a finite positive steady tolerance (a NaN would never compare true, so the
+    /// run would never end).
+    pub fn validate(&self) -> Result<(), SphError> {
+        if self.end_time.is_none() && self.max_steps.is_none() && self.steady.is_none() {
+            return Err(SphError::config("stop", "no stopping rule: give end_time, max_steps or steady"));
+        }
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if let Some(t) = self.end_time.filter(|&t| !positive(t)) {
+            return Err(SphError::config("stop.end_time", format!("must be a finite time > 0 s, got {t}")));
+        }
+        if let Some(s) = &self.steady {
+            if !positive(s.tolerance) {
+                return Err(SphError::config("stop.steady.tolerance", format!("must be finite and > 0, got {}", s.tolerance)));
+            }
+            if let Some(w) = s.window.filter(|&w| !positive(w)) {
+                return Err(SphError::config("stop.steady.window", format!("must be a finite time > 0 s, got {w}")));
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Default for StopRule {
     fn default() -> Self {
         StopRule { end_time: None, max_steps: Some(100_000), steady: Some(SteadyRule::default()) }

@@ -7,7 +7,7 @@ mod common;
 
 use common::*;
 use poresph_sph::{
-    Domain, KernelKind, SimConfig, Simulation, SoundSpeed, SphError, StopRule, WallParticles,
+    Domain, KernelKind, SimConfig, Simulation, SoundSpeed, SphError, SteadyRule, StopRule, WallParticles,
 };
 
 const L: f64 = 1e-3;
@@ -190,5 +190,26 @@ fn unstable_time_step_stops_with_a_named_blow_up() {
         }
         Err(e) => panic!("wrong error {e}"),
         Ok(s) => panic!("an unstable step must not finish quietly: max Δρ/ρ0 {}", s.max_density_deviation),
+    }
+}
+
+/// A stop rule that can never fire (NaN end time, NaN steady tolerance) is refused before
+/// the first step, naming the field; it used to loop for ever because NaN compares false.
+#[test]
+fn nan_stop_rule_is_refused_not_run_for_ever() {
+    let dx = 1e-4;
+    let mut sim = Simulation::new(periodic_cfg(16, dx), lattice(16, dx, 0.0), None).unwrap();
+    let rules = [
+        (StopRule { end_time: Some(f64::NAN), max_steps: None, steady: None }, "stop.end_time"),
+        (
+            StopRule { end_time: None, max_steps: None, steady: Some(SteadyRule { tolerance: f64::NAN, window: None }) },
+            "stop.steady.tolerance",
+        ),
+    ];
+    for (rule, field) in rules {
+        match sim.run(rule, |_| {}) {
+            Err(e @ SphError::Config { .. }) => assert!(e.to_string().contains(field), "{e}"),
+            other => panic!("expected a config error naming {field}, got {:?}", other.map(|s| s.steps)),
+        }
     }
 }

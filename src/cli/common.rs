@@ -20,8 +20,9 @@ impl Global {
     /// Sets up the rayon pool once.
     pub fn install_thread_pool(&self) -> anyhow::Result<()> {
         if let Some(n) = self.threads {
+            anyhow::ensure!(n >= 1, "--threads must be at least 1, got {n}");
             rayon::ThreadPoolBuilder::new()
-                .num_threads(n.max(1))
+                .num_threads(n)
                 .build_global()
                 .context("setting up the thread pool")?;
         }

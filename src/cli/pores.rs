@@ -61,6 +61,16 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         )
     })?;
     drop(volume);
+    let pore_voxels = mask.count_true();
+    if args.phase != Phase::Solid && pore_voxels == 0 {
+        anyhow::bail!(
+            "{}: all-solid image: no voxel equals the pore value, nothing to label (check --pore-value or the segmentation)",
+            args.image.display()
+        );
+    }
+    if args.phase == Phase::Solid && pore_voxels == mask.dims().len() {
+        anyhow::bail!("{}: all-pore image: no solid voxels to label", args.image.display());
+    }
 
     let labels_out = args.labels.as_deref();
     let pore = (args.phase != Phase::Solid).then(|| {

@@ -7,11 +7,10 @@ use crate::monitor::{RunSummary, SteadyDetector, StepStats};
 
 impl<const D: usize> Simulation<D> {
     /// Steps until a [`StopRule`] fires, calling `observer` after every step. The end time is
-    /// hit exactly (the last step is shortened).
+    /// hit exactly (the last step is shortened). An invalid rule (none given, NaN or
+    /// non-positive end time, window or tolerance) is a [`SphError::Config`] before any step.
     pub fn run(&mut self, stop: StopRule, mut observer: impl FnMut(&StepStats<D>)) -> Result<RunSummary<D>, SphError> {
-        if stop.end_time.is_none() && stop.max_steps.is_none() && stop.steady.is_none() {
-            return Err(SphError::config("stop", "no stopping rule: give end_time, max_steps or steady"));
-        }
+        stop.validate()?;
         let mut detector = stop.steady.map(|s| {
             let window = s.window.unwrap_or(0.05 * self.reference_length * self.reference_length / self.nu);
             SteadyDetector::new(s.tolerance, window, self.time)
