@@ -259,7 +259,8 @@ mod tests {
     /// H³W/12 (1 − 0.630247 H/W).
     #[test]
     fn rectangular_duct_series() {
-        assert!(rel(rectangular_duct_flux(1.0, 1.0), SQUARE_DUCT_Q_COEFF) < 1e-9);
+        // The constant has 9 significant digits (0.0351442537): agreement to 3e-9 is all it can show.
+        assert!(rel(rectangular_duct_flux(1.0, 1.0), SQUARE_DUCT_Q_COEFF) < 3e-9);
         assert!(rel(rectangular_duct(16.0, 16.0, 32.0 * 32.0), 2.249_232_2) < 1e-7);
         let q = rectangular_duct_flux(100.0, 1.0);
         assert!((q / (100.0 / 12.0) - (1.0 - 0.630_247 / 100.0)).abs() < 1e-5);

@@ -211,7 +211,11 @@ mod tests {
         let g = GeometrySpec::SphereArray { lattice: CubicLatticeSpec::Sc, solid_fraction: 0.125, cell: 1e-3, match_volume: true };
         let s = spec(3, vec![1e-3, 1e-3, 1e-3], vec![true; 3], g.clone(), 8.0);
         let l = layout::<3>(&s, 3.0).unwrap();
-        assert!((l.reference.unwrap().permeability_m2 / 0.03985034e-6 - 1.0).abs() < 1e-5);
+        // k/L² at c = 0.125 (L = 1 mm): the Sangani–Acrivos series node 0.03985411 of
+        // poresph-analytic, 0.9e-4 above Zick & Homsy's K = 4.292 (0.03985034); both are V2.
+        let k = l.reference.unwrap().permeability_m2;
+        assert!((k / 0.039_854_11e-6 - 1.0).abs() < 1e-6, "{k}");
+        assert!((k / 0.039_850_34e-6 - 1.0).abs() < 2e-4, "{k}");
         let s = spec(3, vec![1.5e-3, 1e-3, 1e-3], vec![true; 3], g.clone(), 8.0);
         let err = layout::<3>(&s, 3.0).unwrap_err().to_string();
         assert!(err.contains("domain.size[0]"), "{err}");
