@@ -14,6 +14,7 @@
 
 pub mod grid;
 pub mod labeling;
+mod lines;
 pub mod classify;
 pub mod analytic;
 pub mod conductance;

@@ -36,8 +36,10 @@ pub fn extract_network(mask: &Grid<bool>, params: &WatershedParams) -> Result<Ex
     let dt = distance_transform(mask);
     lap("distance_transform", &mut timing_s);
     let regions = watershed(mask, &dt, &comps, params);
+    let components = comps.count;
+    drop(comps);
     lap("watershed", &mut timing_s);
     let network = extract(mask, &dt, &regions);
     lap("extract", &mut timing_s);
-    Ok(Extraction { network, components: comps.count, timing_s })
+    Ok(Extraction { network, components, timing_s })
 }

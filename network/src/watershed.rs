@@ -19,7 +19,10 @@
 
 use crate::grid::{Dims, Grid};
 use crate::labeling::{label, Connectivity, Labels};
+use crate::lines::for_each_line;
 use rayon::prelude::*;
+use std::borrow::Cow;
+use std::collections::VecDeque;
 
 /// Parameters of the marker search. Defaults are SNOW's.
 #[derive(Clone, Copy, Debug)]
@@ -50,107 +53,85 @@ pub struct Regions {
 /// 26-connected labels of `mask`.
 pub fn watershed(mask: &Grid<bool>, dt: &Grid<f32>, components: &Labels, params: &WatershedParams) -> Regions {
     let finite_dt = clamp_infinite(dt);
-    let smooth = gaussian(&finite_dt, params.sigma);
-    let peaks = find_peaks(mask, &smooth, params.r_max);
+    let peaks = {
+        let mut smooth = finite_dt.as_ref().clone();
+        gaussian(&mut smooth, params.sigma);
+        find_peaks(mask, smooth, params.r_max)
+    };
     let mut markers = trim_nearby_peaks(mask.dims(), &peaks, &finite_dt);
     add_missing_component_markers(&mut markers, components, &finite_dt);
     markers.sort_unstable();
     flood(mask, &finite_dt, &markers)
 }
 
-/// Replaces +∞ (no solid in the image) by a distance larger than any in the box.
-fn clamp_infinite(dt: &Grid<f32>) -> Grid<f32> {
+/// Replaces +∞ (no solid in the image) by a distance larger than any in the box; borrows `dt`
+/// when it is finite everywhere (the usual case), so no copy is made.
+fn clamp_infinite(dt: &Grid<f32>) -> Cow<'_, Grid<f32>> {
+    if dt.as_slice().par_iter().all(|v| v.is_finite()) {
+        return Cow::Borrowed(dt);
+    }
     let d = dt.dims();
     let cap = (d.nx + d.ny + d.nz) as f32;
-    dt.map(|&v| if v.is_finite() { v } else { cap })
+    Cow::Owned(dt.map(|&v| if v.is_finite() { v } else { cap }))
 }
 
-/// Separable Gaussian smoothing (truncated at 4σ, at least one voxel); edges replicate.
-fn gaussian(g: &Grid<f32>, sigma: f64) -> Grid<f32> {
+/// Separable Gaussian smoothing in place (truncated at 4σ, at least one voxel); edges replicate.
+fn gaussian(g: &mut Grid<f32>, sigma: f64) {
     if sigma <= 0.0 {
-        return g.clone();
+        return;
     }
     let r = (4.0 * sigma).ceil().max(1.0) as isize;
     let w: Vec<f32> = (-r..=r).map(|i| (-(i * i) as f64 / (2.0 * sigma * sigma)).exp()).map(|v| v as f32).collect();
     let s: f32 = w.iter().sum();
     let w: Vec<f32> = w.iter().map(|v| v / s).collect();
-    let mut cur = g.clone();
+    let d = g.dims();
     for axis in 0..3 {
-        cur = line_filter(&cur, axis, |line, out| {
+        for_each_line(g.as_mut_slice(), d, axis, Vec::new, |line_in: &mut Vec<f32>, line: &mut [f32]| {
+            line_in.clear();
+            line_in.extend_from_slice(line);
             let n = line.len() as isize;
-            for (q, o) in out.iter_mut().enumerate() {
+            for (q, o) in line.iter_mut().enumerate() {
                 let mut acc = 0.0;
                 for (k, wk) in w.iter().enumerate() {
                     let p = (q as isize + k as isize - r).clamp(0, n - 1);
-                    acc += wk * line[p as usize];
+                    acc += wk * line_in[p as usize];
                 }
                 *o = acc;
             }
         });
     }
-    cur
 }
 
-/// Applies `f(line, out)` to every line of `g` along `axis` (0 = x, 1 = y, 2 = z), in parallel.
-fn line_filter(g: &Grid<f32>, axis: usize, f: impl Fn(&[f32], &mut [f32]) + Sync) -> Grid<f32> {
+/// Cubic maximum filter of half-width r in place (separable 1-D maxima).
+fn max_filter(g: &mut Grid<f32>, r: usize) {
     let d = g.dims();
-    let [nz, ny, nx] = d.zyx();
-    let (n, stride) = match axis {
-        0 => (nx, 1),
-        1 => (ny, nx),
-        _ => (nz, nx * ny),
-    };
-    let src = g.as_slice();
-    // Line starts: every voxel whose coordinate along `axis` is 0.
-    let starts: Vec<usize> = match axis {
-        0 => (0..nz * ny).map(|r| r * nx).collect(),
-        1 => (0..nz).flat_map(|z| (0..nx).map(move |x| z * nx * ny + x)).collect(),
-        _ => (0..nx * ny).collect(),
-    };
-    let lines: Vec<Vec<f32>> = starts
-        .par_iter()
-        .map(|&s| {
-            let line: Vec<f32> = (0..n).map(|k| src[s + k * stride]).collect();
-            let mut out = vec![0f32; n];
-            f(&line, &mut out);
-            out
-        })
-        .collect();
-    let mut dst = vec![0f32; d.len()];
-    for (s, out) in starts.iter().zip(lines) {
-        for (k, v) in out.into_iter().enumerate() {
-            dst[s + k * stride] = v;
-        }
-    }
-    Grid::from_vec(d, dst).expect("length matches dims")
-}
-
-/// Cubic maximum filter of half-width r (separable 1-D maxima).
-fn max_filter(g: &Grid<f32>, r: usize) -> Grid<f32> {
-    let mut cur = g.clone();
     for axis in 0..3 {
-        cur = line_filter(&cur, axis, |line, out| {
+        for_each_line(g.as_mut_slice(), d, axis, Vec::new, |line_in: &mut Vec<f32>, line: &mut [f32]| {
+            line_in.clear();
+            line_in.extend_from_slice(line);
             let n = line.len();
-            for (q, o) in out.iter_mut().enumerate() {
+            for (q, o) in line.iter_mut().enumerate() {
                 let lo = q.saturating_sub(r);
                 let hi = (q + r + 1).min(n);
-                *o = line[lo..hi].iter().copied().fold(f32::NEG_INFINITY, f32::max);
+                *o = line_in[lo..hi].iter().copied().fold(f32::NEG_INFINITY, f32::max);
             }
         });
     }
-    cur
 }
 
-/// One voxel (the lowest index) per 26-connected plateau of local maxima of `smooth`.
-fn find_peaks(mask: &Grid<bool>, smooth: &Grid<f32>, r_max: usize) -> Vec<usize> {
+/// One voxel (the lowest index) per 26-connected plateau of local maxima of `smooth`
+/// (consumed: it becomes the masked map, then is dropped before the plateau labeling).
+fn find_peaks(mask: &Grid<bool>, mut smooth: Grid<f32>, r_max: usize) -> Vec<usize> {
     let d = mask.dims();
     // Solid voxels must not act as maxima: give them -inf before filtering.
-    let masked = Grid::from_vec(
-        d,
-        smooth.as_slice().par_iter().zip(mask.as_slice()).map(|(&v, &m)| if m { v } else { f32::NEG_INFINITY }).collect(),
-    )
-    .expect("length matches dims");
-    let mx = max_filter(&masked, r_max);
+    smooth.as_mut_slice().par_iter_mut().zip(mask.as_slice()).for_each(|(v, &m)| {
+        if !m {
+            *v = f32::NEG_INFINITY;
+        }
+    });
+    let masked = smooth;
+    let mut mx = masked.clone();
+    max_filter(&mut mx, r_max);
     let peak_mask = Grid::from_vec(
         d,
         masked
@@ -162,7 +143,10 @@ fn find_peaks(mask: &Grid<bool>, smooth: &Grid<f32>, r_max: usize) -> Vec<usize>
             .collect(),
     )
     .expect("length matches dims");
+    drop(mx);
+    drop(masked);
     let plateaus = label(&peak_mask, Connectivity::TwentySix);
+    drop(peak_mask);
     let mut first = vec![usize::MAX; plateaus.count as usize + 1];
     for (i, &l) in plateaus.grid.as_slice().iter().enumerate() {
         if l != 0 && first[l as usize] == usize::MAX {
@@ -252,26 +236,27 @@ fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
     let dtv = dt.as_slice();
     let key = |i: usize| -> usize { ((dtv[i] as f64) * (dtv[i] as f64)).round() as usize };
     let top = markers.iter().map(|&i| key(i)).max().unwrap_or(0).max(dtv.iter().map(|&v| ((v as f64) * (v as f64)).round() as usize).max().unwrap_or(0));
-    let mut buckets: Vec<Vec<usize>> = vec![Vec::new(); top + 1];
-    let mut head = vec![0usize; top + 1];
+    // One FIFO per key; popped entries free their slot, so the queues hold only the front.
+    let mut buckets: Vec<VecDeque<usize>> = vec![VecDeque::new(); top + 1];
     let mut reg = vec![0u32; d.len()];
     let mut cur = 0usize;
     for (k, &i) in markers.iter().enumerate() {
         reg[i] = k as u32 + 1;
         let q = key(i);
-        buckets[q].push(i);
+        buckets[q].push_back(i);
         cur = cur.max(q);
     }
     let [nz, ny, nx] = d.zyx();
     loop {
-        while head[cur] == buckets[cur].len() {
-            if cur == 0 {
-                return Regions { grid: Grid::from_vec(d, reg).expect("length matches dims"), count: markers.len() as u32 };
+        let i = loop {
+            match buckets[cur].pop_front() {
+                Some(i) => break i,
+                None if cur == 0 => {
+                    return Regions { grid: Grid::from_vec(d, reg).expect("length matches dims"), count: markers.len() as u32 };
+                }
+                None => cur -= 1,
             }
-            cur -= 1;
-        }
-        let i = buckets[cur][head[cur]];
-        head[cur] += 1;
+        };
         let l = reg[i];
         let (z, y, x) = d.coords(i);
         for zz in z.saturating_sub(1)..(z + 2).min(nz) {
@@ -281,7 +266,7 @@ fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
                     if m[j] && reg[j] == 0 {
                         reg[j] = l;
                         let q = key(j);
-                        buckets[q].push(j);
+                        buckets[q].push_back(j);
                         cur = cur.max(q);
                     }
                 }
