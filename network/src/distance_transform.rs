@@ -13,7 +13,8 @@
 //! they are stored exactly in f32 between passes (the envelope arithmetic runs in f64); the
 //! output is f32 too, 4 bytes per voxel.
 
-use crate::grid::{Dims, Grid};
+use crate::grid::Grid;
+use crate::lines::for_each_line;
 use rayon::prelude::*;
 
 /// Exact Euclidean distance (voxels) from each pore voxel to the nearest solid voxel centre.
@@ -36,42 +37,14 @@ pub fn distance_transform(mask: &Grid<bool>) -> Grid<f32> {
             }
         },
     );
-    // z pass: lines of stride nx*ny; parallel over blocks of x-rows (y index).
-    let slice = nx * ny;
-    let out = transform_z(&d2, dims, slice, nz);
-    Grid::from_vec(dims, out).expect("length matches dims")
-}
-
-fn transform_z(d2: &[f32], dims: Dims, slice: usize, nz: usize) -> Vec<f32> {
-    let mut out = vec![0f32; dims.len()];
-    // Each task owns one (y) row of every slice: gather the z lines of that row, transform, scatter.
-    let nx = dims.nx;
-    let results: Vec<(usize, Vec<f32>)> = (0..dims.ny)
-        .into_par_iter()
-        .map(|y| {
-            let mut s = Scratch::new(nz);
-            let mut line = vec![0f32; nz];
-            let mut res = vec![0f32; nz * nx];
-            for x in 0..nx {
-                let base = y * nx + x;
-                for z in 0..nz {
-                    line[z] = d2[z * slice + base];
-                }
-                s.transform_strided(&mut line, 0, 1, nz);
-                for z in 0..nz {
-                    res[z * nx + x] = line[z].sqrt();
-                }
-            }
-            (y, res)
-        })
-        .collect();
-    for (y, res) in results {
-        for z in 0..nz {
-            let dst = z * slice + y * nx;
-            out[dst..dst + nx].copy_from_slice(&res[z * nx..(z + 1) * nx]);
+    // z pass, in place (one y-row block of z lines per worker), then the square root.
+    for_each_line(&mut d2, dims, 2, || Scratch::new(nz), |s, line| {
+        s.transform_strided(line, 0, 1, nz);
+        for v in line.iter_mut() {
+            *v = v.sqrt();
         }
-    }
-    out
+    });
+    Grid::from_vec(dims, d2).expect("length matches dims")
 }
 
 /// Work arrays of the 1-D lower-envelope transform, reused across lines.
@@ -140,6 +113,7 @@ impl Scratch {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::Dims;
     use proptest::prelude::*;
 
     fn brute(mask: &Grid<bool>) -> Vec<f32> {
