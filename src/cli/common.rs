@@ -20,8 +20,9 @@ impl Global {
     /// Sets up the rayon pool once.
     pub fn install_thread_pool(&self) -> anyhow::Result<()> {
         if let Some(n) = self.threads {
+            anyhow::ensure!(n >= 1, "--threads must be at least 1, got {n}");
             rayon::ThreadPoolBuilder::new()
-                .num_threads(n.max(1))
+                .num_threads(n)
                 .build_global()
                 .context("setting up the thread pool")?;
         }
@@ -31,17 +32,6 @@ impl Global {
     /// Whether progress bars should be drawn: not quiet and stderr is a terminal.
     pub fn show_progress(&self) -> bool {
         !self.quiet && std::io::stderr().is_terminal()
-    }
-
-    /// A spinner on stderr showing `message` while a stage runs; hidden when
-    /// [`show_progress`](Self::show_progress) is false. Call `finish_and_clear` when done.
-    pub fn spinner(&self, message: impl Into<std::borrow::Cow<'static, str>>) -> indicatif::ProgressBar {
-        if !self.show_progress() {
-            return indicatif::ProgressBar::hidden();
-        }
-        let bar = indicatif::ProgressBar::new_spinner().with_message(message);
-        bar.enable_steady_tick(std::time::Duration::from_millis(120));
-        bar
     }
 }
 

@@ -1,6 +1,8 @@
 //! `poresph pores`: label the pore (and solid) phase and classify the components.
 
 use super::common::InputArgs;
+use super::format::write_json;
+use super::progress::Spinner;
 use super::Global;
 use crate::io::tiff::{write_stack, WriteOptions};
 use anyhow::Context;
@@ -49,7 +51,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     if let Some(out) = &args.labels {
         check_labels_path(out)?;
     }
-    let spinner = global.spinner(format!("reading {}", args.image.display()));
+    let spinner = Spinner::start(global, format!("reading {}", args.image.display()));
     let volume = args.input.read(&args.image)?;
     let voxel_size_m = volume.voxel_size_m;
     let mask = volume.pore_mask().with_context(|| {
@@ -59,21 +61,31 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         )
     })?;
     drop(volume);
+    let pore_voxels = mask.count_true();
+    if args.phase != Phase::Solid && pore_voxels == 0 {
+        anyhow::bail!(
+            "{}: all-solid image: no voxel equals the pore value, nothing to label (check --pore-value or the segmentation)",
+            args.image.display()
+        );
+    }
+    if args.phase == Phase::Solid && pore_voxels == mask.dims().len() {
+        anyhow::bail!("{}: all-pore image: no solid voxels to label", args.image.display());
+    }
 
     let labels_out = args.labels.as_deref();
     let pore = (args.phase != Phase::Solid).then(|| {
-        spinner.set_message("labeling the pore phase");
+        spinner.stage("labeling the pore phase");
         let labels = label(&mask, connectivity);
-        spinner.set_message("classifying pore components");
+        spinner.stage("classifying pore components");
         (classify(&labels, connectivity), labels)
     });
     if let (Some((_, labels)), Some(out)) = (&pore, labels_out) {
-        spinner.set_message(format!("writing {}", out.display()));
+        spinner.stage(format!("writing {}", out.display()));
         write_labels(out, labels, voxel_size_m)?;
     }
     let pore = pore.map(|(c, _)| c);
     let solid = (args.phase != Phase::Pore).then(|| {
-        spinner.set_message("labeling the solid phase");
+        spinner.stage("labeling the solid phase");
         let solid_mask: Grid<bool> = mask.map(|&p| !p);
         let labels = label(&solid_mask, connectivity);
         (classify(&labels, connectivity), labels)
@@ -82,7 +94,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         write_labels(out, labels, voxel_size_m)?;
     }
     let solid = solid.map(|(c, _)| c);
-    spinner.finish_and_clear();
+    drop(spinner);
 
     // Count pore voxels from the classification when there is one: saves a pass over the mask.
     let porosity = match (&pore, &solid) {
@@ -91,14 +103,11 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         (None, None) => mask.fraction_true(),
     };
     let report = Report { image: &args.image, voxel_size_m, connectivity, porosity, pore: pore.as_ref(), solid: solid.as_ref() };
-    match args.json.as_deref() {
-        Some(p) if p == Path::new("-") => println!("{}", serde_json::to_string_pretty(&report.json())?),
-        Some(p) => {
-            std::fs::write(p, serde_json::to_string_pretty(&report.json())?)
-                .with_context(|| format!("{}: cannot write the JSON report", p.display()))?;
-            print!("{}", report.table());
-        }
-        None => print!("{}", report.table()),
+    if let Some(p) = args.json.as_deref() {
+        write_json(p, &report.json())?;
+    }
+    if args.json.as_deref() != Some(Path::new("-")) {
+        print!("{}", report.table());
     }
     Ok(())
 }

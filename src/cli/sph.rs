@@ -1,6 +1,8 @@
 //! `poresph sph run SCENE.toml` and `poresph sph bench CASE`: argument parsing, progress and
 //! report formatting around `poresph_sph::scene`. No physics here.
 
+use super::format::write_json;
+use super::progress::Spinner;
 use super::Global;
 use crate::export::vtk::PolyData;
 use crate::sph_io::{load_scene, particles_polydata, ParticleView, SeriesRow, TimeSeries};
@@ -13,8 +15,8 @@ use poresph_sph::{RunSummary, Simulation, StopRule};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// One millidarcy in m² (9.869233e-16, the darcy being 9.869233e-13 m²).
-const M2_PER_MILLIDARCY: f64 = 9.869233e-16;
+/// One millidarcy in m², from the network crate's darcy so the two reports agree.
+const M2_PER_MILLIDARCY: f64 = poresph_network::permeability::DARCY_M2 * 1e-3;
 
 /// Arguments of `poresph sph`.
 #[derive(clap::Args, Debug)]
@@ -70,26 +72,6 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     }
 }
 
-fn write_json(target: &str, value: &serde_json::Value) -> anyhow::Result<()> {
-    let text = serde_json::to_string_pretty(value)?;
-    if target == "-" {
-        println!("{text}");
-    } else {
-        std::fs::write(target, text + "\n").with_context(|| format!("writing {target}"))?;
-    }
-    Ok(())
-}
-
-fn spinner(global: &Global) -> indicatif::ProgressBar {
-    if global.show_progress() {
-        let bar = indicatif::ProgressBar::new_spinner();
-        bar.set_style(indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {msg}").expect("static template"));
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
-}
-
 fn run_scene(args: RunArgs, global: &Global) -> anyhow::Result<()> {
     let spec = load_scene(&args.scene)?;
     let origin = args.scene.display().to_string();
@@ -108,7 +90,7 @@ fn run_scene(args: RunArgs, global: &Global) -> anyhow::Result<()> {
         print_run(&report.json);
     }
     if let Some(target) = &args.json {
-        write_json(target, &report.json)?;
+        write_json(Path::new(target), &report.json)?;
     }
     Ok(())
 }
@@ -141,7 +123,7 @@ fn run_dim<const D: usize>(spec: &SceneSpec, origin: &str, vtk: Option<&Path>, g
     let stop = stop_rule(spec);
     let every = spec.output.series_every;
     let mut series = TimeSeries::default();
-    let bar = spinner(global);
+    let bar = Spinner::start(global, "starting");
     let mut frames = 0usize;
     if let Some(dir) = vtk {
         snapshot(sim, dir, frames)?;
@@ -170,8 +152,7 @@ fn run_dim<const D: usize>(spec: &SceneSpec, origin: &str, vtk: Option<&Path>, g
                         max_density_deviation: st.max_density_deviation,
                         dt_s: st.dt,
                     });
-                    bar.set_message(format!("step {} t = {:.4e} s ū = {:.4e} m/s", st.step, st.time, st.mean_velocity[0]));
-                    bar.tick();
+                    bar.stage(format!("step {} t = {:.4e} s ū = {:.4e} m/s", st.step, st.time, st.mean_velocity[0]));
                 }
             })
             .with_context(|| format!("{origin}: running"))?;
@@ -190,7 +171,7 @@ fn run_dim<const D: usize>(spec: &SceneSpec, origin: &str, vtk: Option<&Path>, g
         }
     };
     let wall_s = clock.elapsed().as_secs_f64();
-    bar.finish_and_clear();
+    drop(bar);
     if let Some(dir) = vtk {
         snapshot(sim, dir, frames)?;
         frames += 1;
@@ -255,15 +236,14 @@ fn bench(args: BenchArgs, global: &Global) -> anyhow::Result<()> {
     let case = BenchCase::parse(&args.case, args.solid_fraction)
         .with_context(|| format!("unknown bench case '{}'; known: {}", args.case, CASE_NAMES.join(", ")))?;
     let resolutions = if args.resolution.is_empty() { case.default_resolutions() } else { args.resolution.clone() };
-    let bar = spinner(global);
+    let bar = Spinner::start(global, "starting");
     let mut runs: Vec<BenchRun> = Vec::new();
     for &n in &resolutions {
-        bar.set_message(format!("{} at resolution {n}", case.name()));
-        bar.tick();
+        bar.stage(format!("{} at resolution {n}", case.name()));
         let run = run_case(case, n).with_context(|| format!("bench {} at resolution {n}", case.name()))?;
         runs.push(run);
     }
-    bar.finish_and_clear();
+    drop(bar);
     let order = observed_order(&runs);
     let time_slope = error_vs_time_slope(&runs);
     let json = serde_json::json!({
@@ -276,7 +256,7 @@ fn bench(args: BenchArgs, global: &Global) -> anyhow::Result<()> {
         print_bench(&runs, order, time_slope);
     }
     if let Some(target) = &args.json {
-        write_json(target, &json)?;
+        write_json(Path::new(target), &json)?;
     }
     Ok(())
 }
