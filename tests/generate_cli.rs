@@ -49,13 +49,16 @@ fn bcc_has_null_analytic() {
     assert_eq!(side["generator"]["parameters"]["spheres_per_cell"], 2);
 }
 
-#[test]
-fn bad_parameters_give_one_line_errors_naming_the_output() {
+/// Runs `poresph generate ARGS -o DIR/NAME`, which must fail with exit 2 and write nothing;
+/// returns stderr.
+fn generate_fails(name: &str, args: &[&str]) -> String {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("bad.raw");
+    let out = dir.path().join(name);
     let err = Command::cargo_bin("poresph")
         .unwrap()
-        .args(["generate", "plates", "--dims", "7,8,8", "--gap", "3", "--period", "10", "-o"])
+        .arg("generate")
+        .args(args)
+        .arg("-o")
         .arg(&out)
         .assert()
         .failure()
@@ -63,29 +66,21 @@ fn bad_parameters_give_one_line_errors_naming_the_output() {
         .get_output()
         .stderr
         .clone();
-    let err = String::from_utf8(err).unwrap();
+    assert!(!out.exists());
+    String::from_utf8(err).unwrap()
+}
+
+#[test]
+fn bad_parameters_give_one_line_errors_naming_the_output() {
+    let err = generate_fails("bad.raw", &["plates", "--dims", "7,8,8", "--gap", "3", "--period", "10"]);
     assert!(err.contains("bad.raw") && err.contains("period"), "{err}");
     assert_eq!(err.trim().lines().count(), 1);
-    assert!(!out.exists());
 }
 
 /// Regression: a NaN centre offset slipped past the fit check (every comparison with NaN is
 /// false) and wrote an all-solid "tube" with a non-zero analytic permeability.
 #[test]
 fn nan_tube_offset_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("nan.raw");
-    let err = Command::cargo_bin("poresph")
-        .unwrap()
-        .args(["generate", "tube", "--dims", "8,16,16", "--radius", "4", "--offset", "nan,0", "-o"])
-        .arg(&out)
-        .assert()
-        .failure()
-        .code(2)
-        .get_output()
-        .stderr
-        .clone();
-    let err = String::from_utf8(err).unwrap();
+    let err = generate_fails("nan.raw", &["tube", "--dims", "8,16,16", "--radius", "4", "--offset", "nan,0"]);
     assert!(err.contains("nan.raw") && err.contains("offset"), "{err}");
-    assert!(!out.exists());
 }
