@@ -80,13 +80,13 @@ impl NetworkReport {
             if r.percolating {
                 let _ = writeln!(
                     s,
-                    "k_{axis} = {:.4e} m² = {:.4} mD  (L = {:.4e} m, A = {:.4e} m², flux balance {:.1e}, formation factor {:.3}, {} pores kept)",
+                    "k_{axis} = {:.4e} m² = {:.4} mD  (L = {:.4e} m, A = {:.4e} m², flux balance {:.1e}, formation factor {}, {} pores kept)",
                     r.m2,
                     r.md,
                     r.length_m,
                     r.area_m2,
                     r.flux_balance,
-                    r.formation_factor.unwrap_or(0.0),
+                    r.formation_factor.map_or_else(|| "n/a".to_string(), |f| format!("{f:.3}")),
                     r.trimmed.pores_kept
                 );
             } else {
