@@ -1,0 +1,208 @@
+//! The lattice a permeability run works on: the image's pore voxels (one lattice node each)
+//! plus `buffer` all-fluid layers before and after the image along the flow axis, periodic
+//! along that axis, and for every node and direction the index it streams from.
+//!
+//! Boundaries are encoded in that streaming table, so the time loop has no special cases:
+//! - a solid voxel (or a pore voxel in a cluster cut off from the flow, see below) next to a
+//!   node gives halfway bounce-back: the population returns reversed to the node it left;
+//! - the lateral faces of the image are mirror planes ([`Lateral::Mirror`], free slip: the
+//!   sample continues as its mirror image, the convention of `poresph network`) or no-slip walls
+//!   ([`Lateral::Wall`], bounce-back);
+//! - along the flow axis the lattice wraps around, so the outlet buffer feeds the inlet
+//!   buffer. With `buffer = 0` the image itself is taken as one period (exact for periodic
+//!   samples such as sphere lattices of whole cells).
+//!
+//! Pore voxels not reachable from the first lattice layer through D3Q19 links (isolated pores)
+//! carry no flow and are dropped: they are treated as solid.
+
+use crate::error::LbmError;
+use crate::lattice::{opposite, reflected, C, Q};
+use poresph_network::grid::{Axis, Grid};
+use std::collections::VecDeque;
+
+/// What the lateral faces of the image (those parallel to the flow axis) are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Lateral {
+    /// Free-slip mirror planes (specular reflection). Default.
+    Mirror,
+    /// No-slip walls (halfway bounce-back).
+    Wall,
+}
+
+impl std::str::FromStr for Lateral {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "mirror" => Ok(Lateral::Mirror),
+            "wall" => Ok(Lateral::Wall),
+            other => Err(format!("unknown lateral boundary '{other}' (expected mirror or wall)")),
+        }
+    }
+}
+
+/// The fluid nodes of the extended lattice and their streaming table.
+pub struct Domain {
+    /// Number of fluid nodes N.
+    pub nodes: usize,
+    /// `src[n·Q + i]`: flat index `m·Q + j` of the post-collision population that arrives at
+    /// node `n` in direction `i` (node `m`, direction `j`).
+    pub src: Vec<u32>,
+    /// Layer of each node along the flow axis, 0 … `buffer + len + buffer − 1`.
+    pub layer: Vec<u32>,
+    /// Flow axis.
+    pub axis: Axis,
+    /// Buffer layers on each side of the image.
+    pub buffer: usize,
+    /// Image extent along the flow axis (voxels).
+    pub len: usize,
+    /// Image cross-section normal to the flow axis (voxels²), solid included.
+    pub area: usize,
+    /// Pore voxels of the image dropped because no D3Q19 path links them to the flow.
+    pub dropped: usize,
+    /// Whether a D3Q19 path through the image links its inlet face to its outlet face.
+    pub percolating: bool,
+}
+
+/// `[x, y, z]` position of an axis.
+fn xyz(axis: Axis) -> usize {
+    match axis {
+        Axis::X => 0,
+        Axis::Y => 1,
+        Axis::Z => 2,
+    }
+}
+
+/// The extended box (image plus buffers) before fluid nodes are numbered.
+struct Layout {
+    /// Extents `[nx, ny, nz]` including the buffers.
+    ext: [usize; 3],
+    /// Flow axis as an `[x, y, z]` position.
+    a: usize,
+    lateral: Lateral,
+    /// Pore voxel or buffer, by linear index (x fastest).
+    fluid: Vec<bool>,
+}
+
+impl Layout {
+    fn total(&self) -> usize {
+        self.ext.iter().product()
+    }
+
+    fn lin(&self, p: [usize; 3]) -> usize {
+        (p[2] * self.ext[1] + p[1]) * self.ext[0] + p[0]
+    }
+
+    fn coords(&self, i: usize) -> [usize; 3] {
+        [i % self.ext[0], (i / self.ext[0]) % self.ext[1], i / (self.ext[0] * self.ext[1])]
+    }
+
+    /// Where the population arriving at `p` in direction `i` was before streaming: the node
+    /// and the direction it had there; `None` means bounce-back at `p`.
+    fn source(&self, p: [usize; 3], i: usize) -> Option<([usize; 3], usize)> {
+        let mut s = [0usize; 3];
+        let mut flip = [false; 3];
+        for k in 0..3 {
+            let v = p[k] as i64 - C[i][k] as i64;
+            let n = self.ext[k] as i64;
+            s[k] = if k == self.a {
+                v.rem_euclid(n) as usize
+            } else if v < 0 || v >= n {
+                if self.lateral == Lateral::Wall {
+                    return None;
+                }
+                flip[k] = true;
+                // Mirror plane half a voxel outside the face: −1 ↦ 0, n ↦ n − 1.
+                (if v < 0 { -1 - v } else { 2 * n - 1 - v }) as usize
+            } else {
+                v as usize
+            };
+        }
+        self.fluid[self.lin(s)].then(|| (s, reflected(i, flip)))
+    }
+
+    /// Breadth-first search over D3Q19 links from the nodes `start` selects, through nodes
+    /// `allowed` admits along links `link(from, to)` admits; returns the visited set.
+    fn reach(&self, start: impl Fn([usize; 3]) -> bool, allowed: impl Fn(usize, [usize; 3], [usize; 3]) -> bool) -> Vec<bool> {
+        let mut seen = vec![false; self.total()];
+        let mut queue: VecDeque<usize> = (0..self.total()).filter(|&i| self.fluid[i] && start(self.coords(i))).collect();
+        for &i in &queue {
+            seen[i] = true;
+        }
+        while let Some(i) = queue.pop_front() {
+            let p = self.coords(i);
+            for dir in 1..Q {
+                if let Some((s, _)) = self.source(p, dir) {
+                    let j = self.lin(s);
+                    if !seen[j] && allowed(j, p, s) {
+                        seen[j] = true;
+                        queue.push_back(j);
+                    }
+                }
+            }
+        }
+        seen
+    }
+}
+
+impl Domain {
+    /// Builds the lattice for flow along `axis`. `mask` is `true` on pore voxels.
+    /// Err if the lattice has more populations than a `u32` streaming index can address
+    /// (about 226 million fluid nodes).
+    pub fn new(mask: &Grid<bool>, axis: Axis, buffer: usize, lateral: Lateral) -> Result<Domain, LbmError> {
+        let d = mask.dims();
+        let a = xyz(axis);
+        let img = [d.nx, d.ny, d.nz];
+        let mut ext = img;
+        ext[a] += 2 * buffer;
+        let len = img[a];
+        let area = img.iter().product::<usize>() / len;
+        let mut lay = Layout { ext, a, lateral, fluid: Vec::new() };
+        lay.fluid = (0..lay.total())
+            .map(|i| {
+                let mut p = lay.coords(i);
+                if p[a] < buffer || p[a] >= buffer + len {
+                    return true;
+                }
+                p[a] -= buffer;
+                *mask.get(p[2], p[1], p[0])
+            })
+            .collect();
+
+        // Keep what the first lattice layer reaches; with a buffer that is everything linked
+        // to either face.
+        let keep = lay.reach(|p| p[a] == 0, |_, _, _| true);
+        let dropped = (0..lay.total()).filter(|&i| lay.fluid[i] && !keep[i]).count();
+        // Inlet face to outlet face inside the image: no wrap-around step, no buffer node.
+        let inside = |p: [usize; 3]| p[a] >= buffer && p[a] < buffer + len;
+        let through = lay.reach(|p| p[a] == buffer, |_, p, s| inside(s) && (p[a] as i64 - s[a] as i64).abs() <= 1);
+        let percolating = (0..lay.total()).any(|i| through[i] && lay.coords(i)[a] == buffer + len - 1);
+
+        let mut id = vec![u32::MAX; lay.total()];
+        let mut nodes = 0usize;
+        for (i, k) in keep.iter().enumerate() {
+            if *k {
+                id[i] = nodes as u32;
+                nodes += 1;
+            }
+        }
+        if nodes.checked_mul(Q).is_none_or(|n| n > u32::MAX as usize) {
+            return Err(LbmError::TooLarge { nodes });
+        }
+        let mut src = Vec::with_capacity(nodes * Q);
+        let mut layer = Vec::with_capacity(nodes);
+        for i in (0..lay.total()).filter(|&i| keep[i]) {
+            let p = lay.coords(i);
+            let n = id[i] as usize;
+            layer.push(p[a] as u32);
+            for dir in 0..Q {
+                let from = match lay.source(p, dir) {
+                    Some((s, j)) if keep[lay.lin(s)] => id[lay.lin(s)] as usize * Q + j,
+                    _ => n * Q + opposite(dir),
+                };
+                src.push(from as u32);
+            }
+        }
+        Ok(Domain { nodes, src, layer, axis, buffer, len, area, dropped, percolating })
+    }
+}

@@ -1,0 +1,24 @@
+//! Errors of the lattice Boltzmann crate.
+
+/// Why a lattice Boltzmann run could not produce a permeability.
+#[derive(Debug, thiserror::Error)]
+pub enum LbmError {
+    /// The image has no pore voxel.
+    #[error("the image has no pore voxels (all solid): there is no pore space to flow through")]
+    AllSolid,
+    /// A parameter is out of its range.
+    #[error("invalid lattice Boltzmann parameter: {0}")]
+    InvalidParameter(String),
+    /// The lattice is too large for 32-bit streaming indices.
+    #[error("{nodes} fluid nodes need more than 2³² streaming indices; crop or coarsen the image")]
+    TooLarge {
+        /// Fluid nodes of the lattice.
+        nodes: usize,
+    },
+    /// A population became NaN or infinite.
+    #[error("the run diverged at step {step} (non-finite populations); lower the body force or raise tau")]
+    Diverged {
+        /// Time step at which the check found it.
+        step: usize,
+    },
+}

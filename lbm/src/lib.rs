@@ -1,0 +1,18 @@
+//! Direct voxel Stokes reference: the permeability of a segmented image by the D3Q19
+//! two-relaxation-time lattice Boltzmann method, one lattice node per pore voxel.
+//!
+//! This is the yardstick a pore network is checked against on samples with no exact answer
+//! (random blobs, rock images): it resolves the Stokes flow in every voxel instead of
+//! lumping pores and throats, at a few hundred times the network's cost.
+//! [`domain`] turns the image into a lattice with its boundaries; [`solver`] runs it to a
+//! steady state and reports k.
+#![warn(missing_docs)]
+
+pub mod domain;
+pub mod error;
+pub mod lattice;
+pub mod solver;
+
+pub use domain::Lateral;
+pub use error::LbmError;
+pub use solver::{permeability, LbmParams, LbmResult, Progress};

@@ -1,0 +1,334 @@
+//! Steady Stokes flow through the lattice by the two-relaxation-time (TRT) lattice Boltzmann
+//! method, and the permeability it gives.
+//!
+//! Scheme (lattice units, Δx = Δt = 1, c_s² = 1/3), one pull step per time step: every node
+//! gathers its 19 post-collision populations along the [`Domain`] streaming table, then
+//! relaxes them in opposite pairs (Ginzburg, Verhaeghe & d'Humières 2008, Commun. Comput.
+//! Phys. 3:427): the symmetric half f⁺ towards e⁺ = wᵢ ρ with ω⁺ = 1/τ⁺, the antisymmetric
+//! half f⁻ towards e⁻ = 3 wᵢ cᵢ·j with ω⁻ = 1/τ⁻, where Λ = (τ⁺ − ½)(τ⁻ − ½) is held at
+//! [`LbmParams::magic`]. The equilibrium is the linear (Stokes) one, so there is no inertia
+//! at any velocity. The body force F acts on the image's nodes only, by Guo's term restricted
+//! to the linear order: (1 − ω⁻/2) 3 wᵢ cᵢ·F with j = Σ fᵢ cᵢ + F/2.
+//!
+//! With Λ = 3/16 halfway bounce-back puts a plane wall exactly midway between the fluid and
+//! the solid node for Poiseuille flow, and for any Λ the steady solution (hence k) does not
+//! depend on τ⁺ — which is what makes TRT, unlike single-relaxation BGK, usable as a
+//! permeability reference (BGK's k drifts with viscosity).
+//!
+//! Permeability: k = μ q L / Δp with μ = ν = (τ⁺ − ½)/3 (ρ₀ = 1), q the Darcy velocity (mean
+//! flux density over the image's volume, solid included), L the image length, and
+//! Δp = F L + p̄_in − p̄_out, where p̄ = ρ̄/3 is the mean pressure on the buffer layer just
+//! before the inlet face and just after the outlet face (the buffer's own small loss is not
+//! charged to the sample). With no buffer Δp = F L.
+
+use crate::domain::{Domain, Lateral};
+use crate::error::LbmError;
+use crate::lattice::{C, Q, W};
+use poresph_network::grid::{Axis, Grid};
+use rayon::prelude::*;
+
+/// Parameters of a permeability run. All in lattice units (Δx = Δt = 1).
+#[derive(Clone, Debug)]
+pub struct LbmParams {
+    /// Symmetric relaxation time τ⁺ > ½; ν = (τ⁺ − ½)/3. k does not depend on it (TRT);
+    /// a larger τ⁺ diffuses momentum faster, so the flow settles in fewer steps. Default 1.5.
+    pub tau: f64,
+    /// Λ = (τ⁺ − ½)(τ⁻ − ½) > 0. Default 3/16: halfway bounce-back exact for plane Poiseuille.
+    pub magic: f64,
+    /// All-fluid layers before and after the image along the flow axis (reservoirs that
+    /// spread the flow over the faces like the uniform face pressure of a pore network);
+    /// 0 makes the image one period of a periodic medium. Default 3.
+    pub buffer: usize,
+    /// What the faces parallel to the flow are. Default [`Lateral::Mirror`].
+    pub lateral: Lateral,
+    /// Body force per unit volume along the flow axis. The equilibrium is linear, so k does
+    /// not depend on it; it only sets the size of the density (pressure) variations, which
+    /// must stay small for the lattice to be nearly incompressible. Default 1e-6.
+    pub force: f64,
+    /// Stop when k changed by less than this, relative, over each of two successive check
+    /// intervals. Default 1e-6.
+    pub tolerance: f64,
+    /// Steps between convergence checks. Default 100.
+    pub check_every: usize,
+    /// Give up (result marked not converged) after this many steps. Default 200 000.
+    pub max_steps: usize,
+}
+
+impl Default for LbmParams {
+    fn default() -> Self {
+        LbmParams { tau: 1.5, magic: 3.0 / 16.0, buffer: 3, lateral: Lateral::Mirror, force: 1e-6, tolerance: 1e-6, check_every: 100, max_steps: 200_000 }
+    }
+}
+
+impl LbmParams {
+    fn validate(&self) -> Result<(), LbmError> {
+        let bad = |what: String| Err(LbmError::InvalidParameter(what));
+        if !(self.tau.is_finite() && self.tau > 0.5) {
+            return bad(format!("tau must be a finite number > 0.5, got {}", self.tau));
+        }
+        if !(self.magic.is_finite() && self.magic > 0.0) {
+            return bad(format!("the magic parameter must be finite and > 0, got {}", self.magic));
+        }
+        if !(self.force.is_finite() && self.force > 0.0) {
+            return bad(format!("the body force must be finite and > 0, got {}", self.force));
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return bad(format!("the tolerance must be finite and > 0, got {}", self.tolerance));
+        }
+        if self.check_every == 0 || self.max_steps < self.check_every {
+            return bad(format!("need check_every ≥ 1 and max_steps ≥ check_every, got {} and {}", self.check_every, self.max_steps));
+        }
+        Ok(())
+    }
+
+    /// Kinematic viscosity ν = (τ⁺ − ½)/3 (lattice units; also μ, as ρ₀ = 1).
+    pub fn viscosity(&self) -> f64 {
+        (self.tau - 0.5) / 3.0
+    }
+}
+
+/// State reported at each convergence check.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Time steps done.
+    pub step: usize,
+    /// Current permeability estimate (voxel²).
+    pub k_voxel2: f64,
+    /// Relative change of k since the previous check.
+    pub change: f64,
+}
+
+/// Result of one permeability run.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LbmResult {
+    /// Flow axis.
+    pub axis: Axis,
+    /// Whether a D3Q19 path links the inlet face to the outlet face; if not, k = 0 and no
+    /// time step was run.
+    pub percolating: bool,
+    /// Permeability in voxel² (times the voxel size squared gives m²).
+    pub k_voxel2: f64,
+    /// Whether the convergence rule was met before `max_steps`.
+    pub converged: bool,
+    /// Time steps run.
+    pub steps: usize,
+    /// Relative change of k over the last check interval.
+    pub change: f64,
+    /// Fluid nodes of the lattice (pore voxels kept plus buffer nodes).
+    pub fluid_nodes: usize,
+    /// Pore voxels dropped as cut off from the flow.
+    pub dropped_pore_voxels: usize,
+    /// Darcy velocity q (lattice units).
+    pub darcy_velocity: f64,
+    /// Pressure drop Δp across the image, force included (lattice units).
+    pub pressure_drop: f64,
+    /// Largest |u| / c_s over the lattice at the end (the Mach number; the linear equilibrium
+    /// has no inertia, but compressibility errors grow with it).
+    pub max_mach: f64,
+}
+
+/// The relaxation rates and the per-direction force term of the image's nodes.
+struct Collision {
+    w_plus: f64,
+    w_minus: f64,
+    /// F along the flow axis as an (x, y, z) vector.
+    force: [f64; 3],
+    /// (1 − ω⁻/2) 3 wᵢ cᵢ·F.
+    force_term: [f64; Q],
+}
+
+impl Collision {
+    fn new(p: &LbmParams, axis: Axis) -> Self {
+        let tau_minus = 0.5 + p.magic / (p.tau - 0.5);
+        let w_minus = 1.0 / tau_minus;
+        let mut force = [0.0; 3];
+        force[match axis {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }] = p.force;
+        let mut force_term = [0.0; Q];
+        for i in 0..Q {
+            let cf: f64 = (0..3).map(|k| C[i][k] as f64 * force[k]).sum();
+            force_term[i] = (1.0 - 0.5 * w_minus) * 3.0 * W[i] * cf;
+        }
+        Collision { w_plus: 1.0 / p.tau, w_minus, force, force_term }
+    }
+
+    /// Density and flux density j = Σ gᵢ cᵢ (+ F/2 on forced nodes) of gathered populations.
+    fn moments(&self, g: &[f64; Q], forced: bool) -> (f64, [f64; 3]) {
+        let mut rho = 0.0;
+        let mut j = [0.0; 3];
+        for i in 0..Q {
+            rho += g[i];
+            for k in 0..3 {
+                j[k] += g[i] * C[i][k] as f64;
+            }
+        }
+        if forced {
+            for k in 0..3 {
+                j[k] += 0.5 * self.force[k];
+            }
+        }
+        (rho, j)
+    }
+
+    /// TRT relaxation of gathered populations `g` into `out`.
+    fn relax(&self, g: &[f64; Q], forced: bool, out: &mut [f64]) {
+        let (rho, j) = self.moments(g, forced);
+        out[0] = g[0] - self.w_plus * (g[0] - W[0] * rho);
+        for i in (1..Q).step_by(2) {
+            let cj = C[i][0] as f64 * j[0] + C[i][1] as f64 * j[1] + C[i][2] as f64 * j[2];
+            let sym = self.w_plus * (0.5 * (g[i] + g[i + 1]) - W[i] * rho);
+            let anti = self.w_minus * (0.5 * (g[i] - g[i + 1]) - 3.0 * W[i] * cj);
+            let ft = if forced { self.force_term[i] } else { 0.0 };
+            out[i] = g[i] - sym - anti + ft;
+            out[i + 1] = g[i + 1] - sym + anti - ft;
+        }
+    }
+}
+
+/// Nodes per parallel work item.
+const CHUNK: usize = 2048;
+
+/// Gathers node `n`'s incoming populations from `f`.
+fn gather(dom: &Domain, f: &[f64], n: usize) -> [f64; Q] {
+    let s = &dom.src[n * Q..(n + 1) * Q];
+    std::array::from_fn(|i| f[s[i] as usize])
+}
+
+/// One stream-and-collide step from `f` into `out`.
+fn step(dom: &Domain, col: &Collision, f: &[f64], out: &mut [f64]) {
+    let (lo, hi) = (dom.buffer as u32, (dom.buffer + dom.len) as u32);
+    out.par_chunks_mut(Q * CHUNK).enumerate().for_each(|(c, chunk)| {
+        for (k, o) in chunk.chunks_exact_mut(Q).enumerate() {
+            let n = c * CHUNK + k;
+            let forced = (lo..hi).contains(&dom.layer[n]);
+            col.relax(&gather(dom, f, n), forced, o);
+        }
+    });
+}
+
+/// Sums the check needs, over the nodes of a chunk.
+#[derive(Clone, Copy, Default)]
+struct Tally {
+    /// Σ j along the flow axis over the image's nodes.
+    flux: f64,
+    /// Σ ρ and node count on the layer before the inlet face.
+    rho_in: f64,
+    n_in: usize,
+    /// Σ ρ and node count on the layer after the outlet face.
+    rho_out: f64,
+    n_out: usize,
+    max_u2: f64,
+    finite: bool,
+}
+
+impl Tally {
+    fn add(self, o: Tally) -> Tally {
+        Tally {
+            flux: self.flux + o.flux,
+            rho_in: self.rho_in + o.rho_in,
+            n_in: self.n_in + o.n_in,
+            rho_out: self.rho_out + o.rho_out,
+            n_out: self.n_out + o.n_out,
+            max_u2: self.max_u2.max(o.max_u2),
+            finite: self.finite && o.finite,
+        }
+    }
+}
+
+/// Moments of the state whose post-collision populations are `f`, reduced in a fixed chunk
+/// order (the result does not depend on the thread count).
+fn tally(dom: &Domain, col: &Collision, f: &[f64]) -> Tally {
+    let a = match dom.axis {
+        Axis::X => 0,
+        Axis::Y => 1,
+        Axis::Z => 2,
+    };
+    let (lo, hi) = (dom.buffer as u32, (dom.buffer + dom.len) as u32);
+    let (before, after) = (lo.wrapping_sub(1), hi);
+    let parts: Vec<Tally> = (0..dom.nodes.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut t = Tally { finite: true, ..Tally::default() };
+            for n in c * CHUNK..((c + 1) * CHUNK).min(dom.nodes) {
+                let layer = dom.layer[n];
+                let forced = (lo..hi).contains(&layer);
+                let (rho, j) = col.moments(&gather(dom, f, n), forced);
+                t.finite &= rho.is_finite() && j.iter().all(|v| v.is_finite());
+                if forced {
+                    t.flux += j[a];
+                } else if dom.buffer > 0 && layer == before {
+                    t.rho_in += rho;
+                    t.n_in += 1;
+                } else if dom.buffer > 0 && layer == after {
+                    t.rho_out += rho;
+                    t.n_out += 1;
+                }
+                t.max_u2 = t.max_u2.max((j[0] * j[0] + j[1] * j[1] + j[2] * j[2]) / (rho * rho));
+            }
+            t
+        })
+        .collect();
+    parts.into_iter().fold(Tally { finite: true, ..Tally::default() }, Tally::add)
+}
+
+/// Permeability (voxel²) of the pore space `mask` (`true` = pore) along `axis`.
+/// `progress` is called at every convergence check.
+pub fn permeability(mask: &Grid<bool>, axis: Axis, params: &LbmParams, progress: &mut dyn FnMut(Progress)) -> Result<LbmResult, LbmError> {
+    params.validate()?;
+    if mask.count_true() == 0 {
+        return Err(LbmError::AllSolid);
+    }
+    let dom = Domain::new(mask, axis, params.buffer, params.lateral)?;
+    let mut result = LbmResult {
+        axis,
+        percolating: dom.percolating,
+        k_voxel2: 0.0,
+        converged: true,
+        steps: 0,
+        change: 0.0,
+        fluid_nodes: dom.nodes,
+        dropped_pore_voxels: dom.dropped,
+        darcy_velocity: 0.0,
+        pressure_drop: 0.0,
+        max_mach: 0.0,
+    };
+    if !dom.percolating {
+        return Ok(result);
+    }
+    let col = Collision::new(params, axis);
+    let mut f: Vec<f64> = (0..dom.nodes * Q).map(|i| W[i % Q]).collect();
+    let mut next = vec![0.0; f.len()];
+    let (mut k_prev, mut calm_checks) = (f64::NAN, 0);
+    result.converged = false;
+    while result.steps < params.max_steps {
+        for _ in 0..params.check_every {
+            step(&dom, &col, &f, &mut next);
+            std::mem::swap(&mut f, &mut next);
+        }
+        result.steps += params.check_every;
+        let t = tally(&dom, &col, &f);
+        if !t.finite {
+            return Err(LbmError::Diverged { step: result.steps });
+        }
+        let q = t.flux / (dom.len * dom.area) as f64;
+        let mut dp = params.force * dom.len as f64;
+        if t.n_in > 0 && t.n_out > 0 {
+            dp += (t.rho_in / t.n_in as f64 - t.rho_out / t.n_out as f64) / 3.0;
+        }
+        let k = params.viscosity() * q * dom.len as f64 / dp;
+        let change = ((k - k_prev) / k).abs();
+        (result.k_voxel2, result.change, result.darcy_velocity, result.pressure_drop) = (k, change, q, dp);
+        result.max_mach = (3.0 * t.max_u2).sqrt();
+        progress(Progress { step: result.steps, k_voxel2: k, change });
+        calm_checks = if change < params.tolerance { calm_checks + 1 } else { 0 };
+        if calm_checks >= 2 {
+            result.converged = true;
+            break;
+        }
+        k_prev = k;
+    }
+    Ok(result)
+}

@@ -1,0 +1,175 @@
+//! The lattice Boltzmann reference against exact Stokes solutions and published tables.
+
+use poresph_analytic as exact;
+use poresph_lbm::{permeability, Lateral, LbmParams, LbmResult};
+use poresph_network::grid::{Axis, Dims, Grid};
+
+fn run(mask: &Grid<bool>, axis: Axis, params: &LbmParams) -> LbmResult {
+    let r = permeability(mask, axis, params, &mut |_| {}).expect("run");
+    assert!(r.converged, "not converged after {} steps (change {:e})", r.steps, r.change);
+    r
+}
+
+fn periodic(tolerance: f64) -> LbmParams {
+    LbmParams { buffer: 0, tolerance, ..LbmParams::default() }
+}
+
+fn grid(nz: usize, ny: usize, nx: usize, pore: impl FnMut(usize, usize, usize) -> bool) -> Grid<bool> {
+    Grid::from_fn(Dims::new(nz, ny, nx).unwrap(), pore)
+}
+
+/// k of plane Poiseuille flow in a gap of `h` voxels, period `p`, as the lattice measures
+/// it: the exact parabola u ∝ y(H − y) sampled at the node centres y = ½, 3/2, … and averaged
+/// (the midpoint rule), which is (H³/12 + H/24)/P instead of the integral's H³/(12 P):
+/// +1/(2H²) relative, the quadrature error of a voxel average, not a flow error.
+fn slit_on_nodes(h: usize, p: usize) -> f64 {
+    let h = h as f64;
+    let k = exact::parallel_plates(h, p as f64) * (1.0 + 0.5 / (h * h));
+    assert!((k - (h.powi(3) / 12.0 + h / 24.0) / p as f64).abs() < 1e-12);
+    k
+}
+
+/// Plane Poiseuille flow between solid rows: with Λ = 3/16 the TRT bounce-back wall sits
+/// exactly halfway and the parabola is exact at the nodes, so the only error left is the
+/// convergence stop (relative change 1e-10 per 100 steps): 1e-7 is a wide margin over that and
+/// ten thousand times tighter than any wall-placement error (a wall off by 0.01 voxel would
+/// move k by 0.4 % at H = 8).
+#[test]
+fn slit_between_plates_is_exact() {
+    let h = 8;
+    let mask = grid(1, h + 2, 4, |_, y, _| y > 0 && y <= h);
+    let r = run(&mask, Axis::X, &periodic(1e-10));
+    let k = slit_on_nodes(h, h + 2);
+    assert!((r.k_voxel2 / k - 1.0).abs() < 1e-7, "k = {} against {k}", r.k_voxel2);
+}
+
+/// Mirror planes: half a slit (one plate, fluid up to the mirrored face) is the whole slit
+/// with its plates two rows thick, period H + 2, exact at the nodes (as above).
+#[test]
+fn lateral_mirror_faces_reflect_the_sample() {
+    let h = 8;
+    let half = grid(1, h / 2 + 1, 4, |_, y, _| y > 0);
+    let r = run(&half, Axis::X, &periodic(1e-10));
+    let k = slit_on_nodes(h, h + 2);
+    assert!((r.k_voxel2 / k - 1.0).abs() < 1e-7, "k = {} against {k}", r.k_voxel2);
+}
+
+/// No-slip lateral faces sit half a voxel outside the image: an all-pore s × s box with walls
+/// carries the same flux as an s × s duct cut into a solid ring, so k · A_box agrees to the
+/// convergence stop.
+#[test]
+fn lateral_walls_sit_half_a_voxel_outside_the_image() {
+    let s = 6;
+    let open = grid(s, s, 4, |_, _, _| true);
+    let walls = run(&open, Axis::X, &LbmParams { lateral: Lateral::Wall, ..periodic(1e-10) });
+    let ring = grid(s + 2, s + 2, 4, |z, y, _| (1..=s).contains(&y) && (1..=s).contains(&z));
+    let duct = run(&ring, Axis::X, &periodic(1e-10));
+    let (qa, qb) = (walls.k_voxel2 * (s * s) as f64, duct.k_voxel2 * ((s + 2) * (s + 2)) as f64);
+    assert!((qa / qb - 1.0).abs() < 1e-7, "open box with walls {qa}, duct in a ring {qb}");
+}
+
+/// Square duct of side s in a box with a one-voxel solid ring: k = 0.0351443 s⁴ / A_box.
+/// The node average and the corners (where the wall is not plane) leave a second-order
+/// error: measured +2.41 % at s = 6 and +0.65 % at s = 12 (the slit's node-average term alone
+/// is +1/(2s²)·2 ≈ +2.8 % / +0.7 %). The error must fall by at least 3× when s doubles (4× for
+/// clean second order) and be under 1 % at s = 12.
+#[test]
+fn square_duct_converges_to_the_series_solution() {
+    let err = |s: usize| {
+        let n = s + 2;
+        let mask = grid(4, n, n, |_, y, x| (1..=s).contains(&y) && (1..=s).contains(&x));
+        let r = run(&mask, Axis::Z, &periodic(1e-9));
+        let k = exact::square_duct(s as f64, (n * n) as f64);
+        let e = r.k_voxel2 / k - 1.0;
+        println!("square duct s = {s}: k = {:.6e} voxel², exact {k:.6e}, error {:+.4} %", r.k_voxel2, 100.0 * e);
+        e
+    };
+    let (e6, e12) = (err(6), err(12));
+    assert!(e12.abs() < 0.01, "error at s = 12: {e12:e}");
+    assert!(e12.abs() * 3.0 < e6.abs(), "no second-order convergence: {e6:e} → {e12:e}");
+}
+
+/// One periodic cell of 24³ voxels holding a staircase sphere, against Sangani & Acrivos /
+/// Zick & Homsy at the voxelised solid fraction (so the staircase's volume error is not
+/// charged to the solver). A staircase sphere of radius 7–9 voxels is within a few per cent
+/// with halfway bounce-back (waLBerla and Palabos report 1–3 % at this radius); 5 % leaves
+/// room for the lattice's effective-radius shift without hiding a wrong wall or force term
+/// (those are off by tens of per cent).
+#[test]
+fn simple_cubic_sphere_arrays_match_zick_and_homsy() {
+    let n = 24usize;
+    for c in [0.125, 0.216] {
+        let r = exact::sphere_radius_over_cell(c, 1) * n as f64;
+        let centre = n as f64 / 2.0;
+        let mask = grid(n, n, n, |z, y, x| {
+            let d2: f64 = [x, y, z].iter().map(|&v| (v as f64 + 0.5 - centre).powi(2)).sum();
+            d2 >= r * r
+        });
+        let c_vox = 1.0 - mask.fraction_true();
+        let k_ref = exact::sc_k_over_l2_from_drag(c_vox, exact::sc_spheres_drag_series(c_vox)) * (n * n) as f64;
+        let res = run(&mask, Axis::X, &periodic(1e-7));
+        let e = res.k_voxel2 / k_ref - 1.0;
+        println!("SC c = {c} (voxelised {c_vox:.4}): k = {:.5e} voxel², reference {k_ref:.5e}, error {:+.3} %, {} steps", res.k_voxel2, 100.0 * e, res.steps);
+        assert!(e.abs() < 0.05, "c = {c}: error {e:e}");
+    }
+}
+
+/// TRT's defining property: with Λ fixed, the steady flow and hence k do not depend on the
+/// viscosity. BGK on this sphere would move k by several per cent between these τ; TRT
+/// agrees to the convergence stop (1e-9 per check).
+#[test]
+fn permeability_does_not_depend_on_the_relaxation_time() {
+    let n = 16usize;
+    let mask = grid(n, n, n, |z, y, x| {
+        let d2: f64 = [x, y, z].iter().map(|&v| (v as f64 + 0.5 - 8.0).powi(2)).sum();
+        d2 >= 5.5 * 5.5
+    });
+    let k = |tau: f64| run(&mask, Axis::Y, &LbmParams { tau, ..periodic(1e-9) }).k_voxel2;
+    let (k1, k2) = (k(0.8), k(2.5));
+    assert!((k1 / k2 - 1.0).abs() < 1e-5, "k(τ = 0.8) = {k1}, k(τ = 2.5) = {k2}");
+}
+
+/// A sealed image (a solid slab across the flow) reports no percolation and k = 0 without
+/// running; a dead-end pore stays in the lattice but carries no flux, and an isolated pore
+/// is dropped.
+#[test]
+fn sealed_images_and_isolated_pores() {
+    let sealed = grid(6, 6, 6, |_, _, x| x != 3);
+    let r = permeability(&sealed, Axis::X, &LbmParams::default(), &mut |_| {}).unwrap();
+    assert!(!r.percolating);
+    assert_eq!(r.k_voxel2, 0.0);
+    assert_eq!(r.steps, 0);
+
+    // A channel along x at y = z = 2, plus one pore voxel at (4, 4, 4) touching nothing.
+    let mask = grid(6, 6, 6, |z, y, _x| (y == 2 && z == 2) || (z == 4 && y == 4 && _x == 4));
+    let r = permeability(&mask, Axis::X, &LbmParams { max_steps: 200, ..LbmParams::default() }, &mut |_| {}).unwrap();
+    assert!(r.percolating);
+    assert_eq!(r.dropped_pore_voxels, 1);
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let mask = grid(10, 12, 14, |z, y, x| (x * 7 + y * 3 + z * 5) % 11 > 2);
+    let k = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| permeability(&mask, Axis::Z, &LbmParams { max_steps: 500, ..LbmParams::default() }, &mut |_| {}).unwrap())
+    };
+    let (a, b) = (k(1), k(2));
+    assert_eq!(a.k_voxel2.to_bits(), b.k_voxel2.to_bits());
+    assert_eq!(a.steps, b.steps);
+}
+
+#[test]
+fn bad_parameters_and_all_solid_images_are_refused() {
+    let solid = grid(3, 3, 3, |_, _, _| false);
+    assert!(permeability(&solid, Axis::X, &LbmParams::default(), &mut |_| {}).is_err());
+    let open = grid(3, 3, 3, |_, _, _| true);
+    for p in [
+        LbmParams { tau: 0.5, ..LbmParams::default() },
+        LbmParams { force: f64::NAN, ..LbmParams::default() },
+        LbmParams { check_every: 0, ..LbmParams::default() },
+    ] {
+        let e = permeability(&open, Axis::X, &p, &mut |_| {}).unwrap_err();
+        assert!(e.to_string().contains("invalid"), "{e}");
+    }
+}
