@@ -1,25 +1,10 @@
 //! End-to-end `poresph network`: JSON keys, exports, and the bad-input messages.
 
 use assert_cmd::Command;
-use std::path::{Path, PathBuf};
+mod common;
 
-/// Writes a raw uint8 volume (1 = pore) of dims [nz, ny, nx] with a sidecar.
-fn write_sample(dir: &Path, name: &str, dims: [usize; 3], voxel: Option<f64>, f: impl Fn(usize, usize, usize) -> bool) -> PathBuf {
-    let [nz, ny, nx] = dims;
-    let mut data = Vec::with_capacity(nz * ny * nx);
-    for z in 0..nz {
-        for y in 0..ny {
-            for x in 0..nx {
-                data.push(f(z, y, x) as u8);
-            }
-        }
-    }
-    let raw = dir.join(format!("{name}.raw"));
-    std::fs::write(&raw, data).unwrap();
-    let side = serde_json::json!({"dims": dims, "dtype": "uint8", "voxel_size_m": voxel, "pore_value": 1});
-    std::fs::write(dir.join(format!("{name}.json")), side.to_string()).unwrap();
-    raw
-}
+use common::write_sample;
+use std::path::Path;
 
 fn duct(z: usize, y: usize, _x: usize) -> bool {
     (3..9).contains(&z) && (2..8).contains(&y)

@@ -2,6 +2,7 @@
 
 use anyhow::Context;
 use clap::Args as ClapArgs;
+use poresph_network::grid::{Axis, Grid};
 use std::io::IsTerminal;
 use std::path::Path;
 
@@ -69,4 +70,29 @@ impl InputArgs {
         };
         Ok(crate::io::read_volume(path, &opts)?)
     }
+
+    /// Reads a segmented image for a flow solve: its pore mask and voxel edge (m). Refuses a
+    /// missing voxel size (k scales with its square, so none is assumed) and a grayscale image.
+    pub fn read_pore_image(&self, path: &Path) -> anyhow::Result<(Grid<bool>, f64)> {
+        let volume = self.read(path).with_context(|| format!("reading {}", path.display()))?;
+        let Some(h) = volume.voxel_size_m else {
+            anyhow::bail!(
+                "{}: no voxel size (the sidecar's voxel_size_m is missing or null); pass --voxel-size in metres, e.g. --voxel-size 2.25e-6. \
+                 poresph does not assume 1 m: permeability scales with its square",
+                path.display()
+            );
+        };
+        let Some(mask) = volume.pore_mask() else {
+            anyhow::bail!("{}: grayscale image without pore_value; segment it first (poresph segment) or pass --pore-value", path.display());
+        };
+        Ok((mask, h))
+    }
+}
+
+/// `--axis`: `all` or a comma-separated list of x, y, z.
+pub fn parse_axes(s: &str) -> anyhow::Result<Vec<Axis>> {
+    if s.eq_ignore_ascii_case("all") {
+        return Ok(Axis::ALL.to_vec());
+    }
+    s.split(',').map(|a| a.trim().parse::<Axis>().map_err(anyhow::Error::msg)).collect()
 }

@@ -5,6 +5,7 @@ mod common;
 mod format;
 mod generate;
 mod info;
+mod lbm;
 mod network;
 mod pores;
 mod progress;
@@ -38,6 +39,8 @@ enum Command {
     Network(network::Args),
     /// SPH particle simulations.
     Sph(sph::Args),
+    /// Permeability by a direct lattice Boltzmann Stokes solve on the voxels (reference).
+    Lbm(lbm::Args),
 }
 
 /// Parses `std::env::args` and runs the chosen subcommand.
@@ -51,5 +54,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Generate(a) => generate::run(a, &cli.global),
         Command::Network(a) => network::run(a, &cli.global),
         Command::Sph(a) => sph::run(a, &cli.global),
+        Command::Lbm(a) => lbm::run(a, &cli.global),
     }
 }

@@ -1,17 +1,16 @@
 //! `poresph network`: extract a pore network from a segmented image and solve for
 //! permeability along the requested axes; print a summary, write JSON / Markdown / exports.
 
-use super::common::InputArgs;
+use super::common::{parse_axes, InputArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
 use crate::export::{csv, network_vtk, statoil};
 use crate::report::network::{ImageSummary, NetworkReport, NetworkSummary, BOUNDARY};
 use crate::report::plots::histogram_png;
-use anyhow::{bail, Context};
+use anyhow::Context;
 use crate::io::alpha_table::read_alpha_table;
 use poresph_network::conductance::{ConductanceModel, SeedAlpha};
-use poresph_network::grid::Axis;
 use poresph_network::permeability::{permeability, FlowParams};
 use poresph_network::pipeline::extract_network;
 use poresph_network::solve::SolveParams;
@@ -57,13 +56,6 @@ pub struct Args {
     pub report: Option<PathBuf>,
 }
 
-fn parse_axes(s: &str) -> anyhow::Result<Vec<Axis>> {
-    if s.eq_ignore_ascii_case("all") {
-        return Ok(Axis::ALL.to_vec());
-    }
-    s.split(',').map(|a| a.trim().parse::<Axis>().map_err(anyhow::Error::msg)).collect()
-}
-
 /// `--conductance`: a model name, or `seed-table:FILE` whose α(ξ) table is read here.
 fn parse_model(s: &str) -> anyhow::Result<ConductanceModel> {
     if let Some(file) = s.strip_prefix("seed-table:") {
@@ -88,17 +80,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let t0 = Instant::now();
 
     let t = Instant::now();
-    let volume = args.input.read(path).with_context(|| format!("reading {}", path.display()))?;
-    let Some(h) = volume.voxel_size_m else {
-        bail!(
-            "{}: no voxel size (the sidecar's voxel_size_m is missing or null); pass --voxel-size in metres, e.g. --voxel-size 2.25e-6. \
-             poresph does not assume 1 m: permeability scales with its square",
-            path.display()
-        );
-    };
-    let Some(mask) = volume.pore_mask() else {
-        bail!("{}: grayscale image without pore_value; segment it first (poresph segment) or pass --pore-value", path.display());
-    };
+    let (mask, h) = args.input.read_pore_image(path)?;
     timing.insert("load".to_string(), t.elapsed().as_secs_f64());
 
     progress.stage("labels, distance transform, watershed, extraction");

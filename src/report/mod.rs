@@ -1,4 +1,5 @@
 //! Reports people and machines read: JSON documents, Markdown pages, PNG plots.
 
+pub mod lbm;
 pub mod network;
 pub mod plots;

@@ -1,7 +1,7 @@
-//! Shared set-ups for the end-to-end tests of `poresph sph run`.
+//! Shared set-ups for the end-to-end tests: SPH scenes and voxel samples.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Plane Poiseuille flow in bench units (ρ0 = 1 kg/m³, ν = 0.01 m²/s, f = 1e-5 m/s², gap 1 m,
 /// box faces as walls), 8 particles across: a valid scene without `[run]` or `[output]`.
@@ -29,3 +29,22 @@ pub fn write_scene(text: &str) -> (tempfile::TempDir, PathBuf) {
     std::fs::write(&path, text).unwrap();
     (dir, path)
 }
+
+/// Writes a raw uint8 volume (1 = pore) of dims [nz, ny, nx] with a sidecar.
+pub fn write_sample(dir: &Path, name: &str, dims: [usize; 3], voxel: Option<f64>, f: impl Fn(usize, usize, usize) -> bool) -> PathBuf {
+    let [nz, ny, nx] = dims;
+    let mut data = Vec::with_capacity(nz * ny * nx);
+    for z in 0..nz {
+        for y in 0..ny {
+            for x in 0..nx {
+                data.push(f(z, y, x) as u8);
+            }
+        }
+    }
+    let raw = dir.join(format!("{name}.raw"));
+    std::fs::write(&raw, data).unwrap();
+    let side = serde_json::json!({"dims": dims, "dtype": "uint8", "voxel_size_m": voxel, "pore_value": 1});
+    std::fs::write(dir.join(format!("{name}.json")), side.to_string()).unwrap();
+    raw
+}
+

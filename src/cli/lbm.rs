@@ -1,0 +1,90 @@
+//! `poresph lbm`: the permeability of a segmented image by a direct lattice Boltzmann Stokes
+//! solve, the reference a pore network is checked against where no exact answer exists.
+
+use super::common::{parse_axes, InputArgs};
+use super::format::write_json;
+use super::progress::Spinner;
+use super::Global;
+use crate::report::lbm::{LbmAxis, LbmImage, LbmReport, LbmSettings};
+use anyhow::Context;
+use poresph_lbm::{permeability, Lateral, LbmParams};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `poresph lbm`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Segmented image (raw + JSON sidecar, or as the input flags describe).
+    pub image: PathBuf,
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Flow axis: x, y, z, a comma-separated list, or all.
+    #[arg(long, default_value = "all")]
+    pub axis: String,
+    /// Fluid layers before and after the image along the flow axis (0: treat the image as one
+    /// period of a periodic medium).
+    #[arg(long, default_value_t = LbmParams::default().buffer)]
+    pub buffer: usize,
+    /// Faces parallel to the flow: mirror (free slip, as `poresph network`) or wall (no slip).
+    #[arg(long, default_value = "mirror")]
+    pub lateral: String,
+    /// Symmetric relaxation time τ⁺ (> 0.5; k does not depend on it, convergence speed does).
+    #[arg(long, default_value_t = LbmParams::default().tau)]
+    pub tau: f64,
+    /// Stop when k changes by less than this (relative) over two successive check intervals.
+    #[arg(long, default_value_t = LbmParams::default().tolerance)]
+    pub tolerance: f64,
+    /// Give up after this many time steps (the result is then marked not converged).
+    #[arg(long, default_value_t = LbmParams::default().max_steps)]
+    pub max_steps: usize,
+    /// Write the JSON report here ('-' = stdout instead of the text summary).
+    #[arg(long)]
+    pub json: Option<String>,
+}
+
+/// Runs `poresph lbm`.
+pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
+    let axes = parse_axes(&args.axis).context("--axis")?;
+    let lateral: Lateral = args.lateral.parse().map_err(anyhow::Error::msg).context("--lateral")?;
+    let params = LbmParams { tau: args.tau, buffer: args.buffer, lateral, tolerance: args.tolerance, max_steps: args.max_steps, ..LbmParams::default() };
+    let path = &args.image;
+    let mut timing = BTreeMap::new();
+    let t0 = Instant::now();
+    let (mask, h) = args.input.read_pore_image(path)?;
+    timing.insert("load".to_string(), t0.elapsed().as_secs_f64());
+    let dims = mask.dims().zyx();
+
+    let progress = Spinner::start(global, "building the lattice");
+    let mut perm = BTreeMap::new();
+    for &axis in &axes {
+        let t = Instant::now();
+        progress.stage(format!("lattice Boltzmann along {axis}: building the lattice"));
+        let run = permeability(&mask, axis, &params, &mut |p| {
+            progress.stage(format!("lattice Boltzmann along {axis}: step {}, k = {:.4e} m², change {:.1e}", p.step, p.k_voxel2 * h * h, p.change));
+        })
+        .with_context(|| format!("{}: flow along {axis}", path.display()))?;
+        let secs = t.elapsed().as_secs_f64();
+        timing.insert(format!("solve_{axis}"), secs);
+        if !run.converged && !global.quiet {
+            eprintln!("warning: {}: flow along {axis} not converged after {} steps (last change {:.1e}); raise --max-steps", path.display(), run.steps, run.change);
+        }
+        perm.insert(axis, LbmAxis::new(run, h, dims, secs));
+    }
+    drop(progress);
+    timing.insert("total".to_string(), t0.elapsed().as_secs_f64());
+    let report = LbmReport {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        image: LbmImage { path: path.display().to_string(), dims, voxel_size_m: h, porosity: mask.fraction_true() },
+        lattice: LbmSettings::from(&params),
+        permeability: perm,
+        timing_s: timing,
+    };
+    if let Some(p) = args.json.as_deref() {
+        write_json(Path::new(p), &report)?;
+    }
+    if args.json.as_deref() != Some("-") {
+        print!("{}", report.summary_text());
+    }
+    Ok(())
+}

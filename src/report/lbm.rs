@@ -1,0 +1,126 @@
+//! The report of `poresph lbm`: the lattice Boltzmann permeability per axis with the run's
+//! settings and convergence, as JSON and as a text summary.
+
+use poresph_lbm::{Lateral, LbmParams, LbmResult};
+use poresph_network::grid::Axis;
+use poresph_network::permeability::DARCY_M2;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// The image the run was made on.
+#[derive(Clone, Debug, Serialize)]
+pub struct LbmImage {
+    /// Input file.
+    pub path: String,
+    /// `[nz, ny, nx]`.
+    pub dims: [usize; 3],
+    /// Voxel edge (m); one lattice spacing.
+    pub voxel_size_m: f64,
+    /// Pore fraction of the image.
+    pub porosity: f64,
+}
+
+/// The lattice settings (lattice units), echoed so a result can be reproduced.
+#[derive(Clone, Debug, Serialize)]
+pub struct LbmSettings {
+    /// Symmetric relaxation time τ⁺.
+    pub tau: f64,
+    /// Λ = (τ⁺ − ½)(τ⁻ − ½).
+    pub magic: f64,
+    /// Fluid layers before and after the image.
+    pub buffer: usize,
+    /// Faces parallel to the flow.
+    pub lateral: Lateral,
+    /// Body force per unit volume.
+    pub force: f64,
+    /// Relative change of k per check interval at which a run stops.
+    pub tolerance: f64,
+    /// Steps per check interval.
+    pub check_every: usize,
+}
+
+impl From<&LbmParams> for LbmSettings {
+    fn from(p: &LbmParams) -> Self {
+        LbmSettings { tau: p.tau, magic: p.magic, buffer: p.buffer, lateral: p.lateral, force: p.force, tolerance: p.tolerance, check_every: p.check_every }
+    }
+}
+
+/// One axis: k in SI and mD next to the lattice run's own record.
+#[derive(Clone, Debug, Serialize)]
+pub struct LbmAxis {
+    /// Permeability (m²).
+    pub m2: f64,
+    /// Permeability (mD, 1 D = 9.869233e-13 m²).
+    #[serde(rename = "mD")]
+    pub md: f64,
+    /// Domain length along the axis (m), from the image box.
+    pub length_m: f64,
+    /// Cross-section of the image box (m²), solid included.
+    pub area_m2: f64,
+    /// The run (lattice units; k in voxel²).
+    pub run: LbmResult,
+    /// Wall time of this axis (s).
+    pub time_s: f64,
+}
+
+impl LbmAxis {
+    /// Converts a lattice result with voxel edge `h` (m) for an image of `dims` (`[nz, ny, nx]`).
+    pub fn new(run: LbmResult, h: f64, dims: [usize; 3], time_s: f64) -> Self {
+        let m2 = run.k_voxel2 * h * h;
+        let along = dims[run.axis.dims_index()];
+        let area = dims.iter().product::<usize>() / along;
+        LbmAxis { m2, md: m2 / DARCY_M2 * 1e3, length_m: along as f64 * h, area_m2: area as f64 * h * h, run, time_s }
+    }
+}
+
+/// The whole `poresph lbm` report.
+#[derive(Clone, Debug, Serialize)]
+pub struct LbmReport {
+    /// poresph version.
+    pub version: String,
+    /// Input image.
+    pub image: LbmImage,
+    /// Lattice settings.
+    pub lattice: LbmSettings,
+    /// Per requested axis.
+    pub permeability: BTreeMap<Axis, LbmAxis>,
+    /// Wall time per stage (s).
+    pub timing_s: BTreeMap<String, f64>,
+}
+
+impl LbmReport {
+    /// Human-readable summary, units on every number.
+    pub fn summary_text(&self) -> String {
+        let mut s = String::new();
+        let im = &self.image;
+        let l = &self.lattice;
+        let _ = writeln!(
+            s,
+            "{}: {}x{}x{} voxels (z,y,x), voxel {:.4e} m, porosity {:.4}",
+            im.path, im.dims[0], im.dims[1], im.dims[2], im.voxel_size_m, im.porosity
+        );
+        let _ = writeln!(s, "lattice Boltzmann D3Q19 TRT: tau {}, magic {:.4}, buffer {} layers, lateral faces {:?}", l.tau, l.magic, l.buffer, l.lateral);
+        for (axis, a) in &self.permeability {
+            let r = &a.run;
+            if !r.percolating {
+                let _ = writeln!(s, "k_{axis} = 0 m² (not percolating: no D3Q19 path of pore voxels joins the two {axis} faces)");
+                continue;
+            }
+            let _ = writeln!(
+                s,
+                "k_{axis} = {:.4e} m² = {:.4} mD  (L = {:.4e} m, A = {:.4e} m², {} steps, last change {:.1e}{}, Mach {:.1e}, {:.1} s)",
+                a.m2,
+                a.md,
+                a.length_m,
+                a.area_m2,
+                r.steps,
+                r.change,
+                if r.converged { "" } else { ", NOT CONVERGED" },
+                r.max_mach,
+                a.time_s
+            );
+        }
+        s
+    }
+}

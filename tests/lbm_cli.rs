@@ -1,0 +1,81 @@
+//! End-to-end `poresph lbm`: the documented JSON, k in SI against an exact duct, and the
+//! bad-input messages.
+
+mod common;
+
+use assert_cmd::Command;
+use common::write_sample;
+
+/// Square duct of side 8 along x in a 10 × 10 box, one-voxel solid ring.
+fn duct(z: usize, y: usize, _x: usize) -> bool {
+    (1..9).contains(&z) && (1..9).contains(&y)
+}
+
+fn lbm(args: &[&str]) -> std::process::Output {
+    Command::cargo_bin("poresph").unwrap().arg("lbm").args(args).arg("--quiet").output().unwrap()
+}
+
+/// Periodic (`--buffer 0`) duct: k = 0.0351443 s⁴ h² / A_box. The lattice's second-order
+/// error at s = 8 is about +1.4 % (crate test `square_duct_converges_to_the_series_solution`:
+/// +2.41 % at s = 6, +0.65 % at s = 12), so 3 % checks the SI conversion and the periodic
+/// set-up without re-testing the scheme.
+#[test]
+fn json_report_gives_the_duct_permeability_in_si() {
+    let dir = tempfile::tempdir().unwrap();
+    let h = 2e-6;
+    let raw = write_sample(dir.path(), "duct", [10, 10, 6], Some(h), duct);
+    let out = lbm(&[raw.to_str().unwrap(), "--axis", "x,y", "--buffer", "0", "--json", "-"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["image"]["dims"], serde_json::json!([10, 10, 6]));
+    assert_eq!(v["image"]["voxel_size_m"], h);
+    assert_eq!(v["lattice"]["buffer"], 0);
+    assert_eq!(v["lattice"]["lateral"], "mirror");
+    let x = &v["permeability"]["x"];
+    assert_eq!(x["run"]["percolating"], true);
+    assert_eq!(x["run"]["converged"], true);
+    let k = x["m2"].as_f64().unwrap();
+    let exact = poresph_analytic::square_duct(8.0, 100.0) * h * h;
+    assert!((k / exact - 1.0).abs() < 0.03, "k = {k:e} m², exact {exact:e}");
+    assert!((x["mD"].as_f64().unwrap() / (k / 9.869233e-16) - 1.0).abs() < 1e-12);
+    assert!((x["length_m"].as_f64().unwrap() - 6.0 * h).abs() < 1e-18);
+    // Across the duct the ring seals both y faces.
+    let y = &v["permeability"]["y"];
+    assert_eq!(y["run"]["percolating"], false);
+    assert_eq!(y["m2"], 0.0);
+}
+
+#[test]
+fn text_summary_prints_units_and_the_sealed_axis() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = write_sample(dir.path(), "duct", [10, 10, 6], Some(1e-6), duct);
+    let out = lbm(&[raw.to_str().unwrap(), "--axis", "y"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("voxel 1.0000e-6 m"), "{text}");
+    assert!(text.contains("k_y = 0 m² (not percolating"), "{text}");
+}
+
+#[test]
+fn bad_input_is_refused_with_the_file_and_the_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let novox = write_sample(dir.path(), "novox", [10, 10, 6], None, duct);
+    let out = lbm(&[novox.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("novox.raw") && err.contains("voxel size"), "{err}");
+
+    let solid = write_sample(dir.path(), "solid", [4, 4, 4], Some(1e-6), |_, _, _| false);
+    let out = lbm(&[solid.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("solid.raw") && err.contains("all solid"), "{err}");
+
+    let ok = write_sample(dir.path(), "ok", [10, 10, 6], Some(1e-6), duct);
+    let out = lbm(&[ok.to_str().unwrap(), "--tau", "0.4"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("tau must be"));
+    let out = lbm(&[ok.to_str().unwrap(), "--lateral", "slippery"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("expected mirror or wall"));
+}
