@@ -31,7 +31,9 @@ use rayon::prelude::*;
 #[derive(Clone, Debug)]
 pub struct LbmParams {
     /// Symmetric relaxation time τ⁺ > ½; ν = (τ⁺ − ½)/3. k does not depend on it (TRT);
-    /// a larger τ⁺ diffuses momentum faster, so the flow settles in fewer steps. Default 1.5.
+    /// it sets how fast the flow settles: momentum diffuses faster with a larger τ⁺, pressure
+    /// with a smaller one. Default 0.8: on a 60³ Leopard crop it took 2200 steps to a change of
+    /// 1e-5, against 3500 at 0.6, 2600 at 0.7, 2500 at 1.0 and 5100 at 1.5.
     pub tau: f64,
     /// Λ = (τ⁺ − ½)(τ⁻ − ½) > 0. Default 3/16: halfway bounce-back exact for plane Poiseuille.
     pub magic: f64,
@@ -56,7 +58,7 @@ pub struct LbmParams {
 
 impl Default for LbmParams {
     fn default() -> Self {
-        LbmParams { tau: 1.5, magic: 3.0 / 16.0, buffer: 3, lateral: Lateral::Mirror, force: 1e-6, tolerance: 1e-6, check_every: 100, max_steps: 200_000 }
+        LbmParams { tau: 0.8, magic: 3.0 / 16.0, buffer: 3, lateral: Lateral::Mirror, force: 1e-6, tolerance: 1e-6, check_every: 100, max_steps: 200_000 }
     }
 }
 

@@ -219,12 +219,17 @@ pub fn throat_conductances(net: &Network, model: &ConductanceModel, kind: Transp
         .collect()
 }
 
-/// Conductance of the boundary conduit of a face contact (same units as [`throat_conductances`]).
+/// Conductance of the boundary conduit of a face contact (same units as [`throat_conductances`]):
+/// the pore segment from the centroid to the face layer, magnified like a throat's, then the
+/// face layer's half voxel with the contact's own section. That half voxel is half of an
+/// interface (a throat's segment is the voxel pair across its interface, ½ + ½); the other
+/// half lies outside the image at the face's uniform pressure. Without it a pore leaving the
+/// image through a few voxels would be charged the pore's mean section all the way out.
 pub fn contact_conductance(net: &Network, c: &FaceContact, model: &ConductanceModel, kind: Transport) -> f64 {
     let ap = net.pores.mean_section(c.pore as usize, c.face.axis);
     let (a, p, s) = magnified(c.area, c.perimeter, c.stokes, ap);
-    // A pore whose centroid sits on the face plane still has the half-voxel layer to cross.
-    series(model, kind, &[(c.length.max(0.5), a, p, s, c.xi)])
+    // A pore whose centroid lies in the face layer still has the half voxel to cross.
+    series(model, kind, &[((c.length - 0.5).max(0.0), a, p, s, c.xi), (0.5, c.area, c.perimeter, c.stokes, c.xi)])
 }
 
 #[cfg(test)]
