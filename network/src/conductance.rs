@@ -1,14 +1,30 @@
-//! Conduit conductances: pore₁ half – throat – pore₂ half in series, g = 1 / Σ Lᵢ/gᵢ′,
+//! Conduit conductances: pore₁ side – throat – pore₂ side in series, g = 1 / Σ Lᵢ/gᵢ′,
 //! where gᵢ′ is a segment's conductance per unit length (voxel⁴, viscosity 1) given by the
-//! chosen [`ConductanceModel`]. Boundary conduits (pore centre → image face) have one segment.
+//! chosen [`ConductanceModel`]. Boundary conduits (pore centre → image face) have one pore side
+//! and the face layer.
 //!
 //! Segment sections. The throat segment is the interface section itself (area A_t, wetted
-//! perimeter P_t, exact Stokes ∫w dA from [`section`](crate::extract::section)). A pore
-//! segment is that same section magnified to the pore's mean cross-section
-//! A_p = max(V / extent along the throat axis, A_t): the pore is at least as open as its
-//! throat, and a uniform channel cut into several regions gets A_p = A_t in every segment, so
-//! its resistances add up to exactly L / g′_section whatever the cut. Magnifying by
-//! s = √(A_p/A_t) scales A by s², P by s and ∫w dA by s⁴.
+//! perimeter P_t, exact Stokes ∫w dA from [`section`](crate::extract::section)), one voxel
+//! long (the voxel pair across the interface). Each pore side runs from the pore centroid to
+//! that layer, a length l, in two parts (the pore-body/throat split of maximal-ball networks,
+//! Valvatne & Blunt 2004):
+//! - the pore body, the first min(l, r_p) with r_p the pore's inscribed radius: the throat
+//!   section magnified to the pore's mean cross-section A_p = max(V / extent along the throat
+//!   axis, A_t) (the pore is at least as open as its throat);
+//! - the neck, the remaining l − r_p outside the inscribed sphere, where the pore narrows from
+//!   A_p down to A_t: taken as a cone, the section's linear size s(x) = √(A(x)/A_t) going
+//!   linearly from √(A_p/A_t) to 1, so ∫ dx/g′(x) = (l − r_p) · ρ (1 + ρ + ρ²) / 3 / g′_t with
+//!   ρ = √(A_t/A_p) (g′ ∝ s⁴), and (l − r_p) · ρ / A_t for the electrical conductance (∝ s²).
+//!
+//! Magnifying by s scales A by s², P by s and ∫w dA by s⁴, for every model, so a uniform
+//! channel cut into several regions gets A_p = A_t and ρ = 1 in every segment and its
+//! resistances add up to exactly L / g′_section whatever the cut. Without the neck (the whole
+//! pore side at A_p, as before 2026-12-15) the network was 2.0× above a direct lattice
+//! Boltzmann Stokes solve (`poresph lbm`) on a 128³ blob sample along x and 1.1 / 3.0 / 1.9×
+//! on the Leopard sandstone 100³ sample: the narrowing towards a throat, most of a rock
+//! conduit's resistance, was charged at the pore's mean section. With it: +26 % and
+//! −2 / +44 / +29 %. In a sphere lattice the window lies inside the pores' inscribed spheres
+//! (l ≤ r_p), so there both give the same k.
 //!
 //! Electrical (formation factor) conductance per unit length is the segment area A
 //! (unit fluid conductivity).
@@ -174,8 +190,8 @@ pub enum Transport {
     Electrical,
 }
 
-/// Series sum of segments `(length, a, p, stokes, ξ)`; zero-length segments add nothing.
-fn series(model: &ConductanceModel, kind: Transport, segs: &[(f64, f64, f64, f64, f64)]) -> f64 {
+/// Series sum of segments; zero-length segments add nothing.
+fn series(model: &ConductanceModel, kind: Transport, segs: &[Segment]) -> f64 {
     let mut r = 0.0;
     for &(l, a, p, s, xi) in segs {
         if l <= 0.0 {
@@ -203,33 +219,55 @@ fn magnified(a: f64, p: f64, stokes: f64, ap: f64) -> (f64, f64, f64) {
     (a * s2, p * s2.sqrt(), stokes * s2 * s2)
 }
 
+/// A series segment `(length, area, perimeter, stokes, ξ)`.
+type Segment = (f64, f64, f64, f64, f64);
+
+/// A section `(area, perimeter, stokes, ξ)`.
+type SectionProps = (f64, f64, f64, f64);
+
+/// The two segments of a pore side of length `l` ending at a section `sec`, in pore `pore`
+/// with the section normal to `axis` (see module docs): the body at the magnified section and
+/// the neck as its equivalent length at `sec` itself. Magnifying keeps the shape, so both
+/// share the section's ξ.
+fn pore_side(net: &Network, pore: usize, axis: crate::grid::Axis, l: f64, sec: SectionProps, kind: Transport) -> [Segment; 2] {
+    let (a, p, s, xi) = sec;
+    let ap = net.pores.mean_section(pore, axis).max(a);
+    let body = l.min(net.pores.inscribed_radius[pore]);
+    let (ab, pb, sb) = magnified(a, p, s, ap);
+    let rho = (a / ap).sqrt();
+    let taper = match kind {
+        Transport::Hydraulic => rho * (1.0 + rho + rho * rho) / 3.0,
+        Transport::Electrical => rho,
+    };
+    [(body, ab, pb, sb, xi), ((l - body) * taper, a, p, s, xi)]
+}
+
 /// Conductance of every throat conduit (voxel units: voxel³ hydraulic for μ = 1, voxel electrical).
 pub fn throat_conductances(net: &Network, model: &ConductanceModel, kind: Transport) -> Vec<f64> {
     let t = &net.throats;
     (0..t.len())
         .map(|i| {
             let [p1, p2] = t.conns[i];
-            let (a, p, s, xi) = (t.area[i], t.perimeter[i], t.stokes[i], t.xi[i]);
+            let sec = (t.area[i], t.perimeter[i], t.stokes[i], t.xi[i]);
             let [l1, lt, l2] = t.conduit_lengths[i];
-            let (a1, pp1, s1) = magnified(a, p, s, net.pores.mean_section(p1 as usize, t.axis[i]));
-            let (a2, pp2, s2) = magnified(a, p, s, net.pores.mean_section(p2 as usize, t.axis[i]));
-            // Magnifying keeps the shape, so all three segments share the throat's ξ.
-            series(model, kind, &[(l1, a1, pp1, s1, xi), (lt, a, p, s, xi), (l2, a2, pp2, s2, xi)])
+            let [b1, n1] = pore_side(net, p1 as usize, t.axis[i], l1, sec, kind);
+            let [b2, n2] = pore_side(net, p2 as usize, t.axis[i], l2, sec, kind);
+            series(model, kind, &[b1, n1, (lt, sec.0, sec.1, sec.2, sec.3), n2, b2])
         })
         .collect()
 }
 
 /// Conductance of the boundary conduit of a face contact (same units as [`throat_conductances`]):
-/// the pore segment from the centroid to the face layer, magnified like a throat's, then the
-/// face layer's half voxel with the contact's own section. That half voxel is half of an
+/// the pore side from the centroid to the face layer (body and neck, like a throat's), then
+/// the face layer's half voxel with the contact's own section. That half voxel is half of an
 /// interface (a throat's segment is the voxel pair across its interface, ½ + ½); the other
 /// half lies outside the image at the face's uniform pressure. Without it a pore leaving the
 /// image through a few voxels would be charged the pore's mean section all the way out.
 pub fn contact_conductance(net: &Network, c: &FaceContact, model: &ConductanceModel, kind: Transport) -> f64 {
-    let ap = net.pores.mean_section(c.pore as usize, c.face.axis);
-    let (a, p, s) = magnified(c.area, c.perimeter, c.stokes, ap);
+    let sec = (c.area, c.perimeter, c.stokes, c.xi);
     // A pore whose centroid lies in the face layer still has the half voxel to cross.
-    series(model, kind, &[((c.length - 0.5).max(0.0), a, p, s, c.xi), (0.5, c.area, c.perimeter, c.stokes, c.xi)])
+    let [body, neck] = pore_side(net, c.pore as usize, c.face.axis, (c.length - 0.5).max(0.0), sec, kind);
+    series(model, kind, &[body, neck, (0.5, c.area, c.perimeter, c.stokes, c.xi)])
 }
 
 #[cfg(test)]
