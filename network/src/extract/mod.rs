@@ -15,6 +15,7 @@
 mod pores;
 pub mod section;
 pub mod section_shape;
+mod section_solve;
 mod throats;
 
 use crate::grid::{Axis, Dims, Grid};

@@ -15,10 +15,10 @@
 //! between two opposite faces (no finite bound), where every outline edge is treated as a wall.
 //!
 //! Discretisation: cell-centred 5-point Laplacian on the voxel squares subdivided m × m, walls
-//! by the mirror ghost (second order for voxel-aligned walls), solved exactly (sparse Cholesky,
-//! faer, in geometric nested-dissection order: a 2-D grid of n cells factors in O(n^1.5), and
-//! Q carries no solver tolerance, so it does not depend on a preconditioner or an iteration
-//! count), at m and 2m,
+//! by the mirror ghost (second order for voxel-aligned walls), solved exactly (a multifrontal
+//! Cholesky in geometric nested-dissection order, [`super::section_solve`]: a 2-D grid of n
+//! cells costs O(n^1.5), and Q carries no solver tolerance, so it does not depend on a
+//! preconditioner or an iteration count), at m and 2m,
 //! then Richardson-extrapolated assuming second order: Q = (4 Q_2m − Q_m)/3, with
 //! m = ⌈16/√A⌉ clamped to 1…8, so the finer level spans ≳ 32 cells across (a one-voxel throat
 //! gets 16 × 16) and sections above 256 voxel² cost no more than 5 solves at voxel resolution;
@@ -27,11 +27,7 @@
 //! 16-cells-per-voxel reference; at m = 1: +1.7 %. The staircase outline is the geometry: this is the
 //! Stokes flow through the voxelised section, not through a smooth shape it approximates.
 
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, CholeskySymbolicParams, SymmetricOrdering};
-use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMat, Triplet};
-use faer::{Conj, MatMut, Par, Side};
+use super::section_solve::FineGrid;
 
 /// A planar voxel section: cells `(u, v)` and, per cell, which of its four edges are walls.
 #[derive(Clone, Debug, Default)]
@@ -67,11 +63,11 @@ impl Section {
     }
 
     fn outline_edges(&self) -> usize {
-        let set: std::collections::HashSet<(i32, i32)> = self.cells.iter().copied().collect();
+        let map = CellMap::new(&self.cells);
         self.cells
             .iter()
             .map(|&(u, v)| {
-                [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)].iter().filter(|c| !set.contains(c)).count()
+                [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)].iter().filter(|&&(a, b)| map.get(a, b).is_none()).count()
             })
             .sum()
     }
@@ -142,8 +138,7 @@ impl Section {
         if !any_wall {
             return false;
         }
-        let index: std::collections::HashMap<(i32, i32), usize> =
-            self.cells.iter().enumerate().map(|(k, &c)| (c, k)).collect();
+        let map = CellMap::new(&self.cells);
         let mut seen = vec![false; self.cells.len()];
         let mut stack = Vec::new();
         for start in 0..self.cells.len() {
@@ -156,8 +151,8 @@ impl Section {
             while let Some(k) = stack.pop() {
                 walled |= self.walls[k].iter().any(|&b| b);
                 let (u, v) = self.cells[k];
-                for c in [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)] {
-                    if let Some(&j) = index.get(&c) {
+                for (a, b) in [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)] {
+                    if let Some(j) = map.get(a, b) {
                         if !seen[j] {
                             seen[j] = true;
                             stack.push(j);
@@ -173,138 +168,74 @@ impl Section {
     }
 
     /// ∫ w dA on the m × m refined grid: A w = h² (h = 1/m) with A the positive 5-point
-    /// operator, solved by sparse Cholesky (exact up to round-off, so Q does not depend on a
-    /// solver tolerance). Requires every 4-connected piece to carry a wall (Dirichlet edge):
-    /// then A is irreducibly diagonally dominant, hence SPD.
+    /// operator, so ∫ w dA = h² Σ w = h⁴ 1ᵀ A⁻¹ 1, computed exactly (up to round-off, so Q
+    /// does not depend on a solver tolerance) by [`super::section_solve`]. Requires every
+    /// 4-connected piece to carry a wall (Dirichlet edge): then A is irreducibly diagonally
+    /// dominant, hence SPD.
     fn solve_refined(&self, m: usize) -> f64 {
         let walls_everywhere = !self.walls.iter().any(|w| w.iter().any(|&b| b));
-        let (u0, v0) = self.cells.iter().fold((i32::MAX, i32::MAX), |(a, b), &(u, v)| (a.min(u), b.min(v)));
-        let (u1, v1) = self.cells.iter().fold((i32::MIN, i32::MIN), |(a, b), &(u, v)| (a.max(u), b.max(v)));
-        let nu = (u1 - u0 + 1) as usize * m;
-        let nv = (v1 - v0 + 1) as usize * m;
-        // Fine cells (fine u, fine v, voxel cell, sub-cell a, sub-cell b), numbered in
-        // nested-dissection order so that the factor stays sparse.
-        let mut fine: Vec<FineCell> = Vec::with_capacity(self.cells.len() * m * m);
+        let map = CellMap::new(&self.cells);
+        let (nu, nv) = (map.nu * m, map.nv * m);
+        // Diagonal of A per fine cell: 1 per fine neighbour, 2 per wall edge (mirror ghost),
+        // nothing across an open edge (zero normal gradient). A fine cell's missing
+        // neighbour is always across its voxel's edge (a voxel's m × m cells are all present).
+        let mut diag = vec![0.0; nu * nv];
         for (c, &(u, v)) in self.cells.iter().enumerate() {
-            let (bu, bv) = ((u - u0) as usize * m, (v - v0) as usize * m);
+            let across = [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)].map(|(a, b)| map.get(a, b).is_some());
+            let edge = |side: usize| -> f64 {
+                if across[side] {
+                    1.0
+                } else if walls_everywhere || self.walls[c][side] {
+                    2.0
+                } else {
+                    0.0
+                }
+            };
+            let (bu, bv) = ((u - map.u0) as usize * m, (v - map.v0) as usize * m);
             for a in 0..m {
                 for b in 0..m {
-                    fine.push(FineCell { fu: bu + a, fv: bv + b, cell: c, a, b });
+                    let interior = |inside: bool, side: usize| if inside { 1.0 } else { edge(side) };
+                    diag[(bu + a) * nv + bv + b] =
+                        interior(a > 0, 0) + interior(a + 1 < m, 1) + interior(b > 0, 2) + interior(b + 1 < m, 3);
                 }
             }
-        }
-        nested_dissection(&mut fine);
-        let n = fine.len();
-        // Fine-grid index map; usize::MAX = not in section.
-        let mut idx = vec![usize::MAX; nu * nv];
-        for (k, f) in fine.iter().enumerate() {
-            idx[f.fu * nv + f.fv] = k;
-        }
-        // Upper triangle of A (row ≤ column): diagonal = 1 per fine neighbour + 2 per wall edge (mirror
-        // ghost), −1 per fine neighbour; open edges add nothing (zero normal gradient).
-        let mut upper: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(3 * n);
-        for (k, f) in fine.iter().enumerate() {
-            let (fu, fv) = (f.fu, f.fv);
-            let cand = [
-                (f.a == 0, fu.checked_sub(1).map(|x| (x, fv)), 0),
-                (f.a == m - 1, (fu + 1 < nu).then_some((fu + 1, fv)), 1),
-                (f.b == 0, fv.checked_sub(1).map(|y| (fu, y)), 2),
-                (f.b == m - 1, (fv + 1 < nv).then_some((fu, fv + 1)), 3),
-            ];
-            let mut diag = 0.0;
-            for (on_cell_edge, pos, side) in cand {
-                let j = pos.map(|(x, y)| idx[x * nv + y]).unwrap_or(usize::MAX);
-                if j != usize::MAX {
-                    diag += 1.0;
-                    if j < k {
-                        upper.push(Triplet::new(j, k, -1.0));
-                    }
-                } else if on_cell_edge && (walls_everywhere || self.walls[f.cell][side]) {
-                    diag += 2.0;
-                }
-            }
-            upper.push(Triplet::new(k, k, diag));
         }
         let h2 = 1.0 / (m * m) as f64;
-        let mut w = vec![h2; n];
-        cholesky_solve_in_place(n, &upper, &mut w);
-        w.iter().sum::<f64>() * h2
+        FineGrid { nu, nv, diag }.quadratic_form_of_ones() * h2 * h2
     }
 }
 
-/// One cell of the refined grid: fine coordinates, the voxel cell it subdivides and its
-/// position `(a, b)` inside that cell (0..m each).
-#[derive(Clone, Copy)]
-struct FineCell {
-    fu: usize,
-    fv: usize,
-    cell: usize,
-    a: usize,
-    b: usize,
+/// The section's cells on their bounding rectangle, for O(1) neighbour look-ups.
+struct CellMap {
+    u0: i32,
+    v0: i32,
+    nu: usize,
+    nv: usize,
+    /// Cell index per position, row-major (`(u − u0) · nv + (v − v0)`); `u32::MAX` = none.
+    at: Vec<u32>,
 }
 
-/// Reorders `cells` in geometric nested-dissection order (George 1973): split along the longer
-/// side at the median line, which separates the two halves for the 5-point stencil; order the
-/// halves recursively, the separator last. A 2-D grid of n cells then factors with
-/// O(n log n) fill in O(n^1.5), and no ordering heuristic has to run per section (faer's AMD
-/// took longer than the factorisation itself here).
-fn nested_dissection(cells: &mut [FineCell]) {
-    const LEAF: usize = 64;
-    if cells.len() <= LEAF {
-        // Row-major inside a leaf: a band ordering of an ≤ 8 × 8 block.
-        cells.sort_unstable_by_key(|c| (c.fu, c.fv));
-        return;
-    }
-    let (ulo, uhi) = cells.iter().fold((usize::MAX, 0), |(a, b), c| (a.min(c.fu), b.max(c.fu)));
-    let (vlo, vhi) = cells.iter().fold((usize::MAX, 0), |(a, b), c| (a.min(c.fv), b.max(c.fv)));
-    let coord: fn(&FineCell) -> usize = if uhi - ulo >= vhi - vlo { |c| c.fu } else { |c| c.fv };
-    let half = cells.len() / 2;
-    cells.select_nth_unstable_by_key(half, coord);
-    let mid = coord(&cells[half]);
-    // Three-way partition in one pass: [0, lo) below the median line, [lo, sep) above it,
-    // [sep, len) on it (the separator goes last).
-    let (mut lo, mut i, mut sep) = (0, 0, cells.len());
-    while i < sep {
-        let c = coord(&cells[i]);
-        if c < mid {
-            cells.swap(i, lo);
-            lo += 1;
-            i += 1;
-        } else if c == mid {
-            sep -= 1;
-            cells.swap(i, sep);
-        } else {
-            i += 1;
+impl CellMap {
+    fn new(cells: &[(i32, i32)]) -> Self {
+        let (u0, v0) = cells.iter().fold((i32::MAX, i32::MAX), |(a, b), &(u, v)| (a.min(u), b.min(v)));
+        let (u1, v1) = cells.iter().fold((i32::MIN, i32::MIN), |(a, b), &(u, v)| (a.max(u), b.max(v)));
+        let (nu, nv) = if cells.is_empty() { (0, 0) } else { ((u1 - u0 + 1) as usize, (v1 - v0 + 1) as usize) };
+        let mut at = vec![u32::MAX; nu * nv];
+        for (k, &(u, v)) in cells.iter().enumerate() {
+            at[(u - u0) as usize * nv + (v - v0) as usize] = k as u32;
         }
+        CellMap { u0, v0, nu, nv, at }
     }
-    let (low, rest) = cells.split_at_mut(lo);
-    let (high, _separator) = rest.split_at_mut(sep - lo);
-    nested_dissection(low);
-    nested_dissection(high);
-}
 
-/// Solves A x = b in place (`x` holds b on entry) for SPD `A` given by its upper triangle,
-/// in the numbering given (no fill-reducing reordering), sequentially: sections are solved
-/// many at once, one per rayon task.
-fn cholesky_solve_in_place(n: usize, upper: &[Triplet<usize, usize, f64>], x: &mut [f64]) {
-    // faer's simplicial path reads the upper triangle when no reordering is asked for.
-    let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, upper).expect("indices are below n by construction");
-    // Supernodal even where faer's flop heuristic would pick simplicial: with the
-    // nested-dissection numbering the separators are dense blocks, and the supernodal
-    // factorisation was 2× faster on staircase discs of 9…1941 voxel² (0.8 vs 1.6 ms at A = 9).
-    let params = CholeskySymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL, ..Default::default() };
-    let symbolic = factorize_symbolic_cholesky(a.symbolic(), Side::Upper, SymmetricOrdering::Identity, params)
-        .expect("symbolic analysis only allocates");
-    let par = Par::Seq;
-    let mut mem = MemBuffer::new(StackReq::any_of(&[
-        symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
-        symbolic.solve_in_place_scratch::<f64>(1, par),
-    ]));
-    let mut values = vec![0.0; symbolic.len_val()];
-    let llt = symbolic
-        .factorize_numeric_llt(&mut values, a.as_ref(), Side::Upper, Default::default(), par, MemStack::new(&mut mem), Default::default())
-        .expect("every piece has a wall: A is SPD");
-    llt.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(x, n, 1), par, MemStack::new(&mut mem));
+    /// Index of the cell at `(u, v)`, if any.
+    fn get(&self, u: i32, v: i32) -> Option<usize> {
+        let (a, b) = (u.wrapping_sub(self.u0) as u32 as usize, v.wrapping_sub(self.v0) as u32 as usize);
+        if a >= self.nu || b >= self.nv {
+            return None;
+        }
+        let k = self.at[a * self.nv + b];
+        (k != u32::MAX).then_some(k as usize)
+    }
 }
 
 #[cfg(test)]

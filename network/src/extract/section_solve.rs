@@ -1,0 +1,385 @@
+//! Exact quadratic form 1ᵀ A⁻¹ 1 of the 5-point operator on a refined section, by a
+//! multifrontal Cholesky in geometric nested-dissection order that keeps no factor.
+//!
+//! Input: a [`FineGrid`], the refined section on its bounding rectangle with the diagonal of
+//! A per fine cell; every two 4-adjacent cells of the section are coupled by −1. Output:
+//! 1ᵀ A⁻¹ 1, from which the section's ∫ w dA follows (see [`super::section`]).
+//!
+//! For SPD A = L Lᵀ, bᵀ A⁻¹ b = ‖L⁻¹ b‖²: the forward substitution alone gives the value, so
+//! no factor is stored and no back substitution is run. The result is exact up to round-off
+//! (no tolerance, no iteration count).
+//!
+//! Order (George 1973, "Nested dissection of a regular finite element mesh"): a rectangle,
+//! shrunk to the bounding box of its cells, is split along its longer side at the middle line;
+//! the two halves are eliminated first (recursively), the line last: no 5-point coupling
+//! crosses it, so it separates them. Each node of that tree eliminates its own cells (its
+//! separator line, or every cell of a leaf of at most [`LEAF`] cells) from a dense frontal
+//! matrix over its own cells and its *boundary*, the cells just outside its rectangle that
+//! touch a cell inside (they lie on ancestors' separators, or the rectangle is the root and
+//! has none). The front is assembled from A's rows of the own cells plus the children's Schur
+//! complements (extend-add); after the partial Cholesky of the own cells, the Schur
+//! complement on the boundary and the updated right-hand side go to the parent (Duff & Reid
+//! 1983, the multifrontal method). A grid of n cells costs O(n^1.5) flops, with no symbolic
+//! analysis, sorting or sparse-matrix assembly, which dominated a general sparse Cholesky on
+//! these small systems (n ≈ 10²…10⁴).
+
+/// Largest number of cells a node eliminates without splitting further: a leaf's front is
+/// dense, so small leaves keep its zeros few; 16 was the fastest of 4…64 on blobs 256³.
+const LEAF: usize = 8;
+
+/// Position marker of a cell that is not in the current front.
+const NONE: u32 = u32::MAX;
+
+/// The refined section on its bounding rectangle, row-major (`u * nv + v`).
+pub(super) struct FineGrid {
+    /// Rows of the rectangle (fine cells along u).
+    pub nu: usize,
+    /// Columns of the rectangle (fine cells along v).
+    pub nv: usize,
+    /// Diagonal of A per cell; `0.0` marks a cell outside the section (A's diagonal is ≥ 1
+    /// on every cell of a section with more than one cell or a wall).
+    pub diag: Vec<f64>,
+}
+
+impl FineGrid {
+    /// 1ᵀ A⁻¹ 1 for the operator described in the module docs. Requires A to be SPD, which
+    /// holds when every 4-connected piece of the section has a Dirichlet (wall) edge.
+    pub fn quadratic_form_of_ones(&self) -> f64 {
+        debug_assert_eq!(self.diag.len(), self.nu * self.nv);
+        let mut f = Frontal {
+            grid: self,
+            pos: vec![NONE; self.diag.len()],
+            idx: Vec::new(),
+            front: Vec::new(),
+            rhs: Vec::new(),
+            at: Vec::new(),
+            pending: Vec::new(),
+            pending_idx: Vec::new(),
+            pending_schur: Vec::new(),
+            pending_rhs: Vec::new(),
+            sum: 0.0,
+        };
+        f.node(Rect { u0: 0, u1: self.nu, v0: 0, v1: self.nv });
+        debug_assert!(f.pending.iter().all(|&nb| nb == 0), "the root has no boundary");
+        f.sum
+    }
+
+    fn present(&self, u: usize, v: usize) -> bool {
+        self.diag[u * self.nv + v] != 0.0
+    }
+}
+
+/// A half-open rectangle `[u0, u1) × [v0, v1)` of the fine grid.
+#[derive(Clone, Copy)]
+struct Rect {
+    u0: usize,
+    u1: usize,
+    v0: usize,
+    v1: usize,
+}
+
+/// Elimination state. Nodes finish in post-order, so the updates a node hands its parent
+/// (the Schur complement on its boundary cells, column-major with the lower triangle
+/// meaningful, and the boundary part of the partially forward-substituted right-hand side)
+/// are kept on stacks: a parent pops its children's, which are on top. Everything else is
+/// scratch of the node being eliminated, reused from node to node.
+struct Frontal<'g> {
+    grid: &'g FineGrid,
+    /// Position of each grid cell in the current front; [`NONE`] for cells outside it.
+    pos: Vec<u32>,
+    /// Cells of the current front: own cells first, then boundary cells.
+    idx: Vec<u32>,
+    /// The current front, n × n column-major (lower triangle), and its right-hand side.
+    front: Vec<f64>,
+    rhs: Vec<f64>,
+    /// Front positions of a child's boundary cells during its extend-add.
+    at: Vec<usize>,
+    /// Boundary sizes of the pending updates, and their cells, Schur complements and
+    /// right-hand sides, stacked in that order.
+    pending: Vec<usize>,
+    pending_idx: Vec<u32>,
+    pending_schur: Vec<f64>,
+    pending_rhs: Vec<f64>,
+    /// Σ y² over the cells eliminated so far.
+    sum: f64,
+}
+
+impl Frontal<'_> {
+    /// Eliminates every cell of `r` (children first, then its own cells) and pushes the
+    /// update for its parent; returns false (nothing pushed) when `r` holds no cell.
+    fn node(&mut self, r: Rect) -> bool {
+        let Some((r, count)) = self.shrink(r) else {
+            return false;
+        };
+        let (own_rect, children) = if count <= LEAF {
+            (r, 0)
+        } else {
+            let (lo, sep, hi) = split(r);
+            (sep, self.node(lo) as usize + self.node(hi) as usize)
+        };
+        let g = self.grid;
+        self.idx.clear();
+        for u in own_rect.u0..own_rect.u1 {
+            for v in own_rect.v0..own_rect.v1 {
+                if g.present(u, v) {
+                    self.idx.push((u * g.nv + v) as u32);
+                }
+            }
+        }
+        let own = self.idx.len();
+        self.push_boundary(r);
+        let n = self.idx.len();
+        for (k, &c) in self.idx.iter().enumerate() {
+            self.pos[c as usize] = k as u32;
+        }
+        self.front.clear();
+        self.front.resize(n * n, 0.0);
+        self.rhs.clear();
+        self.rhs.resize(n, 0.0);
+        self.assemble_own_rows(own);
+        for _ in 0..children {
+            self.extend_add_pending();
+        }
+        self.sum += partial_cholesky(&mut self.front, &mut self.rhs, n, own);
+        for &c in &self.idx {
+            self.pos[c as usize] = NONE;
+        }
+        // Push the Schur complement on the boundary (front positions own..n).
+        let nb = n - own;
+        self.pending.push(nb);
+        self.pending_idx.extend_from_slice(&self.idx[own..]);
+        let base = self.pending_schur.len();
+        self.pending_schur.resize(base + nb * nb, 0.0);
+        for j in 0..nb {
+            let col = (own + j) * n + own;
+            self.pending_schur[base + j * nb + j..base + (j + 1) * nb].copy_from_slice(&self.front[col + j..col + nb]);
+        }
+        self.pending_rhs.extend_from_slice(&self.rhs[own..]);
+        true
+    }
+
+    /// `r` shrunk to the bounding box of its cells, and their number; `None` if it has none.
+    fn shrink(&self, r: Rect) -> Option<(Rect, usize)> {
+        let g = self.grid;
+        let mut b = Rect { u0: usize::MAX, u1: 0, v0: usize::MAX, v1: 0 };
+        let mut count = 0;
+        for u in r.u0..r.u1 {
+            let row = &g.diag[u * g.nv + r.v0..u * g.nv + r.v1];
+            let n = row.iter().filter(|&&d| d != 0.0).count();
+            if n > 0 {
+                count += n;
+                b.u0 = b.u0.min(u);
+                b.u1 = u + 1;
+                let first = row.iter().position(|&d| d != 0.0).unwrap_or(0);
+                let last = row.iter().rposition(|&d| d != 0.0).unwrap_or(0);
+                b.v0 = b.v0.min(r.v0 + first);
+                b.v1 = b.v1.max(r.v0 + last + 1);
+            }
+        }
+        (count > 0).then_some((b, count))
+    }
+
+    /// Appends the boundary of `r` to `idx`: cells just outside it that are 4-adjacent to a
+    /// cell inside. (A cell outside touches at most one cell inside, so none is pushed twice.)
+    fn push_boundary(&mut self, r: Rect) {
+        let g = self.grid;
+        let idx = &mut self.idx;
+        let mut push = |outside: (usize, usize), inside: (usize, usize)| {
+            if g.present(outside.0, outside.1) && g.present(inside.0, inside.1) {
+                idx.push((outside.0 * g.nv + outside.1) as u32);
+            }
+        };
+        for v in r.v0..r.v1 {
+            if r.u0 > 0 {
+                push((r.u0 - 1, v), (r.u0, v));
+            }
+            if r.u1 < g.nu {
+                push((r.u1, v), (r.u1 - 1, v));
+            }
+        }
+        for u in r.u0..r.u1 {
+            if r.v0 > 0 {
+                push((u, r.v0 - 1), (u, r.v0));
+            }
+            if r.v1 < g.nv {
+                push((u, r.v1), (u, r.v1 - 1));
+            }
+        }
+    }
+
+    /// Adds A's rows of the `own` first cells of the front to its lower triangle, and their
+    /// right-hand side 1. A coupling to a cell already eliminated (not in the front) was
+    /// added in that cell's front; one between two own cells is added once, from the earlier.
+    fn assemble_own_rows(&mut self, own: usize) {
+        let g = self.grid;
+        let n = self.rhs.len();
+        for k in 0..own {
+            let c = self.idx[k] as usize;
+            self.front[k * n + k] += g.diag[c];
+            self.rhs[k] += 1.0;
+            let (u, v) = (c / g.nv, c % g.nv);
+            let neighbours = [
+                (u > 0).then(|| c - g.nv),
+                (u + 1 < g.nu).then(|| c + g.nv),
+                (v > 0).then(|| c - 1),
+                (v + 1 < g.nv).then(|| c + 1),
+            ];
+            for nb in neighbours.into_iter().flatten() {
+                let p = self.pos[nb];
+                if p != NONE && p as usize > k {
+                    self.front[k * n + p as usize] -= 1.0;
+                }
+            }
+        }
+    }
+
+    /// Pops the update on top of the stack and adds it into the front (extend-add). Every
+    /// boundary cell of a child is an own or a boundary cell of its parent.
+    fn extend_add_pending(&mut self) {
+        let n = self.rhs.len();
+        let nb = self.pending.pop().expect("a child pushed an update");
+        let idx_base = self.pending_idx.len() - nb;
+        let schur_base = self.pending_schur.len() - nb * nb;
+        let at = &mut self.at;
+        at.clear();
+        at.extend(self.pending_idx[idx_base..].iter().map(|&c| self.pos[c as usize] as usize));
+        debug_assert!(at.iter().all(|&q| q < n), "child boundary inside the parent's front");
+        let schur = &self.pending_schur[schur_base..];
+        for (j, &pj) in at.iter().enumerate() {
+            self.rhs[pj] += self.pending_rhs[idx_base + j];
+            for (i, &pi) in at.iter().enumerate().skip(j) {
+                let (row, col) = (pi.max(pj), pi.min(pj));
+                self.front[col * n + row] += schur[j * nb + i];
+            }
+        }
+        self.pending_idx.truncate(idx_base);
+        self.pending_rhs.truncate(idx_base);
+        self.pending_schur.truncate(schur_base);
+    }
+}
+
+/// Partial Cholesky of `front` (n × n, column-major, lower triangle) over its first `own`
+/// columns, with the forward substitution of `rhs` alongside; returns Σ y² over the own rows
+/// of y = L⁻¹ b and leaves the Schur complement in the trailing block.
+fn partial_cholesky(front: &mut [f64], rhs: &mut [f64], n: usize, own: usize) -> f64 {
+    let mut sum = 0.0;
+    for k in 0..own {
+        let (done, rest) = front.split_at_mut((k + 1) * n);
+        let col = &mut done[k * n + k..];
+        let d = col[0];
+        debug_assert!(d > 0.0, "A is SPD: pivot {d}");
+        let l = d.sqrt();
+        let col = &mut col[1..];
+        for x in col.iter_mut() {
+            *x /= l;
+        }
+        let y = rhs[k] / l;
+        sum += y * y;
+        for (r, &x) in rhs[k + 1..].iter_mut().zip(col.iter()) {
+            *r -= x * y;
+        }
+        // Rank-one update of the trailing lower triangle, column by column.
+        for j in k + 1..n {
+            let a = col[j - k - 1];
+            if a == 0.0 {
+                continue;
+            }
+            let target = &mut rest[(j - k - 1) * n + j..(j - k) * n];
+            for (t, &x) in target.iter_mut().zip(&col[j - k - 1..]) {
+                *t -= a * x;
+            }
+        }
+    }
+    sum
+}
+
+/// Splits `r` along its longer side at the middle line: (low part, the line, high part).
+fn split(r: Rect) -> (Rect, Rect, Rect) {
+    if r.u1 - r.u0 >= r.v1 - r.v0 {
+        let m = (r.u0 + r.u1) / 2;
+        (Rect { u1: m, ..r }, Rect { u0: m, u1: m + 1, ..r }, Rect { u0: m + 1, ..r })
+    } else {
+        let m = (r.v0 + r.v1) / 2;
+        (Rect { v1: m, ..r }, Rect { v0: m, v1: m + 1, ..r }, Rect { v0: m + 1, ..r })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// 1ᵀ A⁻¹ 1 by a dense Cholesky of the whole matrix in row-major cell order.
+    fn dense(g: &FineGrid) -> f64 {
+        let cells: Vec<usize> = (0..g.diag.len()).filter(|&c| g.diag[c] != 0.0).collect();
+        let n = cells.len();
+        let at = |c: usize| cells.iter().position(|&x| x == c);
+        let mut a = vec![vec![0.0; n]; n];
+        for (k, &c) in cells.iter().enumerate() {
+            a[k][k] = g.diag[c];
+            let (u, v) = (c / g.nv, c % g.nv);
+            let nbs = [(u > 0).then(|| c - g.nv), (u + 1 < g.nu).then(|| c + g.nv), (v > 0).then(|| c - 1), (v + 1 < g.nv).then(|| c + 1)];
+            for j in nbs.into_iter().flatten().filter_map(at) {
+                a[k][j] = -1.0;
+            }
+        }
+        // In-place Cholesky, then ‖L⁻¹ 1‖².
+        for k in 0..n {
+            a[k][k] = a[k][k].sqrt();
+            for i in k + 1..n {
+                a[i][k] /= a[k][k];
+            }
+            for j in k + 1..n {
+                for i in j..n {
+                    a[i][j] -= a[i][k] * a[j][k];
+                }
+            }
+        }
+        let mut y = vec![1.0; n];
+        for i in 0..n {
+            for k in 0..i {
+                y[i] -= a[i][k] * y[k];
+            }
+            y[i] /= a[i][i];
+        }
+        y.iter().map(|v| v * v).sum()
+    }
+
+    /// A random section on an nu × nv rectangle: cells present with probability 2/3, the
+    /// diagonal = present neighbours + 2 per missing one (every missing neighbour a wall).
+    fn random_grid(nu: usize, nv: usize, seed: u64) -> FineGrid {
+        let mut s = seed | 1;
+        let present: Vec<bool> = (0..nu * nv).map(|_| { s ^= s << 13; s ^= s >> 7; s ^= s << 17; s % 3 != 0 }).collect();
+        let diag = (0..nu * nv)
+            .map(|c| {
+                if !present[c] {
+                    return 0.0;
+                }
+                let (u, v) = (c / nv, c % nv);
+                let nbs = [(u > 0).then(|| c - nv), (u + 1 < nu).then(|| c + nv), (v > 0).then(|| c - 1), (v + 1 < nv).then(|| c + 1)];
+                nbs.iter().map(|nb| if nb.is_some_and(|j| present[j]) { 1.0 } else { 2.0 }).sum()
+            })
+            .collect();
+        FineGrid { nu, nv, diag }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(60))]
+        #[test]
+        fn matches_a_dense_cholesky(nu in 1usize..24, nv in 1usize..24, seed in any::<u64>()) {
+            // Up to 576 cells: several levels of dissection, disconnected pieces, empty lines.
+            let g = random_grid(nu, nv, seed);
+            let (got, want) = (g.quadratic_form_of_ones(), dense(&g));
+            // Round-off only: both are backward-stable Choleskys of a well-conditioned matrix.
+            prop_assert!((got - want).abs() <= 1e-12 * want.abs().max(1e-300), "{got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn one_cell_and_an_empty_grid() {
+        let one = FineGrid { nu: 1, nv: 1, diag: vec![4.0] };
+        assert_eq!(one.quadratic_form_of_ones(), 0.25);
+        let empty = FineGrid { nu: 2, nv: 3, diag: vec![0.0; 6] };
+        assert_eq!(empty.quadratic_form_of_ones(), 0.0);
+    }
+}
