@@ -103,10 +103,12 @@ pub(super) fn measure(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> P
 }
 
 /// One [`FaceContact`] per (pore, image face) pair in contact, ordered by face then pore.
+/// The sections of all six faces are measured in one parallel pass (per face, a few large
+/// sections would leave the other workers idle).
 pub(super) fn face_contacts(mask: &Grid<bool>, regions: &Regions, pores: &Pores) -> Vec<FaceContact> {
     let d = mask.dims();
     let reg = regions.grid.as_slice();
-    let mut out = Vec::new();
+    let mut groups: Vec<(Face, u32, Vec<usize>)> = Vec::new();
     for axis in Axis::ALL {
         let n_axis = d.extent(axis);
         for high in [false, true] {
@@ -117,30 +119,27 @@ pub(super) fn face_contacts(mask: &Grid<bool>, regions: &Regions, pores: &Pores)
                 .map(|i| (reg[i] - 1, i))
                 .collect();
             voxels.sort_unstable();
-            let groups: Vec<&[(u32, usize)]> = voxels.chunk_by(|a, b| a.0 == b.0).collect();
-            let contacts: Vec<FaceContact> = groups
-                .par_iter()
-                .map(|g| {
-                    let pore = g[0].0;
-                    let idx: Vec<usize> = g.iter().map(|v| v.1).collect();
-                    let sec = project_section(mask, axis, &idx);
-                    let plane = if high { n_axis as f64 - 0.5 } else { -0.5 };
-                    let c = pores.centroid[pore as usize][axis_slot(axis)];
-                    FaceContact {
-                        pore,
-                        face,
-                        area: sec.area(),
-                        perimeter: sec.perimeter(),
-                        stokes: sec.stokes_conductance(),
-                        xi: section_shape::xi(&sec),
-                        length: (plane - c).abs(),
-                    }
-                })
-                .collect();
-            out.extend(contacts);
+            groups.extend(voxels.chunk_by(|a, b| a.0 == b.0).map(|g| (face, g[0].0, g.iter().map(|v| v.1).collect())));
         }
     }
-    out
+    groups
+        .par_iter()
+        .map(|(face, pore, idx)| {
+            let (axis, n_axis) = (face.axis, d.extent(face.axis));
+            let sec = project_section(mask, axis, idx);
+            let plane = if face.high { n_axis as f64 - 0.5 } else { -0.5 };
+            let c = pores.centroid[*pore as usize][axis_slot(axis)];
+            FaceContact {
+                pore: *pore,
+                face: *face,
+                area: sec.area(),
+                perimeter: sec.perimeter(),
+                stokes: sec.stokes_conductance(),
+                xi: section_shape::xi(&sec),
+                length: (plane - c).abs(),
+            }
+        })
+        .collect()
 }
 
 /// Linear indices of the voxels whose coordinate along `axis` equals `layer`.
