@@ -263,93 +263,153 @@ fn add_missing_component_markers(markers: &mut Vec<usize>, components: &Labels, 
 ///
 /// The flood is serial (the order is the result) and bound by memory latency: the front runs
 /// through every pore at once, so each pop's 3 × 3 × 3 neighbourhood is a fresh set of cache
-/// lines. Two things keep that cheap: solid voxels are marked in the region array itself
-/// ([`SOLID`] until the end), so a neighbour costs one load instead of a mask and a region
-/// load, and the neighbourhoods of the entries [`LOOKAHEAD`] places behind the front of the
-/// current bucket are prefetched (they are popped next unless an uphill push intervenes,
-/// which costs only a useless prefetch).
+/// lines. Three things keep that cheap. One `u32` per voxel holds all the flood needs (see
+/// [`State`]): its region once labelled, else its bucket (so the distance map is not read in
+/// the loop), or [`SOLID`]; a neighbour costs one load. The state grid is padded by one solid
+/// layer, so every image voxel has all 26 neighbours at fixed offsets (no border branches,
+/// no index divisions). And the neighbourhoods of the entries [`LOOKAHEAD`] places behind the
+/// front of the current bucket are prefetched (they are popped next unless an uphill push
+/// intervenes, which costs only a useless prefetch).
 fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
     let d = mask.dims();
-    let dtv = dt.as_slice();
-    let key = |i: usize| -> usize { ((dtv[i] as f64) * (dtv[i] as f64)).round() as usize };
-    let top = markers.iter().map(|&i| key(i)).max().unwrap_or(0).max(dtv.iter().map(|&v| ((v as f64) * (v as f64)).round() as usize).max().unwrap_or(0));
+    let (px, py) = (d.nx + 2, d.ny + 2);
+    let (sy, sz) = (px, px * py);
+    let padded = |i: usize| {
+        let (z, y, x) = d.coords(i);
+        ((z + 1) * py + y + 1) * px + x + 1
+    };
+    let (mut state, top) = State::grid(mask, dt);
     // One FIFO per key; popped entries free their slot, so the queues hold only the front.
-    let mut buckets: Vec<VecDeque<usize>> = vec![VecDeque::new(); top + 1];
-    let mut reg: Vec<u32> = mask.as_slice().par_iter().map(|&p| if p { 0 } else { SOLID }).collect();
+    let mut buckets: Vec<VecDeque<usize>> = vec![VecDeque::new(); top as usize + 1];
     let mut cur = 0usize;
     for (k, &i) in markers.iter().enumerate() {
-        reg[i] = k as u32 + 1;
-        let q = key(i);
-        buckets[q].push_back(i);
+        let (p, q) = (padded(i), bucket_key(dt.as_slice()[i]) as usize);
+        state[p] = k as u32 + 1;
+        buckets[q].push_back(p);
         cur = cur.max(q);
     }
-    let [nz, ny, nx] = d.zyx();
-    let (sy, sz) = (nx, nx * ny);
-    // Neighbour offsets of an interior voxel, in the (z, y, x) order of the border loops.
+    // Neighbour offsets in the padded grid, in (z, y, x) order.
     let offsets: Vec<isize> = (-1..=1isize)
         .flat_map(|dz| (-1..=1isize).flat_map(move |dy| (-1..=1isize).map(move |dx| dz * sz as isize + dy * sy as isize + dx)))
+        .filter(|&o| o != 0)
         .collect();
     loop {
         let i = loop {
             match buckets[cur].pop_front() {
                 Some(i) => break i,
                 None if cur == 0 => {
-                    reg.par_iter_mut().for_each(|r| {
-                        if *r == SOLID {
-                            *r = 0;
-                        }
-                    });
-                    return Regions { grid: Grid::from_vec(d, reg).expect("length matches dims"), count: markers.len() as u32 };
+                    return Regions { grid: State::unpad(state, d), count: markers.len() as u32 };
                 }
                 None => cur -= 1,
             }
         };
         if let Some(&ahead) = buckets[cur].get(LOOKAHEAD) {
-            prefetch_neighbourhood(&reg, dtv, ahead, sy, sz);
+            prefetch_neighbourhood(&state, ahead, sy, sz);
         }
-        let l = reg[i];
-        let (z, y, x) = d.coords(i);
-        let mut visit = |j: usize, reg: &mut [u32]| {
-            if reg[j] == 0 {
-                reg[j] = l;
-                let q = key(j);
-                buckets[q].push_back(j);
-                cur = cur.max(q);
-            }
-        };
-        if z > 0 && y > 0 && x > 0 && z + 1 < nz && y + 1 < ny && x + 1 < nx {
-            for &o in &offsets {
-                visit(i.wrapping_add_signed(o), &mut reg);
-            }
-        } else {
-            for zz in z.saturating_sub(1)..(z + 2).min(nz) {
-                for yy in y.saturating_sub(1)..(y + 2).min(ny) {
-                    for xx in x.saturating_sub(1)..(x + 2).min(nx) {
-                        visit(d.index(zz, yy, xx), &mut reg);
-                    }
-                }
+        let l = state[i];
+        for &o in &offsets {
+            let j = i.wrapping_add_signed(o);
+            if let Some(q) = State::key(state[j]) {
+                state[j] = l;
+                buckets[q as usize].push_back(j);
+                cur = cur.max(q as usize);
             }
         }
     }
 }
 
-/// Region value of a solid voxel during the flood (never a region id: ids are ≤ markers).
+/// Flood state of one voxel, a `u32`: a region id (1 ..= markers, < 2³¹) once labelled;
+/// before that, for a pore voxel, [`UNLABELLED`] | its bucket key (the squared distance
+/// rounded, < 2²⁶ for any image up to 2300³ or the clamp); [`SOLID`] on solid and padding.
+struct State;
+
+impl State {
+    /// The padded state grid of an image (one solid layer around it, C order `[nz+2, ny+2,
+    /// nx+2]`) with every pore voxel unlabelled, and the largest key.
+    fn grid(mask: &Grid<bool>, dt: &Grid<f32>) -> (Vec<u32>, u32) {
+        let d = mask.dims();
+        let [_, ny, nx] = d.zyx();
+        let (px, py) = (nx + 2, ny + 2);
+        let (m, dtv) = (mask.as_slice(), dt.as_slice());
+        let mut state = vec![SOLID; (d.nz + 2) * py * px];
+        let top = state
+            .par_chunks_mut(py * px)
+            .enumerate()
+            .map(|(z, slab)| {
+                let mut top = 0u32;
+                if z == 0 || z > d.nz {
+                    return top;
+                }
+                for y in 0..ny {
+                    let row = d.index(z - 1, y, 0);
+                    let out = &mut slab[(y + 1) * px + 1..(y + 1) * px + 1 + nx];
+                    for ((s, &p), &v) in out.iter_mut().zip(&m[row..row + nx]).zip(&dtv[row..row + nx]) {
+                        if p {
+                            let q = bucket_key(v);
+                            top = top.max(q);
+                            *s = UNLABELLED | q;
+                        }
+                    }
+                }
+                top
+            })
+            .max()
+            .unwrap_or(0);
+        (state, top)
+    }
+
+    /// The bucket key of an unlabelled pore voxel; `None` for labelled, solid or padding.
+    #[inline(always)]
+    fn key(s: u32) -> Option<u32> {
+        (s != SOLID && s & UNLABELLED != 0).then_some(s & !UNLABELLED)
+    }
+
+    /// The region grid (0 on solid and on pore voxels no marker reached) of a padded state
+    /// grid, compacted in place (a voxel's padded index is never below its own).
+    fn unpad(mut state: Vec<u32>, d: Dims) -> Grid<u32> {
+        let [nz, ny, nx] = d.zyx();
+        let (px, py) = (nx + 2, ny + 2);
+        for z in 0..nz {
+            for y in 0..ny {
+                let from = ((z + 1) * py + y + 1) * px + 1;
+                state.copy_within(from..from + nx, d.index(z, y, 0));
+            }
+        }
+        state.truncate(d.len());
+        state.par_iter_mut().for_each(|s| {
+            if *s & UNLABELLED != 0 {
+                *s = 0;
+            }
+        });
+        Grid::from_vec(d, state).expect("length matches dims")
+    }
+}
+
+/// Bucket of a voxel at distance `v`: v² rounded (exact for the square roots of integers the
+/// distance map holds, so it orders voxels as the distance does).
+#[inline(always)]
+fn bucket_key(v: f32) -> u32 {
+    ((v as f64) * (v as f64)).round() as u32
+}
+
+/// [`State`] of solid voxels and of the padding (never a region id or an unlabelled key).
 const SOLID: u32 = u32::MAX;
+
+/// [`State`] flag of a pore voxel not yet labelled (its low bits hold its bucket key).
+const UNLABELLED: u32 = 1 << 31;
 
 /// How many entries behind the front of the current bucket the flood prefetches: a few pops'
 /// worth of memory latency is what needs hiding. 4, 8 and 16 were indistinguishable on blobs
 /// 256³ in the load noise of the shared machine (BENCHMARKS.md); 8 is the one A/B-measured.
 const LOOKAHEAD: usize = 8;
 
-/// Prefetches the region and distance lines of voxel `i`'s 3 × 3 × 3 neighbourhood (9 rows
-/// of 3 voxels each; clamped to the arrays at the image border).
+/// Prefetches the state lines of padded voxel `i`'s 3 × 3 × 3 neighbourhood (9 rows of 3
+/// voxels each; the padding keeps them inside the grid).
 #[inline(always)]
-fn prefetch_neighbourhood(reg: &[u32], dt: &[f32], i: usize, sy: usize, sz: usize) {
-    for row in [i.wrapping_sub(sz), i, i.wrapping_add(sz)] {
-        for r in [row.wrapping_sub(sy), row, row.wrapping_add(sy)] {
-            let j = r.wrapping_sub(1).min(reg.len() - 1);
-            prefetch(&reg[j]);
-            prefetch(&dt[j]);
+fn prefetch_neighbourhood(state: &[u32], i: usize, sy: usize, sz: usize) {
+    for row in [i - sz, i, i + sz] {
+        for r in [row - sy, row, row + sy] {
+            prefetch(&state[r - 1]);
         }
     }
 }
