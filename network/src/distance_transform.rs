@@ -23,11 +23,9 @@ pub fn distance_transform(mask: &Grid<bool>) -> Grid<f32> {
     let big = f32::INFINITY;
     let mut d2: Vec<f32> = mask.as_slice().par_iter().map(|&p| if p { big } else { 0.0 }).collect();
     let [nz, ny, nx] = dims.zyx();
-    // x pass: contiguous rows.
-    d2.par_chunks_mut(nx).for_each_init(
-        || Scratch::new(nx),
-        |s, row| s.transform_strided(row, 0, 1, nx),
-    );
+    // x pass: contiguous rows. On the binary input the lower envelope reduces to the squared
+    // distance to the nearest solid voxel of the row, two sweeps.
+    d2.par_chunks_mut(nx).for_each(nearest_in_row);
     // y pass: for each slice, columns of stride nx.
     d2.par_chunks_mut(nx * ny).for_each_init(
         || Scratch::new(ny),
@@ -45,6 +43,30 @@ pub fn distance_transform(mask: &Grid<bool>) -> Grid<f32> {
         }
     });
     Grid::from_vec(dims, d2).expect("length matches dims")
+}
+
+/// First pass of the transform on a row of 0 (solid) and +∞ (pore): the squared distance to
+/// the nearest 0 of the row, +∞ where the row has none (the envelope's result on such input).
+fn nearest_in_row(row: &mut [f32]) {
+    // Forward: distance to the last solid at or before q; backward: the nearer of that and
+    // the first solid at or after q. Distances < 2²⁴ are exact in f32.
+    let mut last: Option<usize> = None;
+    for (q, v) in row.iter_mut().enumerate() {
+        if *v == 0.0 {
+            last = Some(q);
+        } else {
+            *v = last.map_or(f32::INFINITY, |p| (q - p) as f32);
+        }
+    }
+    let mut next: Option<usize> = None;
+    for (q, v) in row.iter_mut().enumerate().rev() {
+        if *v == 0.0 {
+            next = Some(q);
+        } else {
+            let d = next.map_or(*v, |p| v.min((p - q) as f32));
+            *v = d * d;
+        }
+    }
 }
 
 /// Work arrays of the 1-D lower-envelope transform, reused across lines.

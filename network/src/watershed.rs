@@ -86,15 +86,17 @@ fn gaussian(g: &mut Grid<f32>, sigma: f64) {
     let w: Vec<f32> = w.iter().map(|v| v / s).collect();
     let d = g.dims();
     for axis in 0..3 {
-        for_each_line(g.as_mut_slice(), d, axis, Vec::new, |line_in: &mut Vec<f32>, line: &mut [f32]| {
-            line_in.clear();
-            line_in.extend_from_slice(line);
-            let n = line.len() as isize;
-            for (q, o) in line.iter_mut().enumerate() {
+        for_each_line(g.as_mut_slice(), d, axis, Vec::new, |padded: &mut Vec<f32>, line: &mut [f32]| {
+            // The line with r replicated end values on each side: the taps need no clamping.
+            let (first, last) = (line[0], line[line.len() - 1]);
+            padded.clear();
+            padded.resize(r as usize, first);
+            padded.extend_from_slice(line);
+            padded.resize(line.len() + 2 * r as usize, last);
+            for (o, window) in line.iter_mut().zip(padded.windows(w.len())) {
                 let mut acc = 0.0;
-                for (k, wk) in w.iter().enumerate() {
-                    let p = (q as isize + k as isize - r).clamp(0, n - 1);
-                    acc += wk * line_in[p as usize];
+                for (wk, v) in w.iter().zip(window) {
+                    acc += wk * v;
                 }
                 *o = acc;
             }
@@ -135,11 +137,18 @@ impl RunningMax {
         let m = padded.len();
         prefix.resize(m, 0.0);
         suffix.resize(m, 0.0);
-        for p in 0..m {
-            prefix[p] = if p % w == 0 { padded[p] } else { prefix[p - 1].max(padded[p]) };
-        }
-        for p in (0..m).rev() {
-            suffix[p] = if p % w == w - 1 || p == m - 1 { padded[p] } else { suffix[p + 1].max(padded[p]) };
+        // Block by block (blocks of w values, the last one shorter), no index arithmetic.
+        for ((src, pre), suf) in padded.chunks(w).zip(prefix.chunks_mut(w)).zip(suffix.chunks_mut(w)) {
+            let mut acc = src[0];
+            for (o, &v) in pre.iter_mut().zip(src) {
+                acc = acc.max(v);
+                *o = acc;
+            }
+            let mut acc = src[src.len() - 1];
+            for (o, &v) in suf.iter_mut().zip(src).rev() {
+                acc = acc.max(v);
+                *o = acc;
+            }
         }
         // The window of q is padded[q ..= q + 2r]: it spans at most two blocks, the suffix of
         // the first and the prefix of the second (the same block when q starts one).
