@@ -79,8 +79,8 @@ struct Rect {
 }
 
 /// Elimination state. Nodes finish in post-order, so the updates a node hands its parent
-/// (the Schur complement on its boundary cells, column-major with the lower triangle
-/// meaningful, and the boundary part of the partially forward-substituted right-hand side)
+/// (the Schur complement on its boundary cells, its lower triangle packed by columns, and the
+/// boundary part of the partially forward-substituted right-hand side)
 /// are kept on stacks: a parent pops its children's, which are on top. Everything else is
 /// scratch of the node being eliminated, reused from node to node.
 struct Frontal<'g> {
@@ -89,7 +89,8 @@ struct Frontal<'g> {
     pos: Vec<u32>,
     /// Cells of the current front: own cells first, then boundary cells.
     idx: Vec<u32>,
-    /// The current front, n × n column-major (lower triangle), and its right-hand side.
+    /// The current front, n × n column-major (only the lower triangle is kept), and its
+    /// right-hand side.
     front: Vec<f64>,
     rhs: Vec<f64>,
     /// Front positions of a child's boundary cells during its extend-add.
@@ -132,8 +133,11 @@ impl Frontal<'_> {
         for (k, &c) in self.idx.iter().enumerate() {
             self.pos[c as usize] = k as u32;
         }
-        self.front.clear();
+        // Only the lower triangle is read: zero just that.
         self.front.resize(n * n, 0.0);
+        for j in 0..n {
+            self.front[j * n + j..(j + 1) * n].fill(0.0);
+        }
         self.rhs.clear();
         self.rhs.resize(n, 0.0);
         self.assemble_own_rows(own);
@@ -148,11 +152,8 @@ impl Frontal<'_> {
         let nb = n - own;
         self.pending.push(nb);
         self.pending_idx.extend_from_slice(&self.idx[own..]);
-        let base = self.pending_schur.len();
-        self.pending_schur.resize(base + nb * nb, 0.0);
-        for j in 0..nb {
-            let col = (own + j) * n + own;
-            self.pending_schur[base + j * nb + j..base + (j + 1) * nb].copy_from_slice(&self.front[col + j..col + nb]);
+        for j in own..n {
+            self.pending_schur.extend_from_slice(&self.front[j * n + j..(j + 1) * n]);
         }
         self.pending_rhs.extend_from_slice(&self.rhs[own..]);
         true
@@ -239,17 +240,17 @@ impl Frontal<'_> {
         let n = self.rhs.len();
         let nb = self.pending.pop().expect("a child pushed an update");
         let idx_base = self.pending_idx.len() - nb;
-        let schur_base = self.pending_schur.len() - nb * nb;
+        let schur_base = self.pending_schur.len() - nb * (nb + 1) / 2;
         let at = &mut self.at;
         at.clear();
         at.extend(self.pending_idx[idx_base..].iter().map(|&c| self.pos[c as usize] as usize));
         debug_assert!(at.iter().all(|&q| q < n), "child boundary inside the parent's front");
-        let schur = &self.pending_schur[schur_base..];
+        let mut schur = self.pending_schur[schur_base..].iter();
         for (j, &pj) in at.iter().enumerate() {
             self.rhs[pj] += self.pending_rhs[idx_base + j];
-            for (i, &pi) in at.iter().enumerate().skip(j) {
+            for (&pi, &s) in at[j..].iter().zip(schur.by_ref()) {
                 let (row, col) = (pi.max(pj), pi.min(pj));
-                self.front[col * n + row] += schur[j * nb + i];
+                self.front[col * n + row] += s;
             }
         }
         self.pending_idx.truncate(idx_base);
