@@ -273,7 +273,7 @@ fn add_missing_component_markers(markers: &mut Vec<usize>, components: &Labels, 
 /// The flood is serial (the order is the result) and bound by memory latency: the front runs
 /// through every pore at once, so each pop's 3 × 3 × 3 neighbourhood is a fresh set of cache
 /// lines. Three things keep that cheap. One `u32` per voxel holds all the flood needs (see
-/// [`State`]): its region once labelled, else its bucket (so the distance map is not read in
+/// [`padded_state`]): its region once labelled, else its bucket (so the distance map is not read in
 /// the loop), or [`SOLID`]; a neighbour costs one load. The state grid is padded by one solid
 /// layer, so every image voxel has all 26 neighbours at fixed offsets (no border branches,
 /// no index divisions). And the neighbourhoods of the entries [`LOOKAHEAD`] places behind the
@@ -287,7 +287,7 @@ fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
         let (z, y, x) = d.coords(i);
         ((z + 1) * py + y + 1) * px + x + 1
     };
-    let (mut state, top) = State::grid(mask, dt);
+    let (mut state, top) = padded_state(mask, dt);
     // One FIFO per key; popped entries free their slot, so the queues hold only the front.
     let mut buckets: Vec<VecDeque<usize>> = vec![VecDeque::new(); top as usize + 1];
     let mut cur = 0usize;
@@ -307,7 +307,7 @@ fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
             match buckets[cur].pop_front() {
                 Some(i) => break i,
                 None if cur == 0 => {
-                    return Regions { grid: State::unpad(state, d), count: markers.len() as u32 };
+                    return Regions { grid: unpad_regions(state, d), count: markers.len() as u32 };
                 }
                 None => cur -= 1,
             }
@@ -318,7 +318,7 @@ fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
         let l = state[i];
         for &o in &offsets {
             let j = i.wrapping_add_signed(o);
-            if let Some(q) = State::key(state[j]) {
+            if let Some(q) = unlabelled_key(state[j]) {
                 state[j] = l;
                 buckets[q as usize].push_back(j);
                 cur = cur.max(q as usize);
@@ -327,71 +327,69 @@ fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
     }
 }
 
-/// Flood state of one voxel, a `u32`: a region id (1 ..= markers, < 2³¹) once labelled;
-/// before that, for a pore voxel, [`UNLABELLED`] | its bucket key (the squared distance
-/// rounded, < 2²⁶ for any image up to 2300³ or the clamp); [`SOLID`] on solid and padding.
-struct State;
-
-impl State {
-    /// The padded state grid of an image (one solid layer around it, C order `[nz+2, ny+2,
-    /// nx+2]`) with every pore voxel unlabelled, and the largest key.
-    fn grid(mask: &Grid<bool>, dt: &Grid<f32>) -> (Vec<u32>, u32) {
-        let d = mask.dims();
-        let [_, ny, nx] = d.zyx();
-        let (px, py) = (nx + 2, ny + 2);
-        let (m, dtv) = (mask.as_slice(), dt.as_slice());
-        let mut state = vec![SOLID; (d.nz + 2) * py * px];
-        let top = state
-            .par_chunks_mut(py * px)
-            .enumerate()
-            .map(|(z, slab)| {
-                let mut top = 0u32;
-                if z == 0 || z > d.nz {
-                    return top;
-                }
-                for y in 0..ny {
-                    let row = d.index(z - 1, y, 0);
-                    let out = &mut slab[(y + 1) * px + 1..(y + 1) * px + 1 + nx];
-                    for ((s, &p), &v) in out.iter_mut().zip(&m[row..row + nx]).zip(&dtv[row..row + nx]) {
-                        if p {
-                            let q = bucket_key(v);
-                            top = top.max(q);
-                            *s = UNLABELLED | q;
-                        }
+/// The flood's state grid of an image, padded by one solid layer (C order `[nz+2, ny+2,
+/// nx+2]`), and the largest bucket key. One `u32` per voxel: a region id (1 ..= markers,
+/// < 2³¹) once labelled; before that, for a pore voxel, [`UNLABELLED`] | its bucket key (the
+/// squared distance rounded, < 2²⁶ for any image up to 2300³ or the clamp); [`SOLID`] on
+/// solid voxels and the padding. Here every pore voxel is still unlabelled.
+fn padded_state(mask: &Grid<bool>, dt: &Grid<f32>) -> (Vec<u32>, u32) {
+    let d = mask.dims();
+    let [_, ny, nx] = d.zyx();
+    let (px, py) = (nx + 2, ny + 2);
+    let (m, dtv) = (mask.as_slice(), dt.as_slice());
+    let mut state = vec![SOLID; (d.nz + 2) * py * px];
+    let top = state
+        .par_chunks_mut(py * px)
+        .enumerate()
+        .map(|(z, slab)| {
+            let mut top = 0u32;
+            if z == 0 || z > d.nz {
+                return top;
+            }
+            for y in 0..ny {
+                let row = d.index(z - 1, y, 0);
+                let out = &mut slab[(y + 1) * px + 1..(y + 1) * px + 1 + nx];
+                for ((s, &p), &v) in out.iter_mut().zip(&m[row..row + nx]).zip(&dtv[row..row + nx]) {
+                    if p {
+                        let q = bucket_key(v);
+                        top = top.max(q);
+                        *s = UNLABELLED | q;
                     }
                 }
-                top
-            })
-            .max()
-            .unwrap_or(0);
-        (state, top)
-    }
-
-    /// The bucket key of an unlabelled pore voxel; `None` for labelled, solid or padding.
-    #[inline(always)]
-    fn key(s: u32) -> Option<u32> {
-        (s != SOLID && s & UNLABELLED != 0).then_some(s & !UNLABELLED)
-    }
-
-    /// The region grid (0 on solid and on pore voxels no marker reached) of a padded state
-    /// grid, compacted in place (a voxel's padded index is never below its own).
-    fn unpad(mut state: Vec<u32>, d: Dims) -> Grid<u32> {
-        let [nz, ny, nx] = d.zyx();
-        let (px, py) = (nx + 2, ny + 2);
-        for z in 0..nz {
-            for y in 0..ny {
-                let from = ((z + 1) * py + y + 1) * px + 1;
-                state.copy_within(from..from + nx, d.index(z, y, 0));
             }
+            top
+        })
+        .max()
+        .unwrap_or(0);
+    (state, top)
+}
+
+/// The bucket key held by an unlabelled pore voxel's state; `None` for a labelled voxel, a
+/// solid one or the padding.
+#[inline(always)]
+fn unlabelled_key(s: u32) -> Option<u32> {
+    (s != SOLID && s & UNLABELLED != 0).then_some(s & !UNLABELLED)
+}
+
+/// The region grid (0 on solid and on pore voxels no marker reached) of a padded state
+/// grid, compacted in place (a voxel's padded index is never below its own).
+fn unpad_regions(mut state: Vec<u32>, d: Dims) -> Grid<u32> {
+    let [nz, ny, nx] = d.zyx();
+    let (px, py) = (nx + 2, ny + 2);
+    for z in 0..nz {
+        for y in 0..ny {
+            let from = ((z + 1) * py + y + 1) * px + 1;
+            state.copy_within(from..from + nx, d.index(z, y, 0));
         }
-        state.truncate(d.len());
-        state.par_iter_mut().for_each(|s| {
-            if *s & UNLABELLED != 0 {
-                *s = 0;
-            }
-        });
-        Grid::from_vec(d, state).expect("length matches dims")
     }
+    state.truncate(d.len());
+    // SOLID carries the UNLABELLED bit too.
+    state.par_iter_mut().for_each(|s| {
+        if *s & UNLABELLED != 0 {
+            *s = 0;
+        }
+    });
+    Grid::from_vec(d, state).expect("length matches dims")
 }
 
 /// Bucket of a voxel at distance `v`: v² rounded (exact for the square roots of integers the
@@ -401,10 +399,11 @@ fn bucket_key(v: f32) -> u32 {
     ((v as f64) * (v as f64)).round() as u32
 }
 
-/// [`State`] of solid voxels and of the padding (never a region id or an unlabelled key).
+/// State of solid voxels and of the padding, never a region id or an unlabelled key (see
+/// [`padded_state`]).
 const SOLID: u32 = u32::MAX;
 
-/// [`State`] flag of a pore voxel not yet labelled (its low bits hold its bucket key).
+/// State flag of a pore voxel not yet labelled (its low bits hold its bucket key).
 const UNLABELLED: u32 = 1 << 31;
 
 /// How many entries behind the front of the current bucket the flood prefetches: a few pops'
