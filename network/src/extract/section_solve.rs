@@ -24,7 +24,9 @@
 //! these small systems (n ≈ 10²…10⁴).
 
 /// Largest number of cells a node eliminates without splitting further: a leaf's front is
-/// dense, so small leaves keep its zeros few; 16 was the fastest of 4…64 on blobs 256³.
+/// dense, so small leaves keep its zeros few, large ones its nodes few; 4, 8 and 16 were
+/// indistinguishable on the sections of blobs 256³ (in the shared machine's load noise), 32
+/// slower.
 const LEAF: usize = 8;
 
 /// Position marker of a cell that is not in the current front.
