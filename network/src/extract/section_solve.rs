@@ -38,8 +38,9 @@ pub(super) struct FineGrid {
     pub nu: usize,
     /// Columns of the rectangle (fine cells along v).
     pub nv: usize,
-    /// Diagonal of A per cell; `0.0` marks a cell outside the section (A's diagonal is ≥ 1
-    /// on every cell of a section with more than one cell or a wall).
+    /// Diagonal of A per cell; `0.0` marks a cell outside the section. (A cell of the section
+    /// has a nonzero diagonal unless it has no neighbour and no wall, a wall-free piece that
+    /// [`super::section`] never solves.)
     pub diag: Vec<f64>,
 }
 
