@@ -51,14 +51,15 @@ fn check(c_nominal: f64, l: usize, tol: f64) {
 }
 
 #[test]
-#[ignore = "known gap: −17.1 % at c = 0.125 (issue asks 10 %); see the comment in the test"]
+#[ignore = "known gap: −18.0 % at c = 0.125 (issue asks 10 %); see the comment in the test"]
 fn sc_array_c0125_within_10_percent_of_zick_homsy() {
     // Issue tolerance 10 % for a network model of a periodic array (one pore per cell). The
     // extraction is ideal here (8 pores, 12 window throats); the error is the pore-segment
     // model: the window section magnified to the mean pore section underrates a pore body
     // that is wide open between the windows, and the window (open on its in-plane edges) is
-    // bounded by the equal-area circle (section.rs). Measured −17.1 % (−24.1 % before the
-    // bound counted the image faces as mirror planes). No series-of-sections model can get
+    // bounded by the equal-area circle (section.rs). Measured −18.0 % (−17.1 % before face
+    // contacts ended in half a voxel of their own section, −24.1 % before the bound counted
+    // the image faces as mirror planes). No series-of-sections model can get
     // within 10 % here: the lubrication integral ∫dx/S(x) over the exact parallel-flow
     // conductance S of every slice (Drummond–Tahir for the disc in a square cell) is −28 %,
     // because a slice through a small cap of sphere resists as a 2-D fibre (log law) while
@@ -78,7 +79,8 @@ fn sc_array_c0216_within_10_percent_wherever_the_image_box_cuts_the_lattice() {
     // Before the open-edge bound treated image faces as mirror planes and a wall-free section
     // took the bound as its value (section.rs), the second placement gave −25 %: every
     // window cut in half by a face was bounded as a whole window of half the area, and the
-    // face sections of the cut pores got artificial walls. Measured now −4.9 % and +0.7 %.
+    // face sections of the cut pores got artificial walls. Measured now −6.1 % and +0.7 %
+    // (−4.9 % and +0.7 % before face contacts ended in half a voxel of their own section).
     let l = 24;
     let a = analytic::sphere_radius_over_cell(0.216, 1) * l as f64;
     for shift in [0.0, l as f64 / 2.0] {
