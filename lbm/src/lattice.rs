@@ -28,28 +28,21 @@ pub const C: [[i32; 3]; Q] = [
     [0, -1, 1],
 ];
 
-/// Weights: 1/3 at rest, 1/18 along the axes, 1/36 along the face diagonals.
-pub const W: [f64; Q] = [
-    1.0 / 3.0,
-    1.0 / 18.0,
-    1.0 / 18.0,
-    1.0 / 18.0,
-    1.0 / 18.0,
-    1.0 / 18.0,
-    1.0 / 18.0,
-    1.0 / 36.0,
-    1.0 / 36.0,
-    1.0 / 36.0,
-    1.0 / 36.0,
-    1.0 / 36.0,
-    1.0 / 36.0,
-    1.0 / 36.0,
-    1.0 / 36.0,
-    1.0 / 36.0,
-    1.0 / 36.0,
-    1.0 / 36.0,
-    1.0 / 36.0,
-];
+/// Weights: 1/3 at rest, 1/18 along the axes (|c|² = 1), 1/36 along the face diagonals (|c|² = 2).
+pub const W: [f64; Q] = {
+    let mut w = [0.0; Q];
+    let mut i = 0;
+    while i < Q {
+        let c2 = C[i][0] * C[i][0] + C[i][1] * C[i][1] + C[i][2] * C[i][2];
+        w[i] = match c2 {
+            0 => 1.0 / 3.0,
+            1 => 1.0 / 18.0,
+            _ => 1.0 / 36.0,
+        };
+        i += 1;
+    }
+    w
+};
 
 /// The direction opposite to `i`.
 pub const fn opposite(i: usize) -> usize {

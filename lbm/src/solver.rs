@@ -28,7 +28,7 @@ use poresph_network::grid::{Axis, Grid};
 use rayon::prelude::*;
 
 /// Parameters of a permeability run. All in lattice units (Δx = Δt = 1).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize)]
 pub struct LbmParams {
     /// Symmetric relaxation time τ⁺ > ½; ν = (τ⁺ − ½)/3. k does not depend on it (TRT);
     /// it sets how fast the flow settles: momentum diffuses faster with a larger τ⁺, pressure

@@ -89,10 +89,29 @@ impl InputArgs {
     }
 }
 
-/// `--axis`: `all` or a comma-separated list of x, y, z.
-pub fn parse_axes(s: &str) -> anyhow::Result<Vec<Axis>> {
-    if s.eq_ignore_ascii_case("all") {
-        return Ok(Axis::ALL.to_vec());
+/// The input of a flow solve: a segmented image and the axes to solve along.
+#[derive(ClapArgs, Debug, Clone)]
+pub struct FlowImageArgs {
+    /// Segmented image (raw + JSON sidecar, or as the input flags describe).
+    pub image: std::path::PathBuf,
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Flow axis: x, y, z, a comma-separated list, or all.
+    #[arg(long, default_value = "all")]
+    pub axis: String,
+}
+
+impl FlowImageArgs {
+    /// The requested axes (`all` or a comma-separated list of x, y, z).
+    pub fn axes(&self) -> anyhow::Result<Vec<Axis>> {
+        if self.axis.eq_ignore_ascii_case("all") {
+            return Ok(Axis::ALL.to_vec());
+        }
+        self.axis.split(',').map(|a| a.trim().parse::<Axis>().map_err(anyhow::Error::msg)).collect::<anyhow::Result<_>>().context("--axis")
     }
-    s.split(',').map(|a| a.trim().parse::<Axis>().map_err(anyhow::Error::msg)).collect()
+
+    /// The pore mask and voxel edge (m), see [`InputArgs::read_pore_image`].
+    pub fn read(&self) -> anyhow::Result<(Grid<bool>, f64)> {
+        self.input.read_pore_image(&self.image)
+    }
 }

@@ -1,27 +1,22 @@
 //! `poresph lbm`: the permeability of a segmented image by a direct lattice Boltzmann Stokes
 //! solve, the reference a pore network is checked against where no exact answer exists.
 
-use super::common::{parse_axes, InputArgs};
+use super::common::FlowImageArgs;
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
-use crate::report::lbm::{LbmAxis, LbmImage, LbmReport, LbmSettings};
+use crate::report::lbm::{LbmAxis, LbmImage, LbmReport};
 use anyhow::Context;
 use poresph_lbm::{permeability, Lateral, LbmParams};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 /// Arguments of `poresph lbm`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Segmented image (raw + JSON sidecar, or as the input flags describe).
-    pub image: PathBuf,
     #[command(flatten)]
-    pub input: InputArgs,
-    /// Flow axis: x, y, z, a comma-separated list, or all.
-    #[arg(long, default_value = "all")]
-    pub axis: String,
+    pub flow: FlowImageArgs,
     /// Fluid layers before and after the image along the flow axis (0: treat the image as one
     /// period of a periodic medium).
     #[arg(long, default_value_t = LbmParams::default().buffer)]
@@ -45,13 +40,13 @@ pub struct Args {
 
 /// Runs `poresph lbm`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
-    let axes = parse_axes(&args.axis).context("--axis")?;
+    let axes = args.flow.axes()?;
     let lateral: Lateral = args.lateral.parse().map_err(anyhow::Error::msg).context("--lateral")?;
     let params = LbmParams { tau: args.tau, buffer: args.buffer, lateral, tolerance: args.tolerance, max_steps: args.max_steps, ..LbmParams::default() };
-    let path = &args.image;
+    let path = &args.flow.image;
     let mut timing = BTreeMap::new();
     let t0 = Instant::now();
-    let (mask, h) = args.input.read_pore_image(path)?;
+    let (mask, h) = args.flow.read()?;
     timing.insert("load".to_string(), t0.elapsed().as_secs_f64());
     let dims = mask.dims().zyx();
 
@@ -76,7 +71,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let report = LbmReport {
         version: env!("CARGO_PKG_VERSION").to_string(),
         image: LbmImage { path: path.display().to_string(), dims, voxel_size_m: h, porosity: mask.fraction_true() },
-        lattice: LbmSettings::from(&params),
+        lattice: params,
         permeability: perm,
         timing_s: timing,
     };

@@ -1,7 +1,7 @@
 //! `poresph network`: extract a pore network from a segmented image and solve for
 //! permeability along the requested axes; print a summary, write JSON / Markdown / exports.
 
-use super::common::{parse_axes, InputArgs};
+use super::common::FlowImageArgs;
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -23,13 +23,8 @@ use std::time::Instant;
 /// Arguments of `poresph network`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Segmented image (raw + JSON sidecar, or as the input flags describe).
-    pub image: PathBuf,
     #[command(flatten)]
-    pub input: InputArgs,
-    /// Flow axis: x, y, z or all.
-    #[arg(long, default_value = "all")]
-    pub axis: String,
+    pub flow: FlowImageArgs,
     /// Dynamic viscosity in Pa·s (k does not depend on it; Q does). Default: water, 1.0e-3.
     #[arg(long, default_value_t = 1.0e-3)]
     pub viscosity: f64,
@@ -67,20 +62,20 @@ fn parse_model(s: &str) -> anyhow::Result<ConductanceModel> {
 
 /// Runs `poresph network`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
-    let axes = parse_axes(&args.axis).context("--axis")?;
+    let axes = args.flow.axes()?;
     let model = parse_model(&args.conductance).context("--conductance")?;
     anyhow::ensure!(
         args.viscosity.is_finite() && args.viscosity > 0.0,
         "--viscosity must be a positive value in Pa·s, got {}",
         args.viscosity
     );
-    let path = &args.image;
+    let path = &args.flow.image;
     let progress = Spinner::start(global, "reading image");
     let mut timing = BTreeMap::new();
     let t0 = Instant::now();
 
     let t = Instant::now();
-    let (mask, h) = args.input.read_pore_image(path)?;
+    let (mask, h) = args.flow.read()?;
     timing.insert("load".to_string(), t.elapsed().as_secs_f64());
 
     progress.stage("labels, distance transform, watershed, extraction");

@@ -1,7 +1,7 @@
 //! The report of `poresph lbm`: the lattice Boltzmann permeability per axis with the run's
 //! settings and convergence, as JSON and as a text summary.
 
-use poresph_lbm::{Lateral, LbmParams, LbmResult};
+use poresph_lbm::{LbmParams, LbmResult};
 use poresph_network::grid::Axis;
 use poresph_network::permeability::DARCY_M2;
 use serde::Serialize;
@@ -19,31 +19,6 @@ pub struct LbmImage {
     pub voxel_size_m: f64,
     /// Pore fraction of the image.
     pub porosity: f64,
-}
-
-/// The lattice settings (lattice units), echoed so a result can be reproduced.
-#[derive(Clone, Debug, Serialize)]
-pub struct LbmSettings {
-    /// Symmetric relaxation time τ⁺.
-    pub tau: f64,
-    /// Λ = (τ⁺ − ½)(τ⁻ − ½).
-    pub magic: f64,
-    /// Fluid layers before and after the image.
-    pub buffer: usize,
-    /// Faces parallel to the flow.
-    pub lateral: Lateral,
-    /// Body force per unit volume.
-    pub force: f64,
-    /// Relative change of k per check interval at which a run stops.
-    pub tolerance: f64,
-    /// Steps per check interval.
-    pub check_every: usize,
-}
-
-impl From<&LbmParams> for LbmSettings {
-    fn from(p: &LbmParams) -> Self {
-        LbmSettings { tau: p.tau, magic: p.magic, buffer: p.buffer, lateral: p.lateral, force: p.force, tolerance: p.tolerance, check_every: p.check_every }
-    }
 }
 
 /// One axis: k in SI and mD next to the lattice run's own record.
@@ -81,8 +56,8 @@ pub struct LbmReport {
     pub version: String,
     /// Input image.
     pub image: LbmImage,
-    /// Lattice settings.
-    pub lattice: LbmSettings,
+    /// Lattice settings (lattice units), echoed so a result can be reproduced.
+    pub lattice: LbmParams,
     /// Per requested axis.
     pub permeability: BTreeMap<Axis, LbmAxis>,
     /// Wall time per stage (s).
