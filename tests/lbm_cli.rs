@@ -24,7 +24,8 @@ fn json_report_gives_the_duct_permeability_in_si() {
     let dir = tempfile::tempdir().unwrap();
     let h = 2e-6;
     let raw = write_sample(dir.path(), "duct", [10, 10, 6], Some(h), duct);
-    let out = lbm(&[raw.to_str().unwrap(), "--axis", "x,y", "--buffer", "0", "--json", "-"]);
+    let prefix = dir.path().join("flow");
+    let out = lbm(&[raw.to_str().unwrap(), "--axis", "x,y", "--buffer", "0", "--json", "-", "--vtk", prefix.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["image"]["dims"], serde_json::json!([10, 10, 6]));
@@ -43,6 +44,10 @@ fn json_report_gives_the_duct_permeability_in_si() {
     let y = &v["permeability"]["y"];
     assert_eq!(y["run"]["percolating"], false);
     assert_eq!(y["m2"], 0.0);
+    // The flow field of the percolating axis, for ParaView; none for the sealed one.
+    let vti = std::fs::read(dir.path().join("flow_x.vti")).unwrap();
+    assert!(String::from_utf8_lossy(&vti[..400]).contains("WholeExtent=\"0 6 0 10 0 10\""));
+    assert!(!dir.path().join("flow_y.vti").exists());
 }
 
 #[test]

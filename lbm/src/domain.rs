@@ -50,6 +50,9 @@ pub struct Domain {
     pub src: Vec<u32>,
     /// Layer of each node along the flow axis, 0 … `buffer + len + buffer − 1`.
     pub layer: Vec<u32>,
+    /// Linear index (C order, x fastest) of each node's image voxel; `u32::MAX` for buffer
+    /// nodes.
+    pub voxel: Vec<u32>,
     /// Flow axis.
     pub axis: Axis,
     /// Buffer layers on each side of the image.
@@ -191,10 +194,18 @@ impl Domain {
         }
         let mut src = Vec::with_capacity(nodes * Q);
         let mut layer = Vec::with_capacity(nodes);
+        let mut voxel = Vec::with_capacity(nodes);
         for i in (0..lay.total()).filter(|&i| keep[i]) {
             let p = lay.coords(i);
             let n = id[i] as usize;
             layer.push(p[a] as u32);
+            voxel.push(if p[a] < buffer || p[a] >= buffer + len {
+                u32::MAX
+            } else {
+                let mut q = p;
+                q[a] -= buffer;
+                ((q[2] * img[1] + q[1]) * img[0] + q[0]) as u32
+            });
             for dir in 0..Q {
                 let from = match lay.source(p, dir) {
                     Some((s, j)) if keep[lay.lin(s)] => id[lay.lin(s)] as usize * Q + j,
@@ -203,6 +214,6 @@ impl Domain {
                 src.push(from as u32);
             }
         }
-        Ok(Domain { nodes, src, layer, axis, buffer, len, area, dropped, percolating })
+        Ok(Domain { nodes, src, layer, voxel, axis, buffer, len, area, dropped, percolating })
     }
 }

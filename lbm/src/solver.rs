@@ -54,11 +54,13 @@ pub struct LbmParams {
     pub check_every: usize,
     /// Give up (result marked not converged) after this many steps. Default 200 000.
     pub max_steps: usize,
+    /// Also return the flow field ([`LbmResult::field`]). Default false.
+    pub field: bool,
 }
 
 impl Default for LbmParams {
     fn default() -> Self {
-        LbmParams { tau: 0.8, magic: 3.0 / 16.0, buffer: 3, lateral: Lateral::Mirror, force: 1e-6, tolerance: 1e-6, check_every: 100, max_steps: 200_000 }
+        LbmParams { tau: 0.8, magic: 3.0 / 16.0, buffer: 3, lateral: Lateral::Mirror, force: 1e-6, tolerance: 1e-6, check_every: 100, max_steps: 200_000, field: false }
     }
 }
 
@@ -127,6 +129,12 @@ pub struct LbmResult {
     /// Largest |u| / c_s over the lattice at the end (the Mach number; the linear equilibrium
     /// has no inertia, but compressibility errors grow with it).
     pub max_mach: f64,
+    /// With [`LbmParams::field`]: per image voxel (C order, x fastest), the velocity per unit
+    /// driving, μ u L / Δp (voxel²; zero in solid and dropped voxels). It is Darcy's law
+    /// resolved in space: its flow-axis component averaged over the image is k, and times
+    /// (pressure gradient / viscosity) it is the velocity in m/s.
+    #[serde(skip)]
+    pub field: Option<Vec<[f32; 3]>>,
 }
 
 /// The relaxation rates and the per-direction force term of the image's nodes.
@@ -296,6 +304,7 @@ pub fn permeability(mask: &Grid<bool>, axis: Axis, params: &LbmParams, progress:
         darcy_velocity: 0.0,
         pressure_drop: 0.0,
         max_mach: 0.0,
+        field: None,
     };
     if !dom.percolating {
         return Ok(result);
@@ -332,5 +341,23 @@ pub fn permeability(mask: &Grid<bool>, axis: Axis, params: &LbmParams, progress:
         }
         k_prev = k;
     }
+    if params.field {
+        result.field = Some(flow_field(mask.dims().len(), &dom, &col, &f, params.viscosity() * dom.len as f64 / result.pressure_drop));
+    }
     Ok(result)
+}
+
+/// μ u L / Δp per image voxel, `scale` = ν L / Δp (see [`LbmResult::field`]).
+fn flow_field(voxels: usize, dom: &Domain, col: &Collision, f: &[f64], scale: f64) -> Vec<[f32; 3]> {
+    let (lo, hi) = (dom.buffer as u32, (dom.buffer + dom.len) as u32);
+    let mut out = vec![[0.0f32; 3]; voxels];
+    for n in 0..dom.nodes {
+        if dom.voxel[n] == u32::MAX {
+            continue;
+        }
+        // u = j / ρ₀ with ρ₀ = 1, as in the Darcy velocity q (the linear scheme's velocity).
+        let (_, j) = col.moments(&gather(dom, f, n), (lo..hi).contains(&dom.layer[n]));
+        out[dom.voxel[n] as usize] = j.map(|v| (v * scale) as f32);
+    }
+    out
 }

@@ -173,3 +173,19 @@ fn bad_parameters_and_all_solid_images_are_refused() {
         assert!(e.to_string().contains("invalid"), "{e}");
     }
 }
+
+/// The flow field is Darcy's law resolved in space: its flow-axis component averaged over the
+/// image is k (to f32 rounding), with buffers as well as without, and it vanishes in solid.
+#[test]
+fn flow_field_averages_to_the_permeability() {
+    let mask = grid(8, 10, 12, |z, y, x| (x * 5 + y * 3 + z * 7) % 9 > 2);
+    for buffer in [0, 3] {
+        let p = LbmParams { buffer, field: true, max_steps: 3000, ..LbmParams::default() };
+        let r = permeability(&mask, Axis::Y, &p, &mut |_| {}).unwrap();
+        let field = r.field.as_ref().expect("field requested");
+        assert_eq!(field.len(), mask.dims().len());
+        let mean = field.iter().map(|v| v[1] as f64).sum::<f64>() / field.len() as f64;
+        assert!((mean / r.k_voxel2 - 1.0).abs() < 1e-5, "buffer {buffer}: mean {mean}, k {}", r.k_voxel2);
+        assert!(mask.as_slice().iter().zip(field).all(|(&pore, v)| pore || *v == [0.0; 3]));
+    }
+}

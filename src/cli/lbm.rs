@@ -5,11 +5,12 @@ use super::common::FlowImageArgs;
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
+use crate::export::vtk::{DataArray, ImageData};
 use crate::report::lbm::{LbmAxis, LbmImage, LbmReport};
 use anyhow::Context;
 use poresph_lbm::{permeability, Lateral, LbmParams};
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Arguments of `poresph lbm`.
@@ -36,13 +37,25 @@ pub struct Args {
     /// Write the JSON report here ('-' = stdout instead of the text summary).
     #[arg(long)]
     pub json: Option<String>,
+    /// Write the flow field of each axis as VTK ImageData PREFIX_x.vti … for ParaView:
+    /// `darcy_field_m2` = μ u / (pressure gradient), whose flow-axis mean over the image is k.
+    #[arg(long, value_name = "PREFIX")]
+    pub vtk: Option<PathBuf>,
 }
 
 /// Runs `poresph lbm`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
     let lateral: Lateral = args.lateral.parse().map_err(anyhow::Error::msg).context("--lateral")?;
-    let params = LbmParams { tau: args.tau, buffer: args.buffer, lateral, tolerance: args.tolerance, max_steps: args.max_steps, ..LbmParams::default() };
+    let params = LbmParams {
+        tau: args.tau,
+        buffer: args.buffer,
+        lateral,
+        tolerance: args.tolerance,
+        max_steps: args.max_steps,
+        field: args.vtk.is_some(),
+        ..LbmParams::default()
+    };
     let path = &args.flow.image;
     let mut timing = BTreeMap::new();
     let t0 = Instant::now();
@@ -55,7 +68,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     for &axis in &axes {
         let t = Instant::now();
         progress.stage(format!("lattice Boltzmann along {axis}: building the lattice"));
-        let run = permeability(&mask, axis, &params, &mut |p| {
+        let mut run = permeability(&mask, axis, &params, &mut |p| {
             progress.stage(format!("lattice Boltzmann along {axis}: step {}, k = {:.4e} m², change {:.1e}", p.step, p.k_voxel2 * h * h, p.change));
         })
         .with_context(|| format!("{}: flow along {axis}", path.display()))?;
@@ -63,6 +76,10 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         timing.insert(format!("solve_{axis}"), secs);
         if !run.converged && !global.quiet {
             eprintln!("warning: {}: flow along {axis} not converged after {} steps (last change {:.1e}); raise --max-steps", path.display(), run.steps, run.change);
+        }
+        if let (Some(prefix), Some(field)) = (&args.vtk, run.field.take()) {
+            let path = PathBuf::from(format!("{}_{axis}.vti", prefix.display()));
+            flow_field_image(&field, dims, h).write(&path).with_context(|| format!("writing {}", path.display()))?;
         }
         perm.insert(axis, LbmAxis::new(run, h, dims, secs));
     }
@@ -82,4 +99,16 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         print!("{}", report.summary_text());
     }
     Ok(())
+}
+
+/// The flow field (voxel², see `LbmResult::field`) as VTK cells in m².
+fn flow_field_image(field: &[[f32; 3]], dims: [usize; 3], h: f64) -> ImageData {
+    let h2 = h * h;
+    let vectors: Vec<[f64; 3]> = field.iter().map(|v| v.map(|c| c as f64 * h2)).collect();
+    let magnitude = vectors.iter().map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()).collect();
+    ImageData {
+        cells: [dims[2], dims[1], dims[0]],
+        spacing_m: h,
+        cell_data: vec![DataArray::vector("darcy_field_m2", &vectors), DataArray::scalar("darcy_field_magnitude_m2", magnitude)],
+    }
 }

@@ -1,9 +1,11 @@
-//! VTK XML PolyData (`.vtp`) writer for ParaView: points, optional line cells, point and cell
-//! data arrays. Binary payload in one raw appended block (little-endian, 64-bit sizes), which
-//! ParaView reads directly; no compression.
+//! VTK XML writers for ParaView: PolyData (`.vtp`: points, optional line cells, point and cell
+//! data arrays) and ImageData (`.vti`: a voxel grid with one value per voxel). Binary payload
+//! in one raw appended block (little-endian, 64-bit sizes), which ParaView reads directly; no
+//! compression.
 //!
 //! Pore networks export pores as points and throats as lines; SPH exports particles as points
-//! (one vertex cell each, so ParaView draws them without a glyph filter).
+//! (one vertex cell each, so ParaView draws them without a glyph filter); flow fields on the
+//! voxels export as ImageData cells.
 
 use std::io::{self, Write};
 use std::path::Path;
@@ -113,16 +115,8 @@ impl PolyData {
     pub fn write_to(&self, w: &mut impl Write) -> io::Result<()> {
         let n = self.points.len();
         let (verts, lines) = if self.lines.is_empty() { (n, 0) } else { (0, self.lines.len()) };
-        let mut blocks: Vec<Vec<u8>> = Vec::new();
-        let mut offset = 0usize;
+        let mut blocks = Appended::default();
         let mut header = String::new();
-        let mut push_block = |bytes: Vec<u8>, blocks: &mut Vec<Vec<u8>>| {
-            let at = offset;
-            offset += 8 + bytes.len();
-            blocks.push(bytes);
-            at
-        };
-        let f64_bytes = |v: &mut dyn Iterator<Item = f64>| v.flat_map(f64::to_le_bytes).collect::<Vec<u8>>();
         let i64_bytes = |v: &mut dyn Iterator<Item = i64>| v.flat_map(i64::to_le_bytes).collect::<Vec<u8>>();
 
         header.push_str(&format!(
@@ -130,19 +124,16 @@ impl PolyData {
         ));
         header.push_str("      <PointData>\n");
         for a in &self.point_data {
-            let at = push_block(f64_bytes(&mut a.values.iter().copied()), &mut blocks);
-            header.push_str(&array_tag(&a.name, "Float64", a.components, at));
+            header.push_str(&blocks.array(a));
         }
         header.push_str("      </PointData>\n      <CellData>\n");
         if lines > 0 {
             for a in &self.cell_data {
-                let at = push_block(f64_bytes(&mut a.values.iter().copied()), &mut blocks);
-                header.push_str(&array_tag(&a.name, "Float64", a.components, at));
+                header.push_str(&blocks.array(a));
             }
         }
         header.push_str("      </CellData>\n      <Points>\n");
-        let at = push_block(f64_bytes(&mut self.points.iter().flatten().copied()), &mut blocks);
-        header.push_str(&array_tag("Points", "Float64", 3, at));
+        header.push_str(&blocks.array(&DataArray::vector("Points", &self.points)));
         header.push_str("      </Points>\n");
         let (conn, offs): (Vec<i64>, Vec<i64>) = if lines > 0 {
             (self.lines.iter().flatten().map(|&i| i as i64).collect(), (1..=lines as i64).map(|k| 2 * k).collect())
@@ -151,16 +142,86 @@ impl PolyData {
         };
         let section = if lines > 0 { "Lines" } else { "Verts" };
         header.push_str(&format!("      <{section}>\n"));
-        let at = push_block(i64_bytes(&mut conn.into_iter()), &mut blocks);
+        let at = blocks.push(i64_bytes(&mut conn.into_iter()));
         header.push_str(&array_tag("connectivity", "Int64", 1, at));
-        let at = push_block(i64_bytes(&mut offs.into_iter()), &mut blocks);
+        let at = blocks.push(i64_bytes(&mut offs.into_iter()));
         header.push_str(&array_tag("offsets", "Int64", 1, at));
         header.push_str(&format!("      </{section}>\n    </Piece>\n  </PolyData>\n"));
+        blocks.write_document(w, "PolyData", &header)
+    }
+}
 
-        w.write_all(b"<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n")?;
+/// A voxel grid with one tuple per voxel (VTK cells), for flow fields.
+#[derive(Clone, Debug)]
+pub struct ImageData {
+    /// Voxels `[nx, ny, nz]`.
+    pub cells: [usize; 3],
+    /// Voxel edge (m); the grid's corner sits at the origin.
+    pub spacing_m: f64,
+    /// Arrays with one tuple per voxel, x fastest (the order of `.raw` files).
+    pub cell_data: Vec<DataArray>,
+}
+
+impl ImageData {
+    /// Writes the `.vti` file at `path`.
+    pub fn write(&self, path: &Path) -> Result<(), VtkError> {
+        let n: usize = self.cells.iter().product();
+        for a in &self.cell_data {
+            if a.values.len() != a.components * n {
+                return Err(VtkError::ArrayLength { name: a.name.clone(), got: a.values.len(), expected: a.components * n });
+            }
+        }
+        let io_err = |error| VtkError::Io { path: path.display().to_string(), error };
+        let file = std::fs::File::create(path).map_err(io_err)?;
+        let mut w = io::BufWriter::new(file);
+        self.write_to(&mut w).map_err(io_err)?;
+        w.flush().map_err(io_err)
+    }
+
+    /// Writes the document to any writer.
+    pub fn write_to(&self, w: &mut impl Write) -> io::Result<()> {
+        let [nx, ny, nz] = self.cells;
+        let h = self.spacing_m;
+        let mut blocks = Appended::default();
+        let extent = format!("0 {nx} 0 {ny} 0 {nz}");
+        let mut header = format!(
+            "  <ImageData WholeExtent=\"{extent}\" Origin=\"0 0 0\" Spacing=\"{h:e} {h:e} {h:e}\">\n    <Piece Extent=\"{extent}\">\n      <CellData>\n"
+        );
+        for a in &self.cell_data {
+            header.push_str(&blocks.array(a));
+        }
+        header.push_str("      </CellData>\n    </Piece>\n  </ImageData>\n");
+        blocks.write_document(w, "ImageData", &header)
+    }
+}
+
+/// The appended binary section: blocks with their offsets, written after the XML header.
+#[derive(Default)]
+struct Appended {
+    blocks: Vec<Vec<u8>>,
+    offset: usize,
+}
+
+impl Appended {
+    /// Adds a block; returns its offset in the appended section.
+    fn push(&mut self, bytes: Vec<u8>) -> usize {
+        let at = self.offset;
+        self.offset += 8 + bytes.len();
+        self.blocks.push(bytes);
+        at
+    }
+
+    /// Adds a Float64 data array and returns its XML tag.
+    fn array(&mut self, a: &DataArray) -> String {
+        let at = self.push(a.values.iter().flat_map(|v| v.to_le_bytes()).collect());
+        array_tag(&a.name, "Float64", a.components, at)
+    }
+
+    fn write_document(&self, w: &mut impl Write, kind: &str, header: &str) -> io::Result<()> {
+        w.write_all(format!("<?xml version=\"1.0\"?>\n<VTKFile type=\"{kind}\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n").as_bytes())?;
         w.write_all(header.as_bytes())?;
         w.write_all(b"  <AppendedData encoding=\"raw\">\n   _")?;
-        for b in &blocks {
+        for b in &self.blocks {
             w.write_all(&(b.len() as u64).to_le_bytes())?;
             w.write_all(b)?;
         }
@@ -210,5 +271,19 @@ mod tests {
         p.cell_data.clear();
         p.lines.push([0, 5]);
         assert!(matches!(p.validate(), Err(VtkError::LineIndex { index: 5, .. })));
+    }
+
+    #[test]
+    fn image_data_has_one_tuple_per_voxel_and_refuses_short_arrays() {
+        let img = ImageData { cells: [3, 2, 1], spacing_m: 2e-6, cell_data: vec![DataArray::scalar("p_pa", vec![1.0; 6]), DataArray::vector("u", &[[0.0; 3]; 6])] };
+        let mut out = Vec::new();
+        img.write_to(&mut out).unwrap();
+        let text = String::from_utf8_lossy(&out);
+        assert!(text.contains("<ImageData WholeExtent=\"0 3 0 2 0 1\" Origin=\"0 0 0\" Spacing=\"2e-6 2e-6 2e-6\">"), "{text}");
+        // Scalar block: 8 + 48 bytes, so the vector starts at 56.
+        assert!(text.contains("Name=\"u\" NumberOfComponents=\"3\" format=\"appended\" offset=\"56\""));
+        let short = ImageData { cells: [3, 2, 1], spacing_m: 1.0, cell_data: vec![DataArray::scalar("p", vec![1.0; 5])] };
+        let dir = tempfile::tempdir().unwrap();
+        assert!(matches!(short.write(&dir.path().join("x.vti")), Err(VtkError::ArrayLength { expected: 6, got: 5, .. })));
     }
 }
