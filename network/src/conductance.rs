@@ -234,12 +234,16 @@ fn pore_side(net: &Network, pore: usize, axis: crate::grid::Axis, l: f64, sec: S
     let ap = net.pores.mean_section(pore, axis).max(a);
     let body = l.min(net.pores.inscribed_radius[pore]);
     let (ab, pb, sb) = magnified(a, p, s, ap);
-    let rho = (a / ap).sqrt();
-    let taper = match kind {
+    [(body, ab, pb, sb, xi), ((l - body) * neck_factor((a / ap).sqrt(), kind), a, p, s, xi)]
+}
+
+/// Resistance of a conical neck per unit length in units of its narrow end's (module docs):
+/// (1/l) ∫ (s_t/s(x))ⁿ dx for a linear size s from s_t/ρ to s_t, n = 4 hydraulic, 2 electrical.
+fn neck_factor(rho: f64, kind: Transport) -> f64 {
+    match kind {
         Transport::Hydraulic => rho * (1.0 + rho + rho * rho) / 3.0,
         Transport::Electrical => rho,
-    };
-    [(body, ab, pb, sb, xi), ((l - body) * taper, a, p, s, xi)]
+    }
 }
 
 /// Conductance of every throat conduit (voxel units: voxel³ hydraulic for μ = 1, voxel electrical).
@@ -285,6 +289,23 @@ mod tests {
         assert!((ConductanceModel::ShapeFactor.per_length(a, p, 0.0, 1.0) / hp - 1.0).abs() < 1e-12);
         // Seed with α = 1 is 8× HP on a circle (documented).
         assert!((ConductanceModel::Seed { alpha: SeedAlpha::Constant(1.0) }.per_length(a, p, 0.0, 1.0) / hp - 8.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn neck_factor_is_the_integral_over_the_cone() {
+        for rho in [1.0, 0.8, 0.5, 0.2] {
+            // Midpoint rule on the linear size s(x) = 1/ρ + (1 − 1/ρ) x over x ∈ [0, 1].
+            let n = 200_000;
+            let (mut hyd, mut el) = (0.0, 0.0);
+            for k in 0..n {
+                let x = (k as f64 + 0.5) / n as f64;
+                let size = 1.0 / rho + (1.0 - 1.0 / rho) * x;
+                hyd += size.powi(-4) / n as f64;
+                el += size.powi(-2) / n as f64;
+            }
+            assert!((neck_factor(rho, Transport::Hydraulic) / hyd - 1.0).abs() < 1e-8, "ρ = {rho}");
+            assert!((neck_factor(rho, Transport::Electrical) / el - 1.0).abs() < 1e-8, "ρ = {rho}");
+        }
     }
 
     #[test]
