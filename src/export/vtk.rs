@@ -104,11 +104,7 @@ impl PolyData {
     /// Writes the `.vtp` file at `path`.
     pub fn write(&self, path: &Path) -> Result<(), VtkError> {
         self.validate()?;
-        let io_err = |error| VtkError::Io { path: path.display().to_string(), error };
-        let file = std::fs::File::create(path).map_err(io_err)?;
-        let mut w = io::BufWriter::new(file);
-        self.write_to(&mut w).map_err(io_err)?;
-        w.flush().map_err(io_err)
+        write_file(path, |w| self.write_to(w))
     }
 
     /// Writes the document to any writer (used by `write` and by tests).
@@ -171,11 +167,7 @@ impl ImageData {
                 return Err(VtkError::ArrayLength { name: a.name.clone(), got: a.values.len(), expected: a.components * n });
             }
         }
-        let io_err = |error| VtkError::Io { path: path.display().to_string(), error };
-        let file = std::fs::File::create(path).map_err(io_err)?;
-        let mut w = io::BufWriter::new(file);
-        self.write_to(&mut w).map_err(io_err)?;
-        w.flush().map_err(io_err)
+        write_file(path, |w| self.write_to(w))
     }
 
     /// Writes the document to any writer.
@@ -227,6 +219,15 @@ impl Appended {
         }
         w.write_all(b"\n  </AppendedData>\n</VTKFile>\n")
     }
+}
+
+/// Creates `path` and writes a document into it through a buffer.
+fn write_file(path: &Path, write: impl FnOnce(&mut io::BufWriter<std::fs::File>) -> io::Result<()>) -> Result<(), VtkError> {
+    let io_err = |error| VtkError::Io { path: path.display().to_string(), error };
+    let file = std::fs::File::create(path).map_err(io_err)?;
+    let mut w = io::BufWriter::new(file);
+    write(&mut w).map_err(io_err)?;
+    w.flush().map_err(io_err)
 }
 
 fn array_tag(name: &str, ty: &str, components: usize, offset: usize) -> String {
