@@ -67,15 +67,6 @@ pub struct Domain {
     pub percolating: bool,
 }
 
-/// `[x, y, z]` position of an axis.
-fn xyz(axis: Axis) -> usize {
-    match axis {
-        Axis::X => 0,
-        Axis::Y => 1,
-        Axis::Z => 2,
-    }
-}
-
 /// The extended box (image plus buffers) before fluid nodes are numbered.
 struct Layout {
     /// Extents `[nx, ny, nz]` including the buffers.
@@ -154,7 +145,7 @@ impl Domain {
     /// (about 226 million fluid nodes).
     pub fn new(mask: &Grid<bool>, axis: Axis, buffer: usize, lateral: Lateral) -> Result<Domain, LbmError> {
         let d = mask.dims();
-        let a = xyz(axis);
+        let a = axis.xyz_index();
         let img = [d.nx, d.ny, d.nz];
         let mut ext = img;
         ext[a] += 2 * buffer;

@@ -152,11 +152,7 @@ impl Collision {
         let tau_minus = 0.5 + p.magic / (p.tau - 0.5);
         let w_minus = 1.0 / tau_minus;
         let mut force = [0.0; 3];
-        force[match axis {
-            Axis::X => 0,
-            Axis::Y => 1,
-            Axis::Z => 2,
-        }] = p.force;
+        force[axis.xyz_index()] = p.force;
         let mut force_term = [0.0; Q];
         for i in 0..Q {
             let cf: f64 = (0..3).map(|k| C[i][k] as f64 * force[k]).sum();
@@ -251,11 +247,7 @@ impl Tally {
 /// Moments of the state whose post-collision populations are `f`, reduced in a fixed chunk
 /// order (the result does not depend on the thread count).
 fn tally(dom: &Domain, col: &Collision, f: &[f64]) -> Tally {
-    let a = match dom.axis {
-        Axis::X => 0,
-        Axis::Y => 1,
-        Axis::Z => 2,
-    };
+    let a = dom.axis.xyz_index();
     let (lo, hi) = (dom.buffer as u32, (dom.buffer + dom.len) as u32);
     let (before, after) = (lo.wrapping_sub(1), hi);
     let parts: Vec<Tally> = (0..dom.nodes.div_ceil(CHUNK))

@@ -25,12 +25,12 @@ pub struct Faces(pub u8);
 impl Faces {
     /// Bit of the low (index 0) face normal to `axis`.
     pub fn low(axis: Axis) -> u8 {
-        1 << (2 * axis_bit(axis))
+        1 << (2 * axis.xyz_index())
     }
 
     /// Bit of the high (index n−1) face normal to `axis`.
     pub fn high(axis: Axis) -> u8 {
-        1 << (2 * axis_bit(axis) + 1)
+        1 << (2 * axis.xyz_index() + 1)
     }
 
     /// Touches both faces normal to `axis`.
@@ -42,14 +42,6 @@ impl Faces {
     /// Touches no face.
     pub fn is_empty(self) -> bool {
         self.0 == 0
-    }
-}
-
-fn axis_bit(axis: Axis) -> u32 {
-    match axis {
-        Axis::X => 0,
-        Axis::Y => 1,
-        Axis::Z => 2,
     }
 }
 
@@ -147,7 +139,7 @@ pub struct Classification {
 impl Classification {
     /// Totals of the components percolating along `axis`.
     pub fn percolating_along(&self, axis: Axis) -> &ClassTotals {
-        &self.percolating[axis_bit(axis) as usize]
+        &self.percolating[axis.xyz_index()]
     }
 }
 
@@ -162,7 +154,7 @@ pub fn classify(labels: &Labels, connectivity: Connectivity) -> Classification {
         phase.add(c);
         for axis in Axis::ALL {
             if c.faces.spans(axis) {
-                percolating[axis_bit(axis) as usize].add(c);
+                percolating[axis.xyz_index()].add(c);
             }
         }
         match c.class() {

@@ -32,6 +32,15 @@ impl Axis {
         }
     }
 
+    /// Position of this axis in an `[x, y, z]` array (coordinates, lattice velocities).
+    pub fn xyz_index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+
     /// Lower-case name, `"x"`, `"y"` or `"z"`.
     pub fn name(self) -> &'static str {
         match self {

@@ -34,12 +34,7 @@ pub struct Face {
 impl Face {
     /// Bit of this face in [`Pores::faces`]: x−, x+, y−, y+, z−, z+ = bits 0..6.
     pub fn bit(self) -> u8 {
-        let a = match self.axis {
-            Axis::X => 0,
-            Axis::Y => 1,
-            Axis::Z => 2,
-        };
-        1 << (2 * a + self.high as u8)
+        1 << (2 * self.axis.xyz_index() as u8 + self.high as u8)
     }
 
     /// Name such as `x-` or `z+`.
@@ -78,7 +73,7 @@ impl Pores {
     }
     /// Mean cross-section of pore `p` normal to `axis`: volume / extent (voxel²).
     pub fn mean_section(&self, p: usize, axis: Axis) -> f64 {
-        self.volume[p] / self.extent[p][axis_slot(axis)]
+        self.volume[p] / self.extent[p][axis.xyz_index()]
     }
 }
 
@@ -163,15 +158,6 @@ pub fn extract(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> Network 
     let contacts = pores::face_contacts(mask, regions, &pores);
     let throats = throats::measure(mask, dt, regions, &pores);
     Network { dims: mask.dims(), pores, throats, contacts }
-}
-
-/// Slot of `axis` in an `[x, y, z]` array.
-pub(crate) fn axis_slot(axis: Axis) -> usize {
-    match axis {
-        Axis::X => 0,
-        Axis::Y => 1,
-        Axis::Z => 2,
-    }
 }
 
 /// Section of `cells` (voxel linear indices, all at the same depth or not) projected along

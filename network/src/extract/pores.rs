@@ -1,6 +1,6 @@
 //! Pore-body geometry and pore–face contacts, one pass over the region grid.
 
-use super::{axis_slot, project_section, section_shape, Face, FaceContact, Pores};
+use super::{project_section, section_shape, Face, FaceContact, Pores};
 use crate::grid::{Axis, Grid};
 use crate::watershed::Regions;
 use rayon::prelude::*;
@@ -128,7 +128,7 @@ pub(super) fn face_contacts(mask: &Grid<bool>, regions: &Regions, pores: &Pores)
             let (axis, n_axis) = (face.axis, d.extent(face.axis));
             let sec = project_section(mask, axis, idx);
             let plane = if face.high { n_axis as f64 - 0.5 } else { -0.5 };
-            let c = pores.centroid[*pore as usize][axis_slot(axis)];
+            let c = pores.centroid[*pore as usize][axis.xyz_index()];
             FaceContact {
                 pore: *pore,
                 face: *face,
