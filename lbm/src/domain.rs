@@ -115,9 +115,9 @@ impl Layout {
         self.fluid[self.lin(s)].then(|| (s, reflected(i, flip)))
     }
 
-    /// Breadth-first search over D3Q19 links from the nodes `start` selects, through nodes
-    /// `allowed` admits along links `link(from, to)` admits; returns the visited set.
-    fn reach(&self, start: impl Fn([usize; 3]) -> bool, allowed: impl Fn(usize, [usize; 3], [usize; 3]) -> bool) -> Vec<bool> {
+    /// Breadth-first search over D3Q19 links from the fluid nodes `start` selects, following
+    /// the links `step(from, to)` admits; returns the visited set.
+    fn reach(&self, start: impl Fn([usize; 3]) -> bool, step: impl Fn([usize; 3], [usize; 3]) -> bool) -> Vec<bool> {
         let mut seen = vec![false; self.total()];
         let mut queue: VecDeque<usize> = (0..self.total()).filter(|&i| self.fluid[i] && start(self.coords(i))).collect();
         for &i in &queue {
@@ -128,7 +128,7 @@ impl Layout {
             for dir in 1..Q {
                 if let Some((s, _)) = self.source(p, dir) {
                     let j = self.lin(s);
-                    if !seen[j] && allowed(j, p, s) {
+                    if !seen[j] && step(p, s) {
                         seen[j] = true;
                         queue.push_back(j);
                     }
@@ -165,11 +165,11 @@ impl Domain {
 
         // Keep what the first lattice layer reaches; with a buffer that is everything linked
         // to either face.
-        let keep = lay.reach(|p| p[a] == 0, |_, _, _| true);
+        let keep = lay.reach(|p| p[a] == 0, |_, _| true);
         let dropped = (0..lay.total()).filter(|&i| lay.fluid[i] && !keep[i]).count();
         // Inlet face to outlet face inside the image: no wrap-around step, no buffer node.
         let inside = |p: [usize; 3]| p[a] >= buffer && p[a] < buffer + len;
-        let through = lay.reach(|p| p[a] == buffer, |_, p, s| inside(s) && (p[a] as i64 - s[a] as i64).abs() <= 1);
+        let through = lay.reach(|p| p[a] == buffer, |p, s| inside(s) && (p[a] as i64 - s[a] as i64).abs() <= 1);
         let percolating = (0..lay.total()).any(|i| through[i] && lay.coords(i)[a] == buffer + len - 1);
 
         let mut id = vec![u32::MAX; lay.total()];
