@@ -32,6 +32,10 @@
 //!
 //! Electrical (formation factor) conductance per unit length is the segment area A
 //! (unit fluid conductivity).
+//!
+//! [`ConductanceModel::VoxelStokesFloor`] caps each hydraulic conduit at the lubrication
+//! floor of its pores' voxel layers ([`layers`](crate::extract::layers)), where the cone neck
+//! above is too short for a gap that opens slowly.
 
 use crate::extract::{FaceContact, Network};
 use std::sync::Arc;
@@ -42,6 +46,16 @@ pub enum ConductanceModel {
     /// Default. ∫w dA of ∇²w = −1 solved on the voxel section itself (walls where the voxel
     /// across is solid): the exact Stokes conductance of the voxelised cross-section.
     VoxelStokes,
+    /// `VoxelStokes` with every conduit's hydraulic conductance capped at its layer floor,
+    /// 1 / Σ Δx/S over the exact sections of its pores' voxel layers
+    /// ([`layers`](crate::extract::layers), a lower bound on a channel's resistance): the
+    /// cure for conduits whose throat opens slowly (dense cylinder arrays across: +29 / +44
+    /// / +66 % → +2 / +9 / +6 % of the direct solve; Leopard y +32 → +4.5 %; BENCHMARKS.md,
+    /// "The layer floor"). It costs a section solve per layer, 0.9 s (+25 % wall time) on
+    /// blobs 256³, which the 10× speed floor against SNOW2 + OpenPNM cannot absorb on every
+    /// machine, so it is not the default. Needs [`add_layer_floors`](crate::extract::add_layer_floors)
+    /// after extraction; without it no conduit is capped.
+    VoxelStokesFloor,
     /// Hagen–Poiseuille on the cylinder of equal area: g′ = π r⁴/8 = A²/(8π).
     HagenPoiseuille,
     /// Patzek & Silin 2001 / Valvatne & Blunt 2004: g′ = κ A² G with G = A/P² and
@@ -131,6 +145,7 @@ impl std::str::FromStr for ConductanceModel {
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s {
             "voxel-stokes" => Ok(ConductanceModel::VoxelStokes),
+            "voxel-stokes-floor" => Ok(ConductanceModel::VoxelStokesFloor),
             "hagen-poiseuille" => Ok(ConductanceModel::HagenPoiseuille),
             "shape-factor" => Ok(ConductanceModel::ShapeFactor),
             "seed" => Ok(ConductanceModel::Seed { alpha: SeedAlpha::Constant(1.0) }),
@@ -140,7 +155,7 @@ impl std::str::FromStr for ConductanceModel {
                     _ => Err(format!("seed:ALPHA needs a positive finite number α, got '{a}'")),
                 },
                 None => Err(format!(
-                    "unknown conductance model '{other}' (expected voxel-stokes, hagen-poiseuille, shape-factor, seed, seed:ALPHA or seed-table:FILE)"
+                    "unknown conductance model '{other}' (expected voxel-stokes, voxel-stokes-floor, hagen-poiseuille, shape-factor, seed, seed:ALPHA or seed-table:FILE)"
                 )),
             },
         }
@@ -152,6 +167,7 @@ impl ConductanceModel {
     pub fn name(&self) -> String {
         match self {
             ConductanceModel::VoxelStokes => "voxel-stokes".into(),
+            ConductanceModel::VoxelStokesFloor => "voxel-stokes-floor".into(),
             ConductanceModel::HagenPoiseuille => "hagen-poiseuille".into(),
             ConductanceModel::ShapeFactor => "shape-factor".into(),
             ConductanceModel::Seed { alpha: SeedAlpha::Constant(a) } => format!("seed:{a}"),
@@ -167,7 +183,7 @@ impl ConductanceModel {
             return 0.0;
         }
         match self {
-            ConductanceModel::VoxelStokes => stokes,
+            ConductanceModel::VoxelStokes | ConductanceModel::VoxelStokesFloor => stokes,
             ConductanceModel::HagenPoiseuille => a * a / (8.0 * PI),
             ConductanceModel::ShapeFactor => {
                 let g = a / (p * p);
@@ -276,7 +292,7 @@ pub fn throat_conductances(net: &Network, model: &ConductanceModel, kind: Transp
             let [l1, lt, l2] = t.conduit_lengths[i];
             let [b1, n1] = pore_side(net, p1 as usize, t.axis[i], l1, sec, SideEnd::Throat, kind);
             let [b2, n2] = pore_side(net, p2 as usize, t.axis[i], l2, sec, SideEnd::Throat, kind);
-            series(model, kind, &[b1, n1, (lt, sec.0, sec.1, sec.2, sec.3), n2, b2])
+            capped(series(model, kind, &[b1, n1, (lt, sec.0, sec.1, sec.2, sec.3), n2, b2]), t.layer_resistance.get(i), model, kind)
         })
         .collect()
 }
@@ -291,7 +307,17 @@ pub fn contact_conductance(net: &Network, c: &FaceContact, model: &ConductanceMo
     let sec = (c.area, c.perimeter, c.stokes, c.xi);
     // A pore whose centroid lies in the face layer still has the half voxel to cross.
     let [body, neck] = pore_side(net, c.pore as usize, c.face.axis, (c.length - 0.5).max(0.0), sec, SideEnd::Face, kind);
-    series(model, kind, &[body, neck, (0.5, c.area, c.perimeter, c.stokes, c.xi)])
+    capped(series(model, kind, &[body, neck, (0.5, c.area, c.perimeter, c.stokes, c.xi)]), Some(&c.layer_resistance), model, kind)
+}
+
+/// Hydraulic conductance `g` capped at 1/R for [`ConductanceModel::VoxelStokesFloor`], R the
+/// conduit's layer floor (absent or 0: no floor); every other model and the electrical
+/// conductance as they are.
+fn capped(g: f64, floor: Option<&f64>, model: &ConductanceModel, kind: Transport) -> f64 {
+    match floor {
+        Some(&r) if kind == Transport::Hydraulic && *model == ConductanceModel::VoxelStokesFloor && r > 0.0 => g.min(1.0 / r),
+        _ => g,
+    }
 }
 
 #[cfg(test)]
@@ -338,6 +364,9 @@ mod tests {
     fn parses_names() {
         assert_eq!("seed:0.125".parse::<ConductanceModel>().unwrap(), ConductanceModel::Seed { alpha: SeedAlpha::Constant(0.125) });
         assert!("poiseuille".parse::<ConductanceModel>().is_err());
+        let floor = "voxel-stokes-floor".parse::<ConductanceModel>().unwrap();
+        assert_eq!(floor, ConductanceModel::VoxelStokesFloor);
+        assert_eq!(floor.name(), "voxel-stokes-floor");
         // Regression: a bad α was reported as an unknown model name.
         for bad in ["seed:nan", "seed:-1", "seed:0", "seed:x"] {
             let e = bad.parse::<ConductanceModel>().unwrap_err();

@@ -43,7 +43,7 @@ fn check(c_nominal: f64, l: usize, tol: f64) {
     let err = r.m2 / k_exact - 1.0;
     eprintln!("SC c = {c_nominal} (voxelised {c:.4}), L = {l}: k/L² = {:.5}, Zick–Homsy {:.5}, error {:+.2} %",
         r.m2 / (l * l) as f64, k_exact / (l * l) as f64, 100.0 * err);
-    for m in [ConductanceModel::HagenPoiseuille, ConductanceModel::ShapeFactor] {
+    for m in [ConductanceModel::VoxelStokesFloor, ConductanceModel::HagenPoiseuille, ConductanceModel::ShapeFactor] {
         let k = k_voxel(&mask, Axis::X, m.clone()).m2;
         eprintln!("    {}: error {:+.2} %", m.name(), 100.0 * (k / k_exact - 1.0));
     }

@@ -5,7 +5,7 @@
 mod common;
 use common::*;
 use poresph_network::conductance::ConductanceModel;
-use poresph_network::extract::extract;
+use poresph_network::extract::{add_layer_floors, extract};
 use poresph_network::distance_transform::distance_transform;
 use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::{permeability, FlowParams};
@@ -121,4 +121,41 @@ fn tube_cut_into_many_regions_adds_resistances_exactly() {
     let whole = k_voxel(&mask, Axis::Z, ConductanceModel::VoxelStokes);
     // Same section solves on planar sections → agreement to round-off.
     assert!((split.m2 / whole.m2 - 1.0).abs() < 1e-9, "{} vs {}", split.m2, whole.m2);
+    // A uniform channel has no neck: no side narrows below the pore's mean section, so the
+    // layer-floor model leaves every conduit as it is.
+    let mut net = net;
+    add_layer_floors(&mut net, &mask, &regions);
+    assert!(net.throats.layer_resistance.iter().all(|&r| r == 0.0));
+    let floored = FlowParams { model: ConductanceModel::VoxelStokesFloor, ..p };
+    assert_eq!(permeability(&net, Axis::Z, &floored).unwrap().m2, split.m2);
+}
+
+#[test]
+fn slit_with_a_neck_gets_the_lubrication_sum_of_its_layers() {
+    // A slit between walls in y, 4 voxels deep in z (image faces, free-slip), 8 voxels wide
+    // except a 4-wide neck at x = 9, 10; two regions split at x = 10. Every layer is a plane
+    // Poiseuille slab, S = 4 g³/12, so the floor is Σ Δx/S from each centroid (x = 4.263 and
+    // 14.737) to the interface (9.5): 2 (4.237/S₈ + 1/S₄) exactly. The one-level layer solve
+    // lies above S by 2/n² (n = 16 and 8 fine cells across: 0.8 and 3.1 %), so the floor may
+    // fall short of the exact sum by that much but never exceed it.
+    let (nx, ny, nz) = (20, 12, 4);
+    let gap = |x: usize| if x == 9 || x == 10 { 4 } else { 8 };
+    let mask = Grid::from_fn(dims(nz, ny, nx), |_, y, x| {
+        let lo = (ny - gap(x)) / 2;
+        (lo..lo + gap(x)).contains(&y)
+    });
+    let regions = Regions {
+        grid: Grid::from_fn(mask.dims(), |z, y, x| if *mask.get(z, y, x) { 1 + (x >= 10) as u32 } else { 0 }),
+        count: 2,
+    };
+    let dt = distance_transform(&mask);
+    let mut net = extract(&mask, &dt, &regions);
+    add_layer_floors(&mut net, &mask, &regions);
+    let slab = |g: f64| nz as f64 * g.powi(3) / 12.0;
+    let c = net.pores.centroid[0][0];
+    assert!((c - 1296.0 / 304.0).abs() < 1e-12, "centroid {c}");
+    let exact = 2.0 * ((4.5 - c + 4.0) / slab(8.0) + 1.0 / slab(4.0));
+    let floor = net.throats.layer_resistance[0];
+    eprintln!("neck floor {floor:.6} against the exact layer sum {exact:.6}");
+    assert!(floor <= exact && floor > 0.97 * exact, "{floor} vs {exact}");
 }

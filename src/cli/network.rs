@@ -11,8 +11,9 @@ use crate::report::plots::histogram_png;
 use anyhow::Context;
 use crate::io::alpha_table::read_alpha_table;
 use poresph_network::conductance::{ConductanceModel, SeedAlpha};
+use poresph_network::extract::add_layer_floors;
 use poresph_network::permeability::{permeability, FlowParams};
-use poresph_network::pipeline::extract_network;
+use poresph_network::pipeline::extract_network_and_regions;
 use poresph_network::solve::SolveParams;
 use poresph_network::validity::caveats;
 use poresph_network::watershed::WatershedParams;
@@ -29,8 +30,9 @@ pub struct Args {
     /// Dynamic viscosity in Pa·s (k does not depend on it; Q does). Default: water, 1.0e-3.
     #[arg(allow_hyphen_values = true, long, default_value_t = 1.0e-3)]
     pub viscosity: f64,
-    /// Conduit model: voxel-stokes (default), hagen-poiseuille, shape-factor, seed, seed:ALPHA,
-    /// or seed-table:FILE (α(ξ) from a CSV of 'xi,alpha' lines; ξ = θ^(1/3)/γ^(1/2) with θ the
+    /// Conduit model: voxel-stokes (default), voxel-stokes-floor (each conduit capped at the
+    /// lubrication floor of its pores' voxel layers: closer on slowly opening gaps, ~20 % more
+    /// time), hagen-poiseuille, shape-factor, seed, seed:ALPHA, or seed-table:FILE (α(ξ) from a CSV of 'xi,alpha' lines; ξ = θ^(1/3)/γ^(1/2) with θ the
     /// section's convexity and γ its elongation, see the docs of
     /// poresph_network::extract::section_shape).
     #[arg(long, default_value = "voxel-stokes")]
@@ -80,10 +82,17 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     timing.insert("load".to_string(), t.elapsed().as_secs_f64());
 
     progress.stage("labels, distance transform, watershed, extraction");
-    let ex = extract_network(&mask, &WatershedParams::default()).with_context(|| format!("{}", path.display()))?;
+    let (mut ex, regions) = extract_network_and_regions(&mask, &WatershedParams::default()).with_context(|| format!("{}", path.display()))?;
     for (k, v) in &ex.timing_s {
         timing.insert(k.to_string(), *v);
     }
+    if model == ConductanceModel::VoxelStokesFloor {
+        progress.stage("layer floors");
+        let t = Instant::now();
+        add_layer_floors(&mut ex.network, &mask, &regions);
+        timing.insert("layer_floors".to_string(), t.elapsed().as_secs_f64());
+    }
+    drop(regions);
     let net = &ex.network;
     if let ConductanceModel::Seed { alpha: SeedAlpha::Table(table) } = &model {
         let xis = net.throats.xi.iter().copied().chain(net.contacts.iter().map(|c| c.xi));

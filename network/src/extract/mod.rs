@@ -14,6 +14,7 @@
 //! is split where its own voxels meet only at edges or corners,
 //! [`face_split`](crate::face_split), before it becomes a pore.)
 
+pub mod layers;
 mod pores;
 pub mod section;
 pub mod section_shape;
@@ -62,6 +63,8 @@ pub struct Pores {
     pub faces: Vec<u8>,
     /// Extent `[x, y, z]` of the pore's bounding box (voxels).
     pub extent: Vec<[f64; 3]>,
+    /// Lowest voxel coordinate `[x, y, z]` of the pore's bounding box.
+    pub lower: Vec<[usize; 3]>,
 }
 
 impl Pores {
@@ -105,6 +108,10 @@ pub struct Throats {
     pub stokes: Vec<f64>,
     /// Shape parameter ξ = θ^(1/3)/γ^(1/2) of the section, see [`section_shape`].
     pub xi: Vec<f64>,
+    /// Lubrication resistance Σ Δx / S of the conduit's own voxel layers (voxel⁻³, μ = 1),
+    /// a floor under the conduit's resistance; 0 where every layer has a wall-free piece. See
+    /// [`layers`]; empty until [`add_layer_floors`].
+    pub layer_resistance: Vec<f64>,
 }
 
 impl Throats {
@@ -139,6 +146,9 @@ pub struct FaceContact {
     pub xi: f64,
     /// Distance from the pore centroid to the face plane along its normal (voxels).
     pub length: f64,
+    /// Lubrication resistance of the pore's layers from its centroid to the face (voxel⁻³,
+    /// μ = 1), as [`Throats::layer_resistance`]; 0 until [`add_layer_floors`].
+    pub layer_resistance: f64,
 }
 
 /// The extracted pore network (voxel units; see module docs).
@@ -160,6 +170,18 @@ pub fn extract(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> Network 
     let contacts = pores::face_contacts(mask, regions, &pores);
     let throats = throats::measure(mask, dt, regions, &pores);
     Network { dims: mask.dims(), pores, throats, contacts }
+}
+
+/// Fills [`Throats::layer_resistance`] and [`FaceContact::layer_resistance`] of `net`, the
+/// network [`extract`] built from `mask` and `regions` (see [`layers`]); the floors
+/// [`ConductanceModel::VoxelStokesFloor`](crate::conductance::ConductanceModel::VoxelStokesFloor)
+/// caps conduits at.
+pub fn add_layer_floors(net: &mut Network, mask: &Grid<bool>, regions: &Regions) {
+    let (throat_r, contact_r) = layers::conduit_resistances(mask, regions, &net.pores, &net.throats, &net.contacts);
+    net.throats.layer_resistance = throat_r;
+    for (c, r) in net.contacts.iter_mut().zip(contact_r) {
+        c.layer_resistance = r;
+    }
 }
 
 /// Section of `cells` (voxel linear indices, all at the same depth or not) projected along

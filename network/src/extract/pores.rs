@@ -98,6 +98,7 @@ pub(super) fn measure(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> P
         p.surface_area.push(a.surface as f64);
         p.faces.push(a.faces);
         p.extent.push([0, 1, 2].map(|k| (a.hi[k] + 1 - a.lo[k]) as f64));
+        p.lower.push(a.lo);
     }
     p
 }
@@ -137,6 +138,7 @@ pub(super) fn face_contacts(mask: &Grid<bool>, regions: &Regions, pores: &Pores)
                 stokes: sec.stokes_conductance(),
                 xi: section_shape::xi(&sec),
                 length: (plane - c).abs(),
+                layer_resistance: 0.0,
             }
         })
         .collect()

@@ -29,6 +29,10 @@
 
 use super::section_solve::FineGrid;
 
+/// Fine cells a layer solve puts across the layer's narrowest width, see
+/// [`Section::layer_conductance`].
+const LAYER_CELLS_ACROSS: f64 = 8.0;
+
 /// A planar voxel section: cells `(u, v)` and, per cell, which of its four edges are walls.
 #[derive(Clone, Debug, Default)]
 pub struct Section {
@@ -129,6 +133,50 @@ impl Section {
         let q1 = self.solve_refined(m);
         let q2 = self.solve_refined(2 * m);
         ((4.0 * q2 - q1) / 3.0).max(0.0)
+    }
+
+    /// ∫ w dA (voxel⁴) of the section as one slice of a lubrication bound
+    /// ([`layers`](super::layers)): open edges free-slip and unbounded (no
+    /// [`Section::open_edge_bound`]: the bound must not be tightened by a guess), +∞ when the
+    /// section has no wall or a 4-connected piece without one (that slice resists nothing).
+    /// One refinement level with at least 8 fine cells across the
+    /// section's width, taken as the lesser of √A and 2 (d + 1) voxels (d the most steps any
+    /// cell lies from a walled one), m ≤ 8. The cell-centred scheme converges to the exact
+    /// value from above (tests), so the one-level value errs on the bound's weak side:
+    /// +5.9 % on a one-voxel square, +2 / n² on a slit n fine cells across (3 % at 8).
+    pub fn layer_conductance(&self) -> f64 {
+        let Some(d) = self.steps_to_walls() else {
+            return f64::INFINITY;
+        };
+        let across = 2.0 * (d as f64 + 1.0);
+        let m = (LAYER_CELLS_ACROSS / across.min(self.area().sqrt())).ceil() as usize;
+        self.solve_refined(m.clamp(1, 8))
+    }
+
+    /// The most 4-connected steps any cell lies from a cell with a wall edge; `None` when
+    /// the section is empty, has no wall, or has a piece without one.
+    fn steps_to_walls(&self) -> Option<u32> {
+        let map = CellMap::new(&self.cells);
+        let mut dist = vec![u32::MAX; self.cells.len()];
+        let mut queue: Vec<usize> = (0..self.cells.len()).filter(|&k| self.walls[k].iter().any(|&w| w)).collect();
+        for &k in &queue {
+            dist[k] = 0;
+        }
+        let mut head = 0;
+        while head < queue.len() {
+            let k = queue[head];
+            head += 1;
+            let (u, v) = self.cells[k];
+            for (a, b) in [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)] {
+                if let Some(j) = map.get(a, b) {
+                    if dist[j] == u32::MAX {
+                        dist[j] = dist[k] + 1;
+                        queue.push(j);
+                    }
+                }
+            }
+        }
+        (!queue.is_empty() && queue.len() == self.cells.len()).then(|| dist[queue[queue.len() - 1]])
     }
 
     /// True when some 4-connected piece of the section has no wall edge (and the section has
@@ -263,6 +311,45 @@ mod tests {
             let exact = 0.0351442537 * (s as f64).powi(4);
             assert!((q / exact - 1.0).abs() < 1e-3, "s = {s}: {q} vs {exact}");
         }
+    }
+
+    #[test]
+    fn layer_conductance_lies_above_the_extrapolated_value() {
+        // The one-level slice value must not undercut the throat's extrapolated one, or a
+        // uniform channel would be capped below its own sections. Square ducts against the
+        // series solution (measured +5.9 % at s = 1 and 2, +3.8…4.7 % at 3…9: the 6 % is the
+        // weakest the floor is allowed to be on a square), and a staircase disc R = 6 at
+        // m = 1 against the two-level value (+8.6 %, the mirror ghosts on a staircase).
+        for s in [1, 2, 3, 5, 9] {
+            let q = square(s).layer_conductance();
+            let exact = 0.0351442537 * (s as f64).powi(4);
+            assert!(q >= exact && q < 1.06 * exact, "s = {s}: {q} vs {exact}");
+        }
+        let mut disc = Section::default();
+        let inside = |u: i32, v: i32| (u * u + v * v) as f64 <= 36.0;
+        for u in -6..=6 {
+            for v in -6..=6 {
+                if inside(u, v) {
+                    disc.cells.push((u, v));
+                    disc.walls.push([!inside(u - 1, v), !inside(u + 1, v), !inside(u, v - 1), !inside(u, v + 1)]);
+                }
+            }
+        }
+        let (one, two) = (disc.layer_conductance(), disc.stokes_conductance());
+        assert!(one >= two && one < 1.10 * two, "disc: {one} vs {two}");
+        // An open slab is plane Poiseuille (no circle bound) up to the one level's error,
+        // +2/n² for n = 12 fine cells across (m = 2), and a wall-free piece resists nothing.
+        let mut slab = Section::default();
+        for u in 0..5 {
+            for v in 0..6 {
+                slab.cells.push((u, v));
+                slab.walls.push([false, false, v == 0, v == 5]);
+            }
+        }
+        let plane = 5.0 * 216.0 / 12.0;
+        assert!(slab.layer_conductance() >= plane && slab.layer_conductance() < (1.0 + 2.0 / 144.0 + 1e-9) * plane);
+        slab.walls.iter_mut().for_each(|w| *w = [false; 4]);
+        assert_eq!(slab.layer_conductance(), f64::INFINITY);
     }
 
     #[test]
