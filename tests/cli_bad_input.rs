@@ -272,13 +272,14 @@ fn lbm_refuses_huge_buffers_degenerate_tau_and_unbounded_flow() {
 
 /// `poresph compare` passes its direct-solve settings to the lattice Boltzmann checks: a
 /// negative tolerance (accepted as a value, not taken for a flag) or no steps are refused,
-/// naming the file.
+/// naming the file; so is an unknown network model.
 #[test]
 fn compare_refuses_bad_direct_solve_settings() {
     let dir = tempfile::tempdir().unwrap();
     let channel = common::write_sample(dir.path(), "channel", [3, 3, 6], Some(1e-6), |z, y, _| z == 1 && y == 1);
     fails(&["compare", s(&channel), "--axis", "x", "--tolerance", "-1"], &["channel.raw", "tolerance must be finite and > 0, got -1"]);
     fails(&["compare", s(&channel), "--axis", "x", "--max-steps", "0"], &["channel.raw", "max_steps"]);
+    fails(&["compare", s(&channel), "--conductance", "poiseuille"], &["--conductance", "unknown conductance model 'poiseuille'"]);
     let solid = common::write_sample(dir.path(), "solid", [3, 3, 6], Some(1e-6), |_, _, _| false);
     fails(&["compare", s(&solid)], &["solid.raw"]);
 }

@@ -2,9 +2,12 @@
 
 use anyhow::Context;
 use clap::Args as ClapArgs;
+use crate::io::alpha_table::read_alpha_table;
+use poresph_network::conductance::{ConductanceModel, SeedAlpha};
 use poresph_network::grid::{Axis, Grid};
 use std::io::IsTerminal;
 use std::path::Path;
+use std::sync::Arc;
 
 /// Largest `--threads`: more than the cores of any machine this runs on, and far beyond it a
 /// pool only costs start-up time (4000 threads took 27 s to run `info` on a 1 kB file, 100 000
@@ -143,4 +146,13 @@ impl FlowImageArgs {
     pub fn read(&self) -> anyhow::Result<(Grid<bool>, f64)> {
         self.input.read_pore_image(&self.image)
     }
+}
+
+/// `--conductance`: a model name, or `seed-table:FILE` whose α(ξ) table is read here.
+pub fn parse_model(s: &str) -> anyhow::Result<ConductanceModel> {
+    if let Some(file) = s.strip_prefix("seed-table:") {
+        let table = read_alpha_table(Path::new(file)).map_err(anyhow::Error::msg)?;
+        return Ok(ConductanceModel::Seed { alpha: SeedAlpha::Table(Arc::new(table)) });
+    }
+    s.parse().map_err(anyhow::Error::msg)
 }

@@ -3,7 +3,7 @@
 //! against its run time, and throat by throat how the network's conductances compare with
 //! the ones the resolved flow implies.
 
-use super::common::FlowImageArgs;
+use super::common::{parse_model, FlowImageArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -14,7 +14,7 @@ use anyhow::Context;
 use poresph_lbm::LbmParams;
 use poresph_network::conductance::ConductanceModel;
 use poresph_network::direct_check::{check_face_contacts, check_throats, summarise, ConduitCheck, Conduit, NetworkPressures, ResolvedFlow};
-use poresph_network::extract::Network;
+use poresph_network::extract::{add_layer_floors, Network};
 use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::{permeability, FlowParams};
 use poresph_network::pipeline::extract_network_and_regions;
@@ -37,6 +37,9 @@ pub struct Args {
     /// Direct solve: give up after this many time steps (the result is then marked not converged).
     #[arg(long, default_value_t = LbmParams::default().max_steps)]
     pub max_steps: usize,
+    /// The network's conduit model, as for `poresph network --conductance`.
+    #[arg(long, default_value = "voxel-stokes")]
+    pub conductance: String,
     /// Write the JSON report here ('-' = stdout instead of the text summary).
     #[arg(long)]
     pub json: Option<String>,
@@ -58,6 +61,7 @@ struct AxisDetail {
 /// Runs `poresph compare`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
+    let model = parse_model(&args.conductance).context("--conductance")?;
     let params = LbmParams { tolerance: args.tolerance, max_steps: args.max_steps, field: true, ..LbmParams::default() };
     let path = &args.flow.image;
     let progress = Spinner::start(global, "reading image");
@@ -66,13 +70,16 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
 
     progress.stage("network: labels, distance transform, watershed, extraction");
     let t = Instant::now();
-    let (ex, regions) = extract_network_and_regions(&mask, &WatershedParams::default()).with_context(|| format!("{}", path.display()))?;
+    let (mut ex, regions) = extract_network_and_regions(&mask, &WatershedParams::default()).with_context(|| format!("{}", path.display()))?;
+    if model == ConductanceModel::VoxelStokesFloor {
+        add_layer_floors(&mut ex.network, &mask, &regions);
+    }
     let extraction_time_s = t.elapsed().as_secs_f64();
     let net = &ex.network;
 
     let mut report_axes = BTreeMap::new();
     let mut details = BTreeMap::new();
-    let sample = Sample { path, mask: &mask, h, net, regions: &regions, extraction_time_s };
+    let sample = Sample { path, mask: &mask, h, net, regions: &regions, model: &model, extraction_time_s };
     for &axis in &axes {
         let (entry, detail) = compare_axis(&sample, axis, &params, &progress, global).with_context(|| format!("{}", path.display()))?;
         report_axes.insert(axis, entry);
@@ -84,7 +91,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         image: LbmImage { path: path.display().to_string(), dims, voxel_size_m: h, porosity: mask.fraction_true() },
         pores: net.pores.len(),
         throats: net.throats.len(),
-        conductance: ConductanceModel::VoxelStokes.name(),
+        conductance: model.name(),
         extraction_time_s,
         axes: report_axes,
     };
@@ -115,13 +122,14 @@ struct Sample<'a> {
     h: f64,
     net: &'a Network,
     regions: &'a Regions,
+    /// The network's conduit model.
+    model: &'a ConductanceModel,
     extraction_time_s: f64,
 }
 
 /// Both models along `axis`, and the conduit-by-conduit check when the axis percolates.
 fn compare_axis(sample: &Sample, axis: Axis, params: &LbmParams, progress: &Spinner, global: &Global) -> anyhow::Result<(CompareAxis, AxisDetail)> {
-    let Sample { path, mask, h, net, regions, extraction_time_s } = *sample;
-    let model = ConductanceModel::VoxelStokes;
+    let Sample { path, mask, h, net, regions, model, extraction_time_s } = *sample;
     let flow_params = FlowParams { voxel_size_m: h, viscosity_pa_s: 1.0e-3, model: model.clone(), solve: SolveParams::default() };
     progress.stage(format!("network: flow along {axis}"));
     let t = Instant::now();
@@ -149,8 +157,8 @@ fn compare_axis(sample: &Sample, axis: Axis, params: &LbmParams, progress: &Spin
         let pores: Vec<Option<f64>> = network.pore_pressure_pa.iter().map(|p| p.map(|p| p * scale)).collect();
         let network_p = NetworkPressures { pores: &pores, faces: [network.dp_pa * scale, 0.0] };
         let resolved = ResolvedFlow::new(&velocity, &pressure, regions, net.pores.len());
-        let inner = check_throats(net, regions, &resolved, &network_p, &model);
-        let faces = check_face_contacts(net, regions, &resolved, &network_p, axis, &model);
+        let inner = check_throats(net, regions, &resolved, &network_p, model);
+        let faces = check_face_contacts(net, regions, &resolved, &network_p, axis, model);
         throats = Some(ThroatSummary {
             compared: inner.len(),
             face_contacts: faces.len(),

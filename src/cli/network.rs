@@ -1,7 +1,7 @@
 //! `poresph network`: extract a pore network from a segmented image and solve for
 //! permeability along the requested axes; print a summary, write JSON / Markdown / exports.
 
-use super::common::FlowImageArgs;
+use super::common::{parse_model, FlowImageArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -9,7 +9,6 @@ use crate::export::{csv, network_vtk, statoil};
 use crate::report::network::{ImageSummary, NetworkReport, NetworkSummary, BOUNDARY};
 use crate::report::plots::histogram_png;
 use anyhow::Context;
-use crate::io::alpha_table::read_alpha_table;
 use poresph_network::conductance::{ConductanceModel, SeedAlpha};
 use poresph_network::extract::add_layer_floors;
 use poresph_network::permeability::{permeability, FlowParams};
@@ -19,7 +18,6 @@ use poresph_network::validity::caveats;
 use poresph_network::watershed::WatershedParams;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::time::Instant;
 
 /// Arguments of `poresph network`.
@@ -52,15 +50,6 @@ pub struct Args {
     /// Write a Markdown report (with PNG histograms next to it).
     #[arg(long)]
     pub report: Option<PathBuf>,
-}
-
-/// `--conductance`: a model name, or `seed-table:FILE` whose α(ξ) table is read here.
-fn parse_model(s: &str) -> anyhow::Result<ConductanceModel> {
-    if let Some(file) = s.strip_prefix("seed-table:") {
-        let table = read_alpha_table(Path::new(file)).map_err(anyhow::Error::msg)?;
-        return Ok(ConductanceModel::Seed { alpha: SeedAlpha::Table(Arc::new(table)) });
-    }
-    s.parse().map_err(anyhow::Error::msg)
 }
 
 /// Runs `poresph network`.
