@@ -3,10 +3,10 @@
 //!
 //! A conduit pore₁ → interface → pore₂ is cut, normal to the throat's axis, into the voxel
 //! layers of each pore's region, from the pore centroid's plane to the interface's (a face
-//! contact: to the image face). Each layer
-//! is solved as a section ([`Section::layer_conductance`](super::section::Section::layer_conductance): walls where the voxel across is
-//! solid, free-slip where it is pore of another region or outside the image), and
-//! R = Σ Δx / S over both sides, Δx the part of each one-voxel layer between the two planes.
+//! contact: to the image face). Each layer is solved as a section
+//! ([`Section::layer_conductance`]: walls where the voxel across is solid, free-slip where it
+//! is pore of another region or outside the image), and R = Σ Δx / S over both sides, Δx the
+//! part of each one-voxel layer between the two planes.
 //! For a channel carrying its flux Q through every layer, dropping the velocity's axial
 //! derivatives and transverse components only lowers the dissipation, and the least
 //! dissipation of a slice at flux Q is Q²/S: so Q² R is a lower bound on the dissipation and
@@ -70,7 +70,7 @@ fn span(a: f64, b: f64) -> (usize, usize) {
 /// ρ = √(A_end / A_pore) ≥ 0.75) get no floor: they have no neck to overcharge. Against the
 /// direct solve the series model's conduits at ρ ≥ 0.7 are at or below their resolved
 /// conductance on every sample measured (0.61…0.99, BENCHMARKS.md, "Throat by throat"); the
-/// overcharged ones (×1.14…2.05) lie below. Leaving the wide sides out (again only lowering R)
+/// overcharged ones (×1.14…2.05) lie below ρ = 0.7. Leaving the wide sides out (again only lowering R)
 /// halves the layer solves on blobs 256³ and Ketton 256³ and changes k by < 0.4 % there
 /// (BENCHMARKS.md, "The layer floor").
 const NARROW: f64 = 0.75;
