@@ -84,13 +84,7 @@ fn flow_across_stays_below_the_lubrication_bound_of_its_voxels() {
     // pore's inscribed radius, so the gap's conduit is charged 5.9 / S_t where its exact slices
     // sum to 10.0 / S_t (c = 0.6). The cure, a cap at each conduit's exact-slice lubrication,
     // is the `voxel-stokes-floor` model (next test), not the default for its cost.
-    for c in [0.4, 0.5, 0.6] {
-        let mask = cylinders(c);
-        let bound = lubrication_bound_across(&mask);
-        let k = k_voxel(&mask, Axis::X, ConductanceModel::VoxelStokes).m2;
-        eprintln!("cylinders across, c = {c}: k = {k:.4} voxel², lubrication bound {bound:.4} ({:+.1} %)", 100.0 * (k / bound - 1.0));
-        assert!(k <= bound, "c = {c}: network {k} above the bound {bound}");
-    }
+    assert_across_below_the_bound(ConductanceModel::VoxelStokes);
 }
 
 #[test]
@@ -101,12 +95,17 @@ fn flow_across_with_the_layer_floor_stays_below_the_lubrication_bound() {
     // parallel of their series). Measured 5.263 / 1.703 / 0.5285 voxel² against bounds
     // 6.585 / 1.842 / 0.5338 (the direct solve 5.18 / 1.57 / 0.497: +1.6 / +8.5 / +6.3 %):
     // below, by the one-level layer solve's few per cent on the weak side at c = 0.6.
+    assert_across_below_the_bound(ConductanceModel::VoxelStokesFloor);
+}
+
+/// k across the arrays at c = 0.4, 0.5, 0.6 with `model` must not exceed the lubrication bound.
+fn assert_across_below_the_bound(model: ConductanceModel) {
     for c in [0.4, 0.5, 0.6] {
         let mask = cylinders(c);
         let bound = lubrication_bound_across(&mask);
-        let k = k_voxel(&mask, Axis::X, ConductanceModel::VoxelStokesFloor).m2;
-        eprintln!("cylinders across, layer floor, c = {c}: k = {k:.4} voxel², lubrication bound {bound:.4} ({:+.1} %)", 100.0 * (k / bound - 1.0));
-        assert!(k <= bound, "c = {c}: network {k} above the bound {bound}");
+        let k = k_voxel(&mask, Axis::X, model.clone()).m2;
+        eprintln!("cylinders across, {}, c = {c}: k = {k:.4} voxel², lubrication bound {bound:.4} ({:+.1} %)", model.name(), 100.0 * (k / bound - 1.0));
+        assert!(k <= bound, "{}, c = {c}: network {k} above the bound {bound}", model.name());
     }
 }
 
