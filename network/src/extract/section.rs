@@ -182,37 +182,7 @@ impl Section {
     /// True when some 4-connected piece of the section has no wall edge (and the section has
     /// walls at all: a section without any is walled all round, see the module docs).
     fn has_wall_free_piece(&self) -> bool {
-        let any_wall = self.walls.iter().any(|w| w.iter().any(|&b| b));
-        if !any_wall {
-            return false;
-        }
-        let map = CellMap::new(&self.cells);
-        let mut seen = vec![false; self.cells.len()];
-        let mut stack = Vec::new();
-        for start in 0..self.cells.len() {
-            if seen[start] {
-                continue;
-            }
-            seen[start] = true;
-            stack.push(start);
-            let mut walled = false;
-            while let Some(k) = stack.pop() {
-                walled |= self.walls[k].iter().any(|&b| b);
-                let (u, v) = self.cells[k];
-                for (a, b) in [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)] {
-                    if let Some(j) = map.get(a, b) {
-                        if !seen[j] {
-                            seen[j] = true;
-                            stack.push(j);
-                        }
-                    }
-                }
-            }
-            if !walled {
-                return true;
-            }
-        }
-        false
+        self.walls.iter().any(|w| w.iter().any(|&b| b)) && self.steps_to_walls().is_none()
     }
 
     /// ∫ w dA on the m × m refined grid: A w = h² (h = 1/m) with A the positive 5-point
