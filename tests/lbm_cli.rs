@@ -84,3 +84,34 @@ fn bad_input_is_refused_with_the_file_and_the_reason() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("expected mirror or wall"));
 }
+
+/// `--refine 3` solves a duct two voxels wide on six lattice nodes across. The node average
+/// overestimates a channel N nodes wide by about 1/N² per wall pair, so at two nodes the
+/// lattice is far above the exact 0.0351443 s⁴ h² / A_box, and at six it must come within the
+/// 2.41 % the crate test `square_duct_converges_to_the_series_solution` measures for s = 6
+/// (3 % here), with the error cut at least 3× (second order: 9×). The report keeps the image's
+/// dims and voxel size and echoes the factor.
+#[test]
+fn refine_solves_the_same_voxels_on_a_finer_lattice() {
+    let dir = tempfile::tempdir().unwrap();
+    let h = 1e-6;
+    let raw = write_sample(dir.path(), "thin", [4, 4, 4], Some(h), |z, y, _| (1..3).contains(&z) && (1..3).contains(&y));
+    let exact = poresph_analytic::square_duct(2.0, 16.0) * h * h;
+    let err = |refine: &str| {
+        let out = lbm(&[raw.to_str().unwrap(), "--axis", "x", "--buffer", "0", "--tolerance", "1e-9", "--refine", refine, "--json", "-"]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["image"]["dims"], serde_json::json!([4, 4, 4]));
+        assert_eq!(v["image"]["voxel_size_m"], h);
+        assert_eq!(v["image"]["refine"], refine.parse::<u64>().unwrap());
+        assert!((v["permeability"]["x"]["length_m"].as_f64().unwrap() - 4.0 * h).abs() < 1e-18);
+        v["permeability"]["x"]["m2"].as_f64().unwrap() / exact - 1.0
+    };
+    let (e1, e3) = (err("1"), err("3"));
+    eprintln!("duct 2 voxels wide: error {:+.2} % on one node per voxel, {:+.2} % on three", 100.0 * e1, 100.0 * e3);
+    assert!(e3.abs() < 0.03, "refined error {e3:e}");
+    assert!(e3.abs() * 3.0 < e1.abs(), "no convergence: {e1:e} → {e3:e}");
+    let out = lbm(&[raw.to_str().unwrap(), "--refine", "0"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--refine"));
+}

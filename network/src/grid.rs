@@ -225,6 +225,19 @@ impl<T> Grid<T> {
         &mut self.data[i]
     }
 
+    /// The grid with every voxel split into `n`³ voxels of its value (edge 1/`n` of the old),
+    /// for solving on a finer lattice the same staircase geometry. `None` when `n` is 0, the
+    /// refined shape overflows, or its memory cannot be reserved (`n`³ × the voxels).
+    pub fn refined(&self, n: usize) -> Option<Grid<T>>
+    where
+        T: Clone,
+    {
+        let d = self.dims;
+        let fine = Dims::new(d.nz.checked_mul(n)?, d.ny.checked_mul(n)?, d.nx.checked_mul(n)?)?;
+        Vec::<T>::new().try_reserve_exact(fine.len()).ok()?;
+        Some(Grid::from_fn(fine, |z, y, x| self.get(z / n, y / n, x / n).clone()))
+    }
+
     /// New grid of the same shape with `f` applied to every voxel.
     pub fn map<U>(&self, f: impl Fn(&T) -> U + Sync + Send) -> Grid<U>
     where
@@ -252,6 +265,21 @@ impl Grid<bool> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn refined_grid_repeats_each_voxel_n_cubed_times() {
+        let d = Dims::new(2, 3, 4).unwrap();
+        let g = Grid::from_fn(d, |z, y, x| 100 * z + 10 * y + x);
+        let f = g.refined(3).unwrap();
+        assert_eq!(f.dims().zyx(), [6, 9, 12]);
+        for i in 0..f.dims().len() {
+            let (z, y, x) = f.dims().coords(i);
+            assert_eq!(f.as_slice()[i], *g.get(z / 3, y / 3, x / 3));
+        }
+        assert_eq!(g.refined(1).unwrap().as_slice(), g.as_slice());
+        assert!(g.refined(0).is_none());
+        assert!(g.refined(usize::MAX / 2).is_none());
+    }
 
     #[test]
     fn index_and_coords_round_trip() {

@@ -88,7 +88,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     drop(progress);
     let report = CompareReport {
         version: env!("CARGO_PKG_VERSION").to_string(),
-        image: LbmImage { path: path.display().to_string(), dims, voxel_size_m: h, porosity: mask.fraction_true() },
+        image: LbmImage { path: path.display().to_string(), dims, voxel_size_m: h, refine: 1, porosity: mask.fraction_true() },
         pores: net.pores.len(),
         throats: net.throats.len(),
         conductance: model.name(),

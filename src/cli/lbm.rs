@@ -18,10 +18,16 @@ use std::time::Instant;
 pub struct Args {
     #[command(flatten)]
     pub flow: FlowImageArgs,
-    /// Fluid layers before and after the image along the flow axis (0: treat the image as one
-    /// period of a periodic medium).
+    /// Fluid layers before and after the image along the flow axis, in voxels (0: treat the
+    /// image as one period of a periodic medium).
     #[arg(long, default_value_t = LbmParams::default().buffer)]
     pub buffer: usize,
+    /// Lattice nodes per voxel edge: solve the same staircase geometry on a lattice N times
+    /// finer, to check that k has converged where throats are one or two voxels wide (the
+    /// node average overestimates a channel N nodes wide by about 1/N²). Memory grows as N³,
+    /// time as about N⁵.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=8))]
+    pub refine: u16,
     /// Faces parallel to the flow: mirror (free slip, as `poresph network`) or wall (no slip).
     #[arg(long, default_value = "mirror")]
     pub lateral: String,
@@ -49,7 +55,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let lateral: Lateral = args.lateral.parse().map_err(anyhow::Error::msg).context("--lateral")?;
     let params = LbmParams {
         tau: args.tau,
-        buffer: args.buffer,
+        buffer: args.buffer * args.refine as usize,
         lateral,
         tolerance: args.tolerance,
         max_steps: args.max_steps,
@@ -59,8 +65,16 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let path = &args.flow.image;
     let mut timing = BTreeMap::new();
     let t0 = Instant::now();
-    let (mask, h) = args.flow.read()?;
+    let (image, h_image) = args.flow.read()?;
     timing.insert("load".to_string(), t0.elapsed().as_secs_f64());
+    let n = args.refine as usize;
+    let mask = if n == 1 {
+        image
+    } else {
+        image.refined(n).with_context(|| format!("{}: --refine {n}: the lattice of {} × {n}³ nodes does not fit in memory", path.display(), image.dims()))?
+    };
+    // Lattice spacing (m) and lattice shape.
+    let h = h_image / n as f64;
     let dims = mask.dims().zyx();
 
     let progress = Spinner::start(global, "building the lattice");
@@ -87,7 +101,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     timing.insert("total".to_string(), t0.elapsed().as_secs_f64());
     let report = LbmReport {
         version: env!("CARGO_PKG_VERSION").to_string(),
-        image: LbmImage { path: path.display().to_string(), dims, voxel_size_m: h, porosity: mask.fraction_true() },
+        image: LbmImage { path: path.display().to_string(), dims: dims.map(|d| d / n), voxel_size_m: h_image, refine: n, porosity: mask.fraction_true() },
         lattice: params,
         permeability: perm,
         timing_s: timing,

@@ -15,8 +15,11 @@ pub struct LbmImage {
     pub path: String,
     /// `[nz, ny, nx]`.
     pub dims: [usize; 3],
-    /// Voxel edge (m); one lattice spacing.
+    /// Voxel edge (m).
     pub voxel_size_m: f64,
+    /// Lattice nodes per voxel edge (`--refine`; 1: one node per voxel). The lattice spacing
+    /// is `voxel_size_m / refine`.
+    pub refine: usize,
     /// Pore fraction of the image.
     pub porosity: f64,
 }
@@ -75,7 +78,16 @@ impl LbmReport {
             "{}: {}x{}x{} voxels (z,y,x), voxel {:.4e} m, porosity {:.4}",
             im.path, im.dims[0], im.dims[1], im.dims[2], im.voxel_size_m, im.porosity
         );
-        let _ = writeln!(s, "lattice Boltzmann D3Q19 TRT: tau {}, magic {:.4}, buffer {} layers, lateral faces {:?}", l.tau, l.magic, l.buffer, l.lateral);
+        let _ = writeln!(
+            s,
+            "lattice Boltzmann D3Q19 TRT: {} node(s) per voxel edge (lattice spacing {:.4e} m), tau {}, magic {:.4}, buffer {} layers, lateral faces {:?}",
+            im.refine,
+            im.voxel_size_m / im.refine as f64,
+            l.tau,
+            l.magic,
+            l.buffer,
+            l.lateral
+        );
         for (axis, a) in &self.permeability {
             let r = &a.run;
             if !r.percolating {
