@@ -104,3 +104,46 @@ fn missing_voxel_size_is_refused() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("no voxel size") && err.contains("hourglass.raw"), "{err}");
 }
+
+/// `--refine 2`: the direct solve runs on 2³ nodes per voxel and its field is averaged back
+/// onto the voxels. Its k must be the one `poresph lbm --refine 2` finds on the same lattice
+/// (same settings, same threads: the same run, to round-off), the network must be the
+/// image's own, and the averaged field must still carry the whole flow through the throat
+/// and each face contact: a voxel's mean velocity is the flux through its layer averaged over
+/// the layer's node planes (0.5 %, as above).
+#[test]
+fn refine_checks_the_network_against_a_finer_direct_solve() {
+    let dir = tempfile::tempdir().unwrap();
+    let h = 1e-6;
+    let raw = write_sample(dir.path(), "hourglass", [20, 20, 48], Some(h), hourglass);
+    let prefix = dir.path().join("fine");
+    let run = |refine: &str| -> serde_json::Value {
+        let out = compare(&[raw.to_str().unwrap(), "--axis", "x", "--refine", refine, "--json", "-", "--csv", prefix.to_str().unwrap()]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let (coarse, fine) = (run("1"), run("2"));
+    assert_eq!(fine["image"]["refine"], 2);
+    assert_eq!(fine["image"]["dims"], serde_json::json!([20, 20, 48]));
+    assert_eq!(fine["axes"]["x"]["network"]["m2"], coarse["axes"]["x"]["network"]["m2"]);
+    let kd = fine["axes"]["x"]["direct"]["m2"].as_f64().unwrap();
+    let out = Command::cargo_bin("poresph").unwrap().args(["lbm", raw.to_str().unwrap(), "--axis", "x", "--refine", "2", "--tolerance", "1e-5", "--json", "-", "--quiet"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let lbm: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let kl = lbm["permeability"]["x"]["m2"].as_f64().unwrap();
+    assert!((kd / kl - 1.0).abs() < 1e-12, "compare {kd:e} m², lbm {kl:e} m²");
+    let kc = coarse["axes"]["x"]["direct"]["m2"].as_f64().unwrap();
+    eprintln!("hourglass direct k: {kc:.5e} m² on one node per voxel, {kd:.5e} m² on two");
+
+    let table = std::fs::read_to_string(dir.path().join("fine_x_throats.csv")).unwrap();
+    let mut lines = table.lines();
+    let header = lines.next().unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3, "{table}");
+    for row in &rows {
+        let q: f64 = row[column(header, "direct_flow_fraction")].parse().unwrap();
+        assert!((q - 1.0).abs() < 5e-3, "{table}");
+        let dp: f64 = row[column(header, "direct_dp_fraction")].parse().unwrap();
+        assert!(dp > 0.0 && dp < 1.0, "{table}");
+    }
+}

@@ -21,7 +21,7 @@
 
 use crate::conductance::{contact_conductance, throat_conductances, ConductanceModel, Transport};
 use crate::extract::Network;
-use crate::grid::{Axis, Grid};
+use crate::grid::{Axis, Dims, Grid};
 use crate::watershed::Regions;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -42,6 +42,27 @@ impl<'a> ResolvedFlow<'a> {
     pub fn new(velocity: &'a [[f32; 3]], pressure: &'a [f32], regions: &Regions, pores: usize) -> Self {
         ResolvedFlow { velocity, pressure, pore_pressure: mean_per_region(&regions.grid, pressure, pores) }
     }
+}
+
+/// A resolved field on a lattice `n` times finer than the image (`n`³ nodes per voxel, the
+/// image of shape `image` refined by [`Grid::refined`]) brought back to the image's voxels:
+/// the mean of each voxel's nodes, times `scale`. Per unit driving, a velocity (voxel²) takes
+/// `scale` = 1/n² and a pressure (voxel) 1/n, the lattice spacing being 1/n voxel. The mean
+/// over a voxel of the velocity along an axis is the flux through the voxel's layer averaged
+/// over its n node planes, so each layer keeps the lattice's flux.
+pub fn coarsened<const K: usize>(fine: &[[f32; K]], image: Dims, n: usize, scale: f64) -> Vec<[f32; K]> {
+    let fine_nx = image.nx * n;
+    let mut sum = vec![[0.0f64; K]; image.len()];
+    for (j, v) in fine.iter().enumerate() {
+        let (x, rest) = (j % fine_nx, j / fine_nx);
+        let (y, z) = (rest % (image.ny * n), rest / (image.ny * n));
+        let s = &mut sum[image.index(z / n, y / n, x / n)];
+        for k in 0..K {
+            s[k] += v[k] as f64;
+        }
+    }
+    let w = scale / (n * n * n) as f64;
+    sum.into_iter().map(|s| s.map(|c| (c * w) as f32)).collect()
 }
 
 /// The network's pressures, in the resolved flow's units (module docs).
@@ -244,6 +265,20 @@ pub fn summarise(checks: &[ConduitCheck]) -> Vec<SizeClass> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn coarsened_undoes_refined_and_scales() {
+        let image = Dims::new(2, 3, 4).unwrap();
+        let g = Grid::from_fn(image, |z, y, x| [(100 * z + 10 * y + x) as f32, -(x as f32)]);
+        let fine = g.refined(3).unwrap();
+        let back = coarsened(fine.as_slice(), image, 3, 0.5);
+        for (b, v) in back.iter().zip(g.as_slice()) {
+            assert_eq!(*b, [v[0] * 0.5, v[1] * 0.5]);
+        }
+        // A field that varies within a voxel is averaged over its 27 nodes.
+        let ramp: Vec<[f32; 1]> = (0..fine.dims().len()).map(|j| [(j % 12 % 3) as f32]).collect();
+        assert!(coarsened(&ramp, image, 3, 1.0).iter().all(|v| v[0] == 1.0));
+    }
+
     use super::*;
 
     fn check(size_ratio: f64, network_g: f64, direct_q: f64, direct_dp: f64) -> ConduitCheck {

@@ -13,7 +13,7 @@ use crate::report::plots::{log_log_png, Series};
 use anyhow::Context;
 use poresph_lbm::LbmParams;
 use poresph_network::conductance::ConductanceModel;
-use poresph_network::direct_check::{check_face_contacts, check_throats, summarise, ConduitCheck, Conduit, NetworkPressures, ResolvedFlow};
+use poresph_network::direct_check::{check_face_contacts, check_throats, coarsened, summarise, ConduitCheck, Conduit, NetworkPressures, ResolvedFlow};
 use poresph_network::extract::{add_layer_floors, Network};
 use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::{permeability, FlowParams};
@@ -37,6 +37,12 @@ pub struct Args {
     /// Direct solve: give up after this many time steps (the result is then marked not converged).
     #[arg(long, default_value_t = LbmParams::default().max_steps)]
     pub max_steps: usize,
+    /// Direct solve on N lattice nodes per voxel edge (as `poresph lbm --refine`): the same
+    /// voxels solved N times finer, its field averaged back onto the voxels for the
+    /// conduit-by-conduit check; the network is the image's own. Memory grows as N³, time as
+    /// about N⁵.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=8))]
+    pub refine: u16,
     /// The network's conduit model, as for `poresph network --conductance`.
     #[arg(long, default_value = "voxel-stokes-floor")]
     pub conductance: String,
@@ -62,11 +68,16 @@ struct AxisDetail {
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
     let model = parse_model(&args.conductance).context("--conductance")?;
-    let params = LbmParams { tolerance: args.tolerance, max_steps: args.max_steps, field: true, ..LbmParams::default() };
+    let refine = args.refine as usize;
+    let params = LbmParams { tolerance: args.tolerance, max_steps: args.max_steps, field: true, buffer: LbmParams::default().buffer * refine, ..LbmParams::default() };
     let path = &args.flow.image;
     let progress = Spinner::start(global, "reading image");
     let (mask, h) = args.flow.read()?;
     let dims = mask.dims().zyx();
+    let refined = match refine {
+        1 => None,
+        n => Some(mask.refined(n).with_context(|| format!("{}: --refine {n}: the lattice of {} × {n}³ nodes does not fit in memory", path.display(), mask.dims()))?),
+    };
 
     progress.stage("network: labels, distance transform, watershed, extraction");
     let t = Instant::now();
@@ -79,7 +90,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
 
     let mut report_axes = BTreeMap::new();
     let mut details = BTreeMap::new();
-    let sample = Sample { path, mask: &mask, h, net, regions: &regions, model: &model, extraction_time_s };
+    let sample = Sample { path, mask: &mask, lattice: refined.as_ref().unwrap_or(&mask), refine, h, net, regions: &regions, model: &model, extraction_time_s };
     for &axis in &axes {
         let (entry, detail) = compare_axis(&sample, axis, &params, &progress, global).with_context(|| format!("{}", path.display()))?;
         report_axes.insert(axis, entry);
@@ -88,7 +99,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     drop(progress);
     let report = CompareReport {
         version: env!("CARGO_PKG_VERSION").to_string(),
-        image: LbmImage { path: path.display().to_string(), dims, voxel_size_m: h, refine: 1, porosity: mask.fraction_true() },
+        image: LbmImage { path: path.display().to_string(), dims, voxel_size_m: h, refine, porosity: mask.fraction_true() },
         pores: net.pores.len(),
         throats: net.throats.len(),
         conductance: model.name(),
@@ -118,6 +129,10 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
 struct Sample<'a> {
     path: &'a Path,
     mask: &'a Grid<bool>,
+    /// What the direct solve runs on: `mask` itself, or `mask` refined `refine` times.
+    lattice: &'a Grid<bool>,
+    /// Lattice nodes per voxel edge.
+    refine: usize,
     /// Voxel edge (m).
     h: f64,
     net: &'a Network,
@@ -129,7 +144,9 @@ struct Sample<'a> {
 
 /// Both models along `axis`, and the conduit-by-conduit check when the axis percolates.
 fn compare_axis(sample: &Sample, axis: Axis, params: &LbmParams, progress: &Spinner, global: &Global) -> anyhow::Result<(CompareAxis, AxisDetail)> {
-    let Sample { path, mask, h, net, regions, model, extraction_time_s } = *sample;
+    let Sample { path, mask, lattice, refine, h, net, regions, model, extraction_time_s } = *sample;
+    // Lattice spacing (m).
+    let hl = h / refine as f64;
     let flow_params = FlowParams { voxel_size_m: h, viscosity_pa_s: 1.0e-3, model: model.clone(), solve: SolveParams::default() };
     progress.stage(format!("network: flow along {axis}"));
     let t = Instant::now();
@@ -138,9 +155,9 @@ fn compare_axis(sample: &Sample, axis: Axis, params: &LbmParams, progress: &Spin
 
     let t = Instant::now();
     let mut history = Vec::new();
-    let mut direct = poresph_lbm::permeability(mask, axis, params, &mut |p| {
-        progress.stage(format!("lattice Boltzmann along {axis}: step {}, k = {:.4e} m², change {:.1e}", p.step, p.k_voxel2 * h * h, p.change));
-        history.push(HistoryPoint { time_s: t.elapsed().as_secs_f64(), steps: p.step, m2: p.k_voxel2 * h * h });
+    let mut direct = poresph_lbm::permeability(lattice, axis, params, &mut |p| {
+        progress.stage(format!("lattice Boltzmann along {axis}: step {}, k = {:.4e} m², change {:.1e}", p.step, p.k_voxel2 * hl * hl, p.change));
+        history.push(HistoryPoint { time_s: t.elapsed().as_secs_f64(), steps: p.step, m2: p.k_voxel2 * hl * hl });
     })
     .with_context(|| format!("lattice Boltzmann flow along {axis}"))?;
     let direct_time = t.elapsed().as_secs_f64();
@@ -150,7 +167,13 @@ fn compare_axis(sample: &Sample, axis: Axis, params: &LbmParams, progress: &Spin
 
     let percolating = network.percolating && direct.percolating;
     let (mut throats, mut checks) = (None, Vec::new());
-    if let (true, Some(velocity), Some(pressure)) = (percolating, direct.field.take(), direct.pressure.take()) {
+    if let (true, Some(mut velocity), Some(mut pressure)) = (percolating, direct.field.take(), direct.pressure.take()) {
+        if refine > 1 {
+            let n = refine as f64;
+            velocity = coarsened(&velocity, mask.dims(), refine, 1.0 / (n * n));
+            let p: Vec<[f32; 1]> = pressure.iter().map(|&p| [p]).collect();
+            pressure = coarsened(&p, mask.dims(), refine, 1.0 / n).into_iter().map(|[p]| p).collect();
+        }
         // Network pressures in the resolved field's units: mean gradient 1 (module docs of
         // poresph_network::direct_check); its faces are at ΔP and 0.
         let scale = mask.dims().extent(axis) as f64 / network.dp_pa;
@@ -168,7 +191,7 @@ fn compare_axis(sample: &Sample, axis: Axis, params: &LbmParams, progress: &Spin
         });
         checks = inner.into_iter().chain(faces).collect();
     }
-    let direct_k = direct.k_voxel2 * h * h;
+    let direct_k = direct.k_voxel2 * hl * hl;
     let entry = CompareAxis {
         percolating,
         network: Permeability::new(network.m2, network_time),
