@@ -148,6 +148,34 @@ impl FlowImageArgs {
     }
 }
 
+/// `--refine N`: how many lattice nodes per voxel edge a direct solve runs on.
+#[derive(ClapArgs, Debug, Clone)]
+pub struct RefineArgs {
+    /// Direct solve on N lattice nodes per voxel edge: the same staircase solved N times
+    /// finer, to check that k has converged where throats are one or two voxels wide (the
+    /// node average overestimates a channel N nodes wide by about 1/N²). Memory grows as N³,
+    /// time as about N⁵.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=8))]
+    pub refine: u16,
+}
+
+impl RefineArgs {
+    /// N, lattice nodes per voxel edge (1 ..= 8).
+    pub fn factor(&self) -> usize {
+        self.refine as usize
+    }
+
+    /// The lattice for `mask` (read from `path`): `None` at N = 1 (the image itself), else
+    /// the image refined N times; Err, naming the file, when that does not fit in memory.
+    pub fn lattice(&self, mask: &Grid<bool>, path: &Path) -> anyhow::Result<Option<Grid<bool>>> {
+        let n = self.factor();
+        if n == 1 {
+            return Ok(None);
+        }
+        mask.refined(n).map(Some).with_context(|| format!("{}: --refine {n}: the lattice of {} × {n}³ nodes does not fit in memory", path.display(), mask.dims()))
+    }
+}
+
 /// `--conductance`: a model name, or `seed-table:FILE` whose α(ξ) table is read here.
 pub fn parse_model(s: &str) -> anyhow::Result<ConductanceModel> {
     if let Some(file) = s.strip_prefix("seed-table:") {

@@ -3,7 +3,7 @@
 //! against its run time, and throat by throat how the network's conductances compare with
 //! the ones the resolved flow implies.
 
-use super::common::{parse_model, FlowImageArgs};
+use super::common::{parse_model, FlowImageArgs, RefineArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -37,12 +37,10 @@ pub struct Args {
     /// Direct solve: give up after this many time steps (the result is then marked not converged).
     #[arg(long, default_value_t = LbmParams::default().max_steps)]
     pub max_steps: usize,
-    /// Direct solve on N lattice nodes per voxel edge (as `poresph lbm --refine`): the same
-    /// voxels solved N times finer, its field averaged back onto the voxels for the
-    /// conduit-by-conduit check; the network is the image's own. Memory grows as N³, time as
-    /// about N⁵.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=8))]
-    pub refine: u16,
+    // The refined field is averaged back onto the voxels for the conduit-by-conduit check;
+    // the network is the image's own.
+    #[command(flatten)]
+    pub refine: RefineArgs,
     /// The network's conduit model, as for `poresph network --conductance`.
     #[arg(long, default_value = "voxel-stokes-floor")]
     pub conductance: String,
@@ -68,16 +66,13 @@ struct AxisDetail {
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
     let model = parse_model(&args.conductance).context("--conductance")?;
-    let refine = args.refine as usize;
+    let refine = args.refine.factor();
     let params = LbmParams { tolerance: args.tolerance, max_steps: args.max_steps, field: true, buffer: LbmParams::default().buffer * refine, ..LbmParams::default() };
     let path = &args.flow.image;
     let progress = Spinner::start(global, "reading image");
     let (mask, h) = args.flow.read()?;
     let dims = mask.dims().zyx();
-    let refined = match refine {
-        1 => None,
-        n => Some(mask.refined(n).with_context(|| format!("{}: --refine {n}: the lattice of {} × {n}³ nodes does not fit in memory", path.display(), mask.dims()))?),
-    };
+    let refined = args.refine.lattice(&mask, path)?;
 
     progress.stage("network: labels, distance transform, watershed, extraction");
     let t = Instant::now();

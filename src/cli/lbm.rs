@@ -1,7 +1,7 @@
 //! `poresph lbm`: the permeability of a segmented image by a direct lattice Boltzmann Stokes
 //! solve, the reference a pore network is checked against where no exact answer exists.
 
-use super::common::FlowImageArgs;
+use super::common::{FlowImageArgs, RefineArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -22,12 +22,8 @@ pub struct Args {
     /// image as one period of a periodic medium).
     #[arg(long, default_value_t = LbmParams::default().buffer)]
     pub buffer: usize,
-    /// Lattice nodes per voxel edge: solve the same staircase geometry on a lattice N times
-    /// finer, to check that k has converged where throats are one or two voxels wide (the
-    /// node average overestimates a channel N nodes wide by about 1/N²). Memory grows as N³,
-    /// time as about N⁵.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=8))]
-    pub refine: u16,
+    #[command(flatten)]
+    pub refine: RefineArgs,
     /// Faces parallel to the flow: mirror (free slip, as `poresph network`) or wall (no slip).
     #[arg(long, default_value = "mirror")]
     pub lateral: String,
@@ -55,7 +51,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let lateral: Lateral = args.lateral.parse().map_err(anyhow::Error::msg).context("--lateral")?;
     let params = LbmParams {
         tau: args.tau,
-        buffer: args.buffer * args.refine as usize,
+        buffer: args.buffer * args.refine.factor(),
         lateral,
         tolerance: args.tolerance,
         max_steps: args.max_steps,
@@ -67,12 +63,9 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let t0 = Instant::now();
     let (image, h_image) = args.flow.read()?;
     timing.insert("load".to_string(), t0.elapsed().as_secs_f64());
-    let n = args.refine as usize;
-    let mask = if n == 1 {
-        image
-    } else {
-        image.refined(n).with_context(|| format!("{}: --refine {n}: the lattice of {} × {n}³ nodes does not fit in memory", path.display(), image.dims()))?
-    };
+    let n = args.refine.factor();
+    let refined = args.refine.lattice(&image, path)?;
+    let mask = refined.as_ref().unwrap_or(&image);
     // Lattice spacing (m) and lattice shape.
     let h = h_image / n as f64;
     let dims = mask.dims().zyx();
