@@ -117,12 +117,16 @@ fn refine_checks_the_network_against_a_finer_direct_solve() {
     let h = 1e-6;
     let raw = write_sample(dir.path(), "hourglass", [20, 20, 48], Some(h), hourglass);
     let prefix = dir.path().join("fine");
-    let run = |refine: &str| -> serde_json::Value {
-        let out = compare(&[raw.to_str().unwrap(), "--axis", "x", "--refine", refine, "--json", "-", "--csv", prefix.to_str().unwrap()]);
+    let json = dir.path().join("cmp.json");
+    let run = |refine: &str| -> (serde_json::Value, String) {
+        let out = compare(&[raw.to_str().unwrap(), "--axis", "x", "--refine", refine, "--json", json.to_str().unwrap(), "--csv", prefix.to_str().unwrap()]);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        serde_json::from_slice(&out.stdout).unwrap()
+        (serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap(), String::from_utf8_lossy(&out.stdout).into_owned())
     };
-    let (coarse, fine) = (run("1"), run("2"));
+    let ((coarse, coarse_text), (fine, fine_text)) = (run("1"), run("2"));
+    // The text summary says when the reference was refined.
+    assert!(fine_text.contains("lattice Boltzmann on 2 nodes per voxel edge"), "{fine_text}");
+    assert!(!coarse_text.contains("nodes per voxel edge"), "{coarse_text}");
     assert_eq!(fine["image"]["refine"], 2);
     assert_eq!(fine["image"]["dims"], serde_json::json!([20, 20, 48]));
     assert_eq!(fine["axes"]["x"]["network"]["m2"], coarse["axes"]["x"]["network"]["m2"]);

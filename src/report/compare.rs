@@ -132,10 +132,11 @@ impl CompareReport {
             }
             let _ = writeln!(
                 s,
-                "k_{axis}: network {:.4e} m² = {:.4} mD in {:.2} s; lattice Boltzmann {:.4e} m² = {:.4} mD in {:.1} s ({} steps{}); network {}",
+                "k_{axis}: network {:.4e} m² = {:.4} mD in {:.2} s; lattice Boltzmann{} {:.4e} m² = {:.4} mD in {:.1} s ({} steps{}); network {}",
                 a.network.m2,
                 a.network.md,
                 a.network.time_s,
+                if im.refine > 1 { format!(" on {} nodes per voxel edge", im.refine) } else { String::new() },
                 a.direct.k.m2,
                 a.direct.k.md,
                 a.direct.k.time_s,
