@@ -50,10 +50,13 @@ impl<'a> ResolvedFlow<'a> {
 /// `scale` = 1/n² and a pressure (voxel) 1/n, the lattice spacing being 1/n voxel. The mean
 /// over a voxel of the velocity along an axis is the flux through the voxel's layer averaged
 /// over its n node planes, so each layer keeps the lattice's flux.
-pub fn coarsened<const K: usize>(fine: &[[f32; K]], image: Dims, n: usize, scale: f64) -> Vec<[f32; K]> {
+///
+/// `fine(j)` is the value at lattice node `j` (C order over the refined shape).
+pub fn coarsened<const K: usize>(image: Dims, n: usize, scale: f64, fine: impl Fn(usize) -> [f32; K]) -> Vec<[f32; K]> {
     let fine_nx = image.nx * n;
     let mut sum = vec![[0.0f64; K]; image.len()];
-    for (j, v) in fine.iter().enumerate() {
+    for j in 0..image.len() * n * n * n {
+        let v = fine(j);
         let (x, rest) = (j % fine_nx, j / fine_nx);
         let (y, z) = (rest % (image.ny * n), rest / (image.ny * n));
         let s = &mut sum[image.index(z / n, y / n, x / n)];
@@ -265,21 +268,21 @@ pub fn summarise(checks: &[ConduitCheck]) -> Vec<SizeClass> {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
     #[test]
     fn coarsened_undoes_refined_and_scales() {
         let image = Dims::new(2, 3, 4).unwrap();
         let g = Grid::from_fn(image, |z, y, x| [(100 * z + 10 * y + x) as f32, -(x as f32)]);
         let fine = g.refined(3).unwrap();
-        let back = coarsened(fine.as_slice(), image, 3, 0.5);
+        let back = coarsened(image, 3, 0.5, |j| fine.as_slice()[j]);
         for (b, v) in back.iter().zip(g.as_slice()) {
             assert_eq!(*b, [v[0] * 0.5, v[1] * 0.5]);
         }
         // A field that varies within a voxel is averaged over its 27 nodes.
         let ramp: Vec<[f32; 1]> = (0..fine.dims().len()).map(|j| [(j % 12 % 3) as f32]).collect();
-        assert!(coarsened(&ramp, image, 3, 1.0).iter().all(|v| v[0] == 1.0));
+        assert!(coarsened(image, 3, 1.0, |j| ramp[j]).iter().all(|v| v[0] == 1.0));
     }
-
-    use super::*;
 
     fn check(size_ratio: f64, network_g: f64, direct_q: f64, direct_dp: f64) -> ConduitCheck {
         ConduitCheck::new(Conduit::Throat { throat: 0, pores: [0, 1] }, size_ratio, network_g, 1.0, direct_q, direct_dp)

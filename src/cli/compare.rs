@@ -165,9 +165,8 @@ fn compare_axis(sample: &Sample, axis: Axis, params: &LbmParams, progress: &Spin
     if let (true, Some(mut velocity), Some(mut pressure)) = (percolating, direct.field.take(), direct.pressure.take()) {
         if refine > 1 {
             let n = refine as f64;
-            velocity = coarsened(&velocity, mask.dims(), refine, 1.0 / (n * n));
-            let p: Vec<[f32; 1]> = pressure.iter().map(|&p| [p]).collect();
-            pressure = coarsened(&p, mask.dims(), refine, 1.0 / n).into_iter().map(|[p]| p).collect();
+            velocity = coarsened(mask.dims(), refine, 1.0 / (n * n), |j| velocity[j]);
+            pressure = coarsened(mask.dims(), refine, 1.0 / n, |j| [pressure[j]]).into_iter().map(|[p]| p).collect();
         }
         // Network pressures in the resolved field's units: mean gradient 1 (module docs of
         // poresph_network::direct_check); its faces are at ΔP and 0.

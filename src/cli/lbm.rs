@@ -69,6 +69,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     // Lattice spacing (m) and lattice shape.
     let h = h_image / n as f64;
     let dims = mask.dims().zyx();
+    let image_dims = image.dims().zyx();
 
     let progress = Spinner::start(global, "building the lattice");
     let mut perm = BTreeMap::new();
@@ -94,7 +95,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     timing.insert("total".to_string(), t0.elapsed().as_secs_f64());
     let report = LbmReport {
         version: env!("CARGO_PKG_VERSION").to_string(),
-        image: LbmImage { path: path.display().to_string(), dims: dims.map(|d| d / n), voxel_size_m: h_image, refine: n, porosity: mask.fraction_true() },
+        image: LbmImage { path: path.display().to_string(), dims: image_dims, voxel_size_m: h_image, refine: n, porosity: mask.fraction_true() },
         lattice: params,
         permeability: perm,
         timing_s: timing,
