@@ -150,4 +150,8 @@ fn refine_checks_the_network_against_a_finer_direct_solve() {
         let dp: f64 = row[column(header, "direct_dp_fraction")].parse().unwrap();
         assert!(dp > 0.0 && dp < 1.0, "{table}");
     }
+    // One direct solve per compare: a list of levels is `lbm`'s convergence study.
+    let out = compare(&[raw.to_str().unwrap(), "--refine", "1,2"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("poresph lbm --refine 1,2"), "{}", String::from_utf8_lossy(&out.stderr));
 }

@@ -85,32 +85,59 @@ fn bad_input_is_refused_with_the_file_and_the_reason() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("expected mirror or wall"));
 }
 
-/// `--refine 3` solves a duct two voxels wide on six lattice nodes across. The node average
-/// overestimates a channel N nodes wide by about 1/N² per wall pair, so at two nodes the
-/// lattice is far above the exact 0.0351443 s⁴ h² / A_box, and at six it must come within the
-/// 2.41 % the crate test `square_duct_converges_to_the_series_solution` measures for s = 6
-/// (3 % here), with the error cut at least 3× (second order: 9×). The report keeps the image's
-/// dims and voxel size and echoes the factor.
+/// `--refine 1,2,3,4` solves a duct two voxels wide on 2, 4, 6 and 8 lattice nodes across,
+/// a convergence study. The node average overestimates a channel N nodes wide by about 1/N²
+/// per wall pair, so at two nodes the lattice is far above the exact 0.0351443 s⁴ h² / A_box,
+/// and at six it must come within the 2.41 % the crate test
+/// `square_duct_converges_to_the_series_solution` measures for s = 6 (3 % here), with the
+/// error cut at least 3× (second order: 9×). The report keeps the image's dims and voxel size
+/// and echoes the finest factor. The extrapolation from the three finest levels (4, 6, 8
+/// nodes, in the asymptotic range of a second-order wall) must land within 1 % of the exact
+/// value and closer to it than the finest solve (+1.4 %), and Roache's uncertainty band
+/// around the finest k must contain the exact value: both fail if the observed order or the
+/// limit is computed wrongly.
 #[test]
-fn refine_solves_the_same_voxels_on_a_finer_lattice() {
+fn refine_solves_the_same_voxels_on_finer_lattices_and_extrapolates() {
     let dir = tempfile::tempdir().unwrap();
     let h = 1e-6;
     let raw = write_sample(dir.path(), "thin", [4, 4, 4], Some(h), |z, y, _| (1..3).contains(&z) && (1..3).contains(&y));
     let exact = poresph_analytic::square_duct(2.0, 16.0) * h * h;
-    let err = |refine: &str| {
-        let out = lbm(&[raw.to_str().unwrap(), "--axis", "x", "--buffer", "0", "--tolerance", "1e-9", "--refine", refine, "--json", "-"]);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        assert_eq!(v["image"]["dims"], serde_json::json!([4, 4, 4]));
-        assert_eq!(v["image"]["voxel_size_m"], h);
-        assert_eq!(v["image"]["refine"], refine.parse::<u64>().unwrap());
-        assert!((v["permeability"]["x"]["length_m"].as_f64().unwrap() - 4.0 * h).abs() < 1e-18);
-        v["permeability"]["x"]["m2"].as_f64().unwrap() / exact - 1.0
-    };
-    let (e1, e3) = (err("1"), err("3"));
-    eprintln!("duct 2 voxels wide: error {:+.2} % on one node per voxel, {:+.2} % on three", 100.0 * e1, 100.0 * e3);
+    let out = lbm(&[raw.to_str().unwrap(), "--axis", "x", "--buffer", "0", "--tolerance", "1e-9", "--refine", "1,2,3,4", "--json", "-"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["image"]["dims"], serde_json::json!([4, 4, 4]));
+    assert_eq!(v["image"]["voxel_size_m"], h);
+    assert_eq!(v["image"]["refine"], 4);
+    assert!((v["permeability"]["x"]["length_m"].as_f64().unwrap() - 4.0 * h).abs() < 1e-18);
+    let study = &v["convergence"]["x"];
+    let levels = study["levels"].as_array().unwrap();
+    assert_eq!(levels.iter().map(|l| l["refine"].as_u64().unwrap()).collect::<Vec<_>>(), [1, 2, 3, 4]);
+    let k: Vec<f64> = levels.iter().map(|l| l["m2"].as_f64().unwrap()).collect();
+    assert_eq!(k[3], v["permeability"]["x"]["m2"].as_f64().unwrap());
+    let (e1, e3, e4) = (k[0] / exact - 1.0, k[2] / exact - 1.0, k[3] / exact - 1.0);
+    let e = &study["extrapolated"];
+    let (limit, gci) = (e["m2"].as_f64().unwrap() / exact - 1.0, e["gci"].as_f64().unwrap());
+    eprintln!(
+        "duct 2 voxels wide: error {:+.2} % on one node per voxel, {:+.2} % on three, {:+.2} % on four; extrapolated {:+.2} % (order {:.2}), GCI {:.1} %",
+        100.0 * e1,
+        100.0 * e3,
+        100.0 * e4,
+        100.0 * limit,
+        e["order"].as_f64().unwrap(),
+        100.0 * gci
+    );
     assert!(e3.abs() < 0.03, "refined error {e3:e}");
     assert!(e3.abs() * 3.0 < e1.abs(), "no convergence: {e1:e} → {e3:e}");
+    assert!(limit.abs() < 0.01 && limit.abs() < e4.abs(), "extrapolated {limit:e}, finest {e4:e}");
+    assert!((k[3] - exact).abs() / k[3] < gci, "the uncertainty band {gci:e} misses the exact value ({e4:e})");
+    // Two levels give both k and say why there is no extrapolation; the text says it too.
+    let out = lbm(&[raw.to_str().unwrap(), "--axis", "x", "--buffer", "0", "--refine", "1,2"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("k_x on 1 / 2 nodes per voxel edge") && text.contains("no extrapolation: a convergence study needs three"), "{text}");
+    let out = lbm(&[raw.to_str().unwrap(), "--refine", "2,1"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("must increase strictly"));
     let out = lbm(&[raw.to_str().unwrap(), "--refine", "0"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--refine"));

@@ -7,9 +7,10 @@
 //! [`domain`] turns the image into a lattice with its boundaries and links; `stream` (private:
 //! its in-place update is only sound on a lattice [`domain`] built) holds the one population
 //! array and streams it in place by the AA pattern; [`solver`] collides, runs to a steady
-//! state and reports k.
+//! state and reports k; [`convergence`] extrapolates k from solves on several lattices.
 #![warn(missing_docs)]
 
+pub mod convergence;
 pub mod domain;
 pub mod error;
 pub mod lattice;

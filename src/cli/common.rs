@@ -154,26 +154,44 @@ pub struct RefineArgs {
     /// Direct solve on N lattice nodes per voxel edge: the same staircase solved N times
     /// finer, to check that k has converged where throats are one or two voxels wide (the
     /// node average overestimates a channel N nodes wide by about 1/N²). Memory grows as N³,
-    /// time as about N⁵.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=8))]
-    pub refine: u16,
+    /// time as about N⁵. `poresph lbm` also takes a convergence study, a comma-separated list
+    /// of increasing N (e.g. 1,2,3): k on each lattice and, from the three finest, the
+    /// observed order, the extrapolated k and the finest k's uncertainty.
+    #[arg(long, value_delimiter = ',', default_value = "1", value_parser = clap::value_parser!(u16).range(1..=8))]
+    pub refine: Vec<u16>,
 }
 
 impl RefineArgs {
-    /// N, lattice nodes per voxel edge (1 ..= 8).
-    pub fn factor(&self) -> usize {
-        self.refine as usize
+    /// The levels N (1 ..= 8 each), strictly increasing.
+    pub fn levels(&self) -> anyhow::Result<Vec<usize>> {
+        let n: Vec<usize> = self.refine.iter().map(|&n| n as usize).collect();
+        if n.windows(2).any(|w| w[1] <= w[0]) {
+            anyhow::bail!("--refine {}: the levels of a convergence study must increase strictly", self.list());
+        }
+        Ok(n)
     }
 
-    /// The lattice for `mask` (read from `path`): `None` at N = 1 (the image itself), else
-    /// the image refined N times; Err, naming the file, when that does not fit in memory.
-    pub fn lattice(&self, mask: &Grid<bool>, path: &Path) -> anyhow::Result<Option<Grid<bool>>> {
-        let n = self.factor();
-        if n == 1 {
-            return Ok(None);
+    /// The one level of a command that runs one direct solve (`name`); Err for a list.
+    pub fn single(&self, name: &str) -> anyhow::Result<usize> {
+        match self.refine[..] {
+            [n] => Ok(n as usize),
+            _ => anyhow::bail!("--refine {}: `poresph {name}` runs one direct solve; a convergence study over several lattices is `poresph lbm --refine {}`", self.list(), self.list()),
         }
-        mask.refined(n).map(Some).with_context(|| format!("{}: --refine {n}: the lattice of {} × {n}³ nodes does not fit in memory", path.display(), mask.dims()))
     }
+
+    fn list(&self) -> String {
+        self.refine.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(",")
+    }
+}
+
+/// The lattice for `mask` (read from `path`) on `n` nodes per voxel edge: `None` at n = 1
+/// (the image itself), else the image refined n times; Err, naming the file, when that does
+/// not fit in memory.
+pub fn refined_lattice(mask: &Grid<bool>, n: usize, path: &Path) -> anyhow::Result<Option<Grid<bool>>> {
+    if n == 1 {
+        return Ok(None);
+    }
+    mask.refined(n).map(Some).with_context(|| format!("{}: --refine {n}: the lattice of {} × {n}³ nodes does not fit in memory", path.display(), mask.dims()))
 }
 
 /// `--conductance`: a model name, or `seed-table:FILE` whose α(ξ) table is read here.

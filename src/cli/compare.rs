@@ -3,7 +3,7 @@
 //! against its run time, and throat by throat how the network's conductances compare with
 //! the ones the resolved flow implies.
 
-use super::common::{parse_model, FlowImageArgs, RefineArgs};
+use super::common::{parse_model, refined_lattice, FlowImageArgs, RefineArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -66,13 +66,13 @@ struct AxisDetail {
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
     let model = parse_model(&args.conductance).context("--conductance")?;
-    let refine = args.refine.factor();
+    let refine = args.refine.single("compare")?;
     let params = LbmParams { tolerance: args.tolerance, max_steps: args.max_steps, field: true, buffer: LbmParams::default().buffer * refine, ..LbmParams::default() };
     let path = &args.flow.image;
     let progress = Spinner::start(global, "reading image");
     let (mask, h) = args.flow.read()?;
     let dims = mask.dims().zyx();
-    let refined = args.refine.lattice(&mask, path)?;
+    let refined = refined_lattice(&mask, refine, path)?;
 
     progress.stage("network: labels, distance transform, watershed, extraction");
     let t = Instant::now();

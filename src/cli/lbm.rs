@@ -1,14 +1,15 @@
 //! `poresph lbm`: the permeability of a segmented image by a direct lattice Boltzmann Stokes
 //! solve, the reference a pore network is checked against where no exact answer exists.
 
-use super::common::{FlowImageArgs, RefineArgs};
+use super::common::{refined_lattice, FlowImageArgs, RefineArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
 use crate::export::vtk::{DataArray, ImageData};
-use crate::report::lbm::{LbmAxis, LbmImage, LbmReport};
+use crate::report::lbm::{LbmAxis, LbmConvergence, LbmImage, LbmLevel, LbmReport};
 use anyhow::Context;
 use poresph_lbm::{permeability, Lateral, LbmParams};
+use poresph_network::grid::Axis;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -45,59 +46,68 @@ pub struct Args {
     pub vtk: Option<PathBuf>,
 }
 
-/// Runs `poresph lbm`.
+/// Runs `poresph lbm`: every axis on every `--refine` level, coarsest first; the report's
+/// `permeability` is the finest level's.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
+    let levels = args.refine.levels()?;
     let lateral: Lateral = args.lateral.parse().map_err(anyhow::Error::msg).context("--lateral")?;
-    let params = LbmParams {
-        tau: args.tau,
-        buffer: args.buffer * args.refine.factor(),
-        lateral,
-        tolerance: args.tolerance,
-        max_steps: args.max_steps,
-        field: args.vtk.is_some(),
-        ..LbmParams::default()
-    };
     let path = &args.flow.image;
     let mut timing = BTreeMap::new();
     let t0 = Instant::now();
     let (image, h_image) = args.flow.read()?;
     timing.insert("load".to_string(), t0.elapsed().as_secs_f64());
-    let n = args.refine.factor();
-    let refined = args.refine.lattice(&image, path)?;
-    let mask = refined.as_ref().unwrap_or(&image);
-    // Lattice spacing (m) and lattice shape.
-    let h = h_image / n as f64;
-    let dims = mask.dims().zyx();
-    let image_dims = image.dims().zyx();
+    let finest = *levels.last().expect("clap gives --refine at least one value");
+    let params = |n: usize| LbmParams {
+        tau: args.tau,
+        buffer: args.buffer * n,
+        lateral,
+        tolerance: args.tolerance,
+        max_steps: args.max_steps,
+        field: args.vtk.is_some() && n == finest,
+        ..LbmParams::default()
+    };
 
     let progress = Spinner::start(global, "building the lattice");
     let mut perm = BTreeMap::new();
-    for &axis in &axes {
-        let t = Instant::now();
-        progress.stage(format!("lattice Boltzmann along {axis}: building the lattice"));
-        let mut run = permeability(&mask, axis, &params, &mut |p| {
-            progress.stage(format!("lattice Boltzmann along {axis}: step {}, k = {:.4e} m², change {:.1e}", p.step, p.k_voxel2 * h * h, p.change));
-        })
-        .with_context(|| format!("{}: flow along {axis}", path.display()))?;
-        let secs = t.elapsed().as_secs_f64();
-        timing.insert(format!("solve_{axis}"), secs);
-        if !run.converged && !global.quiet {
-            eprintln!("warning: {}: flow along {axis} not converged after {} steps (last change {:.1e}); raise --max-steps", path.display(), run.steps, run.change);
+    let mut studies: BTreeMap<Axis, Vec<LbmLevel>> = BTreeMap::new();
+    for &n in &levels {
+        let refined = refined_lattice(&image, n, path)?;
+        let mask = refined.as_ref().unwrap_or(&image);
+        // Lattice spacing (m) and lattice shape.
+        let h = h_image / n as f64;
+        let dims = mask.dims().zyx();
+        let on = if levels.len() > 1 { format!(" on {n} nodes per voxel edge") } else { String::new() };
+        for &axis in &axes {
+            let t = Instant::now();
+            progress.stage(format!("lattice Boltzmann along {axis}{on}: building the lattice"));
+            let mut run = permeability(mask, axis, &params(n), &mut |p| {
+                progress.stage(format!("lattice Boltzmann along {axis}{on}: step {}, k = {:.4e} m², change {:.1e}", p.step, p.k_voxel2 * h * h, p.change));
+            })
+            .with_context(|| format!("{}: flow along {axis}{on}", path.display()))?;
+            let secs = t.elapsed().as_secs_f64();
+            *timing.entry(format!("solve_{axis}")).or_insert(0.0) += secs;
+            if !run.converged && !global.quiet {
+                eprintln!("warning: {}: flow along {axis}{on} not converged after {} steps (last change {:.1e}); raise --max-steps", path.display(), run.steps, run.change);
+            }
+            if let (Some(prefix), Some(field)) = (&args.vtk, run.field.take()) {
+                let path = PathBuf::from(format!("{}_{axis}.vti", prefix.display()));
+                flow_field_image(&field, dims, h).write(&path).with_context(|| format!("writing {}", path.display()))?;
+            }
+            let entry = LbmAxis::new(run, h, dims, secs);
+            studies.entry(axis).or_default().push(LbmLevel::new(n, &entry));
+            perm.insert(axis, entry);
         }
-        if let (Some(prefix), Some(field)) = (&args.vtk, run.field.take()) {
-            let path = PathBuf::from(format!("{}_{axis}.vti", prefix.display()));
-            flow_field_image(&field, dims, h).write(&path).with_context(|| format!("writing {}", path.display()))?;
-        }
-        perm.insert(axis, LbmAxis::new(run, h, dims, secs));
     }
     drop(progress);
     timing.insert("total".to_string(), t0.elapsed().as_secs_f64());
+    let convergence = if levels.len() > 1 { studies.into_iter().map(|(axis, l)| (axis, LbmConvergence::new(l))).collect() } else { BTreeMap::new() };
     let report = LbmReport {
         version: env!("CARGO_PKG_VERSION").to_string(),
-        image: LbmImage { path: path.display().to_string(), dims: image_dims, voxel_size_m: h_image, refine: n, porosity: mask.fraction_true() },
-        lattice: params,
+        image: LbmImage { path: path.display().to_string(), dims: image.dims().zyx(), voxel_size_m: h_image, refine: finest, porosity: image.fraction_true() },
+        lattice: params(finest),
         permeability: perm,
+        convergence,
         timing_s: timing,
     };
     if let Some(p) = args.json.as_deref() {

@@ -1,6 +1,7 @@
 //! The report of `poresph lbm`: the lattice Boltzmann permeability per axis with the run's
 //! settings and convergence, as JSON and as a text summary.
 
+use poresph_lbm::convergence::richardson;
 use poresph_lbm::{LbmParams, LbmResult};
 use poresph_network::grid::Axis;
 use poresph_network::permeability::DARCY_M2;
@@ -17,8 +18,9 @@ pub struct LbmImage {
     pub dims: [usize; 3],
     /// Voxel edge (m).
     pub voxel_size_m: f64,
-    /// Lattice nodes per voxel edge (`--refine`; 1: one node per voxel). The lattice spacing
-    /// is `voxel_size_m / refine`.
+    /// Lattice nodes per voxel edge (`--refine`; 1: one node per voxel) of the solve
+    /// `permeability` holds (the finest of a convergence study). The lattice spacing is
+    /// `voxel_size_m / refine`.
     pub refine: usize,
     /// Pore fraction of the image.
     pub porosity: f64,
@@ -52,6 +54,77 @@ impl LbmAxis {
     }
 }
 
+/// One lattice of a convergence study.
+#[derive(Clone, Debug, Serialize)]
+pub struct LbmLevel {
+    /// Lattice nodes per voxel edge.
+    pub refine: usize,
+    /// Permeability (m²).
+    pub m2: f64,
+    /// Permeability (mD).
+    #[serde(rename = "mD")]
+    pub md: f64,
+    /// Time steps run.
+    pub steps: usize,
+    /// Whether the run met its convergence rule.
+    pub converged: bool,
+    /// Wall time (s).
+    pub time_s: f64,
+}
+
+impl LbmLevel {
+    /// The level of an axis solved on `refine` nodes per voxel edge.
+    pub fn new(refine: usize, axis: &LbmAxis) -> Self {
+        LbmLevel { refine, m2: axis.m2, md: axis.md, steps: axis.run.steps, converged: axis.run.converged, time_s: axis.time_s }
+    }
+}
+
+/// What the three finest levels of a study give
+/// ([`richardson`](poresph_lbm::convergence::richardson)).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct LbmExtrapolated {
+    /// Observed order p of k(N) = k∞ + C N^(−p).
+    pub order: f64,
+    /// Extrapolated k∞ (m²).
+    pub m2: f64,
+    /// Extrapolated k∞ (mD).
+    #[serde(rename = "mD")]
+    pub md: f64,
+    /// Roache's grid convergence index of the finest level: the relative uncertainty of its k.
+    pub gci: f64,
+}
+
+/// A convergence study of one axis: k on every lattice, and the extrapolation or why there
+/// is none.
+#[derive(Clone, Debug, Serialize)]
+pub struct LbmConvergence {
+    /// Coarsest first.
+    pub levels: Vec<LbmLevel>,
+    /// From the three finest levels; `None` with `why_not`.
+    pub extrapolated: Option<LbmExtrapolated>,
+    /// Why there is no extrapolation (fewer than three levels, a level not converged, no
+    /// power law through the levels, no percolating path).
+    pub why_not: Option<String>,
+}
+
+impl LbmConvergence {
+    /// The study of `levels` (coarsest first, N strictly increasing).
+    pub fn new(levels: Vec<LbmLevel>) -> Self {
+        let why_not = |s: String| LbmConvergence { levels: levels.clone(), extrapolated: None, why_not: Some(s) };
+        if levels.iter().any(|l| l.m2 <= 0.0) {
+            return why_not("no percolating path".into());
+        }
+        if let Some(l) = levels.iter().find(|l| !l.converged) {
+            return why_not(format!("the solve on {} nodes per voxel edge did not converge", l.refine));
+        }
+        let points: Vec<(usize, f64)> = levels.iter().map(|l| (l.refine, l.m2)).collect();
+        match richardson(&points) {
+            Ok(e) => LbmConvergence { extrapolated: Some(LbmExtrapolated { order: e.order, m2: e.limit, md: e.limit / DARCY_M2 * 1e3, gci: e.gci }), why_not: None, levels },
+            Err(e) => why_not(e.to_string()),
+        }
+    }
+}
+
 /// The whole `poresph lbm` report.
 #[derive(Clone, Debug, Serialize)]
 pub struct LbmReport {
@@ -61,8 +134,11 @@ pub struct LbmReport {
     pub image: LbmImage,
     /// Lattice settings (lattice units), echoed so a result can be reproduced.
     pub lattice: LbmParams,
-    /// Per requested axis.
+    /// Per requested axis (the finest level of a convergence study).
     pub permeability: BTreeMap<Axis, LbmAxis>,
+    /// Per requested axis, with `--refine` listing several levels.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub convergence: BTreeMap<Axis, LbmConvergence>,
     /// Wall time per stage (s).
     pub timing_s: BTreeMap<String, f64>,
 }
@@ -107,6 +183,21 @@ impl LbmReport {
                 r.max_mach,
                 a.time_s
             );
+        }
+        for (axis, c) in &self.convergence {
+            let join = |f: &dyn Fn(&LbmLevel) -> String| c.levels.iter().map(f).collect::<Vec<_>>().join(" / ");
+            let _ = write!(s, "k_{axis} on {} nodes per voxel edge: {} mD", join(&|l| l.refine.to_string()), join(&|l| format!("{:.4}", l.md)));
+            let _ = match (&c.extrapolated, &c.why_not) {
+                (Some(e), _) => writeln!(
+                    s,
+                    "; observed order {:.2}, extrapolated k = {:.4e} m² = {:.4} mD, uncertainty of the finest (GCI) {:.1} %",
+                    e.order,
+                    e.m2,
+                    e.md,
+                    100.0 * e.gci
+                ),
+                (None, why) => writeln!(s, "; no extrapolation: {}", why.as_deref().unwrap_or("")),
+            };
         }
         s
     }
