@@ -150,8 +150,40 @@ fn refine_checks_the_network_against_a_finer_direct_solve() {
         let dp: f64 = row[column(header, "direct_dp_fraction")].parse().unwrap();
         assert!(dp > 0.0 && dp < 1.0, "{table}");
     }
-    // One direct solve per compare: a list of levels is `lbm`'s convergence study.
-    let out = compare(&[raw.to_str().unwrap(), "--refine", "1,2"]);
+}
+
+/// `--refine 1,2,3`: a convergence study of the reference. Each level's k must be the one
+/// `poresph lbm --refine 1,2,3` finds (same lattices, buffer in voxels and tolerance; to
+/// round-off), the network's error against the extrapolation must be computed from the JSON's
+/// own numbers, and the text must carry both. A duct two voxels wide between reservoirs, the
+/// thinnest channel, where the levels differ by 10 %.
+#[test]
+fn refine_list_gives_the_network_error_against_the_extrapolated_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = write_sample(dir.path(), "duct", [4, 4, 12], Some(1e-6), |z, y, _| (1..3).contains(&z) && (1..3).contains(&y));
+    let json = dir.path().join("cmp.json");
+    let out = compare(&[raw.to_str().unwrap(), "--axis", "x", "--refine", "1,2,3", "--json", json.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("direct solve on 1 / 2 / 3 nodes per voxel edge") && text.contains("against it"), "{text}");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let a = &v["axes"]["x"];
+    let study = &a["direct_convergence"];
+    let levels: Vec<f64> = study["levels"].as_array().unwrap().iter().map(|l| l["m2"].as_f64().unwrap()).collect();
+    assert_eq!(levels[2], a["direct"]["m2"].as_f64().unwrap());
+    let out = Command::cargo_bin("poresph").unwrap().args(["lbm", raw.to_str().unwrap(), "--axis", "x", "--refine", "1,2,3", "--tolerance", "1e-5", "--json", "-", "--quiet"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let lbm: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for (i, l) in lbm["convergence"]["x"]["levels"].as_array().unwrap().iter().enumerate() {
+        let k = l["m2"].as_f64().unwrap();
+        assert!((levels[i] / k - 1.0).abs() < 1e-12, "level {i}: compare {:e} m², lbm {k:e} m²", levels[i]);
+    }
+    let limit = study["extrapolated"]["m2"].as_f64().unwrap();
+    assert_eq!(limit, lbm["convergence"]["x"]["extrapolated"]["m2"].as_f64().unwrap());
+    let err = a["network_error_extrapolated"].as_f64().unwrap();
+    assert!((err - (a["network"]["m2"].as_f64().unwrap() / limit - 1.0)).abs() < 1e-12, "{err}");
+    assert!(levels[0] > levels[1] && levels[1] > levels[2] && levels[2] > limit, "{levels:?} → {limit:e}");
+    let out = compare(&[raw.to_str().unwrap(), "--refine", "2,2"]);
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("poresph lbm --refine 1,2"), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("must increase strictly"));
 }

@@ -134,7 +134,7 @@ fn refine_solves_the_same_voxels_on_finer_lattices_and_extrapolates() {
     let out = lbm(&[raw.to_str().unwrap(), "--axis", "x", "--buffer", "0", "--refine", "1,2"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("k_x on 1 / 2 nodes per voxel edge") && text.contains("no extrapolation: a convergence study needs three"), "{text}");
+    assert!(text.contains("k_x: direct solve on 1 / 2 nodes per voxel edge") && text.contains("no extrapolation: a convergence study needs three"), "{text}");
     let out = lbm(&[raw.to_str().unwrap(), "--refine", "2,1"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("must increase strictly"));

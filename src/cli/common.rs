@@ -154,9 +154,10 @@ pub struct RefineArgs {
     /// Direct solve on N lattice nodes per voxel edge: the same staircase solved N times
     /// finer, to check that k has converged where throats are one or two voxels wide (the
     /// node average overestimates a channel N nodes wide by about 1/N²). Memory grows as N³,
-    /// time as about N⁵. `poresph lbm` also takes a convergence study, a comma-separated list
-    /// of increasing N (e.g. 1,2,3): k on each lattice and, from the three finest, the
-    /// observed order, the extrapolated k and the finest k's uncertainty.
+    /// time as about N⁵. A comma-separated list of increasing N (e.g. 1,2,3) is a convergence
+    /// study: k on each lattice and, from the three finest, the observed order, the
+    /// extrapolated k and the finest k's uncertainty (`compare` checks the network conduit by
+    /// conduit against the finest and gives its error against the extrapolated k too).
     #[arg(long, value_delimiter = ',', default_value = "1", value_parser = clap::value_parser!(u16).range(1..=8))]
     pub refine: Vec<u16>,
 }
@@ -169,14 +170,6 @@ impl RefineArgs {
             anyhow::bail!("--refine {}: the levels of a convergence study must increase strictly", self.list());
         }
         Ok(n)
-    }
-
-    /// The one level of a command that runs one direct solve (`name`); Err for a list.
-    pub fn single(&self, name: &str) -> anyhow::Result<usize> {
-        match self.refine[..] {
-            [n] => Ok(n as usize),
-            _ => anyhow::bail!("--refine {}: `poresph {name}` runs one direct solve; a convergence study over several lattices is `poresph lbm --refine {}`", self.list(), self.list()),
-        }
     }
 
     fn list(&self) -> String {

@@ -8,7 +8,7 @@ use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
 use crate::report::compare::{CompareAxis, CompareReport, DirectRun, HistoryPoint, Permeability, ThroatSummary};
-use crate::report::lbm::LbmImage;
+use crate::report::lbm::{LbmConvergence, LbmImage, LbmLevel};
 use crate::report::plots::{log_log_png, Series};
 use anyhow::Context;
 use poresph_lbm::LbmParams;
@@ -66,7 +66,8 @@ struct AxisDetail {
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
     let model = parse_model(&args.conductance).context("--conductance")?;
-    let refine = args.refine.single("compare")?;
+    let levels = args.refine.levels()?;
+    let refine = *levels.last().expect("clap gives --refine at least one value");
     let params = LbmParams { tolerance: args.tolerance, max_steps: args.max_steps, field: true, buffer: LbmParams::default().buffer * refine, ..LbmParams::default() };
     let path = &args.flow.image;
     let progress = Spinner::start(global, "reading image");
@@ -85,7 +86,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
 
     let mut report_axes = BTreeMap::new();
     let mut details = BTreeMap::new();
-    let sample = Sample { path, mask: &mask, lattice: refined.as_ref().unwrap_or(&mask), refine, h, net, regions: &regions, model: &model, extraction_time_s };
+    let sample = Sample { path, mask: &mask, lattice: refined.as_ref().unwrap_or(&mask), refine, coarser: &levels[..levels.len() - 1], h, net, regions: &regions, model: &model, extraction_time_s };
     for &axis in &axes {
         let (entry, detail) = compare_axis(&sample, axis, &params, &progress, global).with_context(|| format!("{}", path.display()))?;
         report_axes.insert(axis, entry);
@@ -128,6 +129,8 @@ struct Sample<'a> {
     lattice: &'a Grid<bool>,
     /// Lattice nodes per voxel edge.
     refine: usize,
+    /// The coarser levels of a convergence study (`--refine` list), increasing; empty for one.
+    coarser: &'a [usize],
     /// Voxel edge (m).
     h: f64,
     net: &'a Network,
@@ -139,7 +142,7 @@ struct Sample<'a> {
 
 /// Both models along `axis`, and the conduit-by-conduit check when the axis percolates.
 fn compare_axis(sample: &Sample, axis: Axis, params: &LbmParams, progress: &Spinner, global: &Global) -> anyhow::Result<(CompareAxis, AxisDetail)> {
-    let Sample { path, mask, lattice, refine, h, net, regions, model, extraction_time_s } = *sample;
+    let Sample { path, mask, lattice, refine, coarser, h, net, regions, model, extraction_time_s } = *sample;
     // Lattice spacing (m).
     let hl = h / refine as f64;
     let flow_params = FlowParams { voxel_size_m: h, viscosity_pa_s: 1.0e-3, model: model.clone(), solve: SolveParams::default() };
@@ -186,14 +189,46 @@ fn compare_axis(sample: &Sample, axis: Axis, params: &LbmParams, progress: &Spin
         checks = inner.into_iter().chain(faces).collect();
     }
     let direct_k = direct.k_voxel2 * hl * hl;
+    let direct_convergence = if coarser.is_empty() {
+        None
+    } else {
+        let mut levels = coarser_levels(sample, axis, params, progress)?;
+        levels.push(LbmLevel::new(refine, direct_k, &direct, direct_time));
+        Some(LbmConvergence::new(levels))
+    };
+    let network_error_extrapolated = direct_convergence.as_ref().and_then(|c| c.extrapolated).filter(|_| percolating).map(|e| network.m2 / e.m2 - 1.0);
     let entry = CompareAxis {
         percolating,
         network: Permeability::new(network.m2, network_time),
         direct: DirectRun { k: Permeability::new(direct_k, direct_time), steps: direct.steps, converged: direct.converged, history },
         network_error: (percolating && direct_k > 0.0).then(|| network.m2 / direct_k - 1.0),
+        direct_convergence,
+        network_error_extrapolated,
         throats,
     };
     Ok((entry, AxisDetail { checks }))
+}
+
+/// The direct solve along `axis` on each of the sample's coarser levels (no field kept), for
+/// the convergence study; the buffer keeps its length in voxels, as on the finest.
+fn coarser_levels(sample: &Sample, axis: Axis, params: &LbmParams, progress: &Spinner) -> anyhow::Result<Vec<LbmLevel>> {
+    let per_node = params.buffer / sample.refine;
+    sample
+        .coarser
+        .iter()
+        .map(|&n| {
+            let refined = refined_lattice(sample.mask, n, sample.path)?;
+            let lattice = refined.as_ref().unwrap_or(sample.mask);
+            let params = LbmParams { buffer: per_node * n, field: false, ..params.clone() };
+            let hl = sample.h / n as f64;
+            let t = Instant::now();
+            let run = poresph_lbm::permeability(lattice, axis, &params, &mut |p| {
+                progress.stage(format!("lattice Boltzmann along {axis} on {n} nodes per voxel edge: step {}, k = {:.4e} m², change {:.1e}", p.step, p.k_voxel2 * hl * hl, p.change));
+            })
+            .with_context(|| format!("lattice Boltzmann flow along {axis} on {n} nodes per voxel edge"))?;
+            Ok(LbmLevel::new(n, run.k_voxel2 * hl * hl, &run, t.elapsed().as_secs_f64()))
+        })
+        .collect()
 }
 
 /// One row per compared conduit (throats, then face contacts). Size factors S = g μ (m³, OpenPNM's hydraulic size factor);

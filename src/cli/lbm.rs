@@ -95,7 +95,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
                 flow_field_image(&field, dims, h).write(&path).with_context(|| format!("writing {}", path.display()))?;
             }
             let entry = LbmAxis::new(run, h, dims, secs);
-            studies.entry(axis).or_default().push(LbmLevel::new(n, &entry));
+            studies.entry(axis).or_default().push(LbmLevel::new(n, entry.m2, &entry.run, secs));
             perm.insert(axis, entry);
         }
     }

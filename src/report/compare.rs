@@ -3,7 +3,7 @@
 //! (error against run time) and the throat-by-throat conductance check — as JSON, text and
 //! Markdown.
 
-use super::lbm::LbmImage;
+use super::lbm::{LbmConvergence, LbmImage};
 use poresph_network::direct_check::SizeClass;
 use poresph_network::grid::Axis;
 use poresph_network::permeability::DARCY_M2;
@@ -83,6 +83,13 @@ pub struct CompareAxis {
     pub direct: DirectRun,
     /// k_network / k_direct − 1, when the axis percolates.
     pub network_error: Option<f64>,
+    /// With `--refine` listing several levels: the direct solve on each (the finest is
+    /// `direct`) and its extrapolation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub direct_convergence: Option<LbmConvergence>,
+    /// k_network / (the direct solve's extrapolated k) − 1, when there is one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub network_error_extrapolated: Option<f64>,
     /// Throat by throat, when the axis percolates.
     pub throats: Option<ThroatSummary>,
 }
@@ -144,6 +151,9 @@ impl CompareReport {
                 if a.direct.converged { "" } else { ", not converged" },
                 percent(a.network_error)
             );
+            if let Some(c) = &a.direct_convergence {
+                let _ = writeln!(s, "  {}{}", c.summary(), a.network_error_extrapolated.map(|e| format!("; network {} against it", percent(Some(e)))).unwrap_or_default());
+            }
             if let Some(t) = &a.throats {
                 let _ = writeln!(s, "  compared: {} throats and {} face contacts ({} without a resolved conductance)", t.compared, t.face_contacts, t.without_resolved_conductance);
                 for (what, c) in t.classes.iter().map(|c| (format!("throats, size ratio {}", class_label(c)), c)).chain(t.face_class.iter().map(|c| ("face contacts".to_string(), c))) {
@@ -172,6 +182,11 @@ impl CompareReport {
         let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
         for (axis, a) in &self.axes {
             let _ = writeln!(s, "| {axis} | {:.4} | {:.2} | {:.4} | {:.1} | {} | {} | {} |", a.network.md, a.network.time_s, a.direct.k.md, a.direct.k.time_s, a.direct.steps, a.direct.converged, percent(a.network_error));
+        }
+        for (axis, a) in &self.axes {
+            if let Some(c) = &a.direct_convergence {
+                let _ = writeln!(s, "\nFlow along {axis}, {}{}.", c.summary(), a.network_error_extrapolated.map(|e| format!("; the network is {} against it", percent(Some(e)))).unwrap_or_default());
+            }
         }
         let _ = writeln!(s, "\n## Conduit by conduit\n");
         let _ = writeln!(s, "Network conduit conductance over the one the direct solve implies (its flow through the throat's interface, or a face contact's face section, over the difference of the mean pressures of its pores, or of its pore and the face), flow-weighted geometric mean per class of the size ratio ρ = √(A_throat / A_pore).\n");

@@ -73,9 +73,9 @@ pub struct LbmLevel {
 }
 
 impl LbmLevel {
-    /// The level of an axis solved on `refine` nodes per voxel edge.
-    pub fn new(refine: usize, axis: &LbmAxis) -> Self {
-        LbmLevel { refine, m2: axis.m2, md: axis.md, steps: axis.run.steps, converged: axis.run.converged, time_s: axis.time_s }
+    /// The level of a solve on `refine` nodes per voxel edge that gave `m2` (m²) in `time_s`.
+    pub fn new(refine: usize, m2: f64, run: &LbmResult, time_s: f64) -> Self {
+        LbmLevel { refine, m2, md: m2 / DARCY_M2 * 1e3, steps: run.steps, converged: run.converged, time_s }
     }
 }
 
@@ -121,6 +121,15 @@ impl LbmConvergence {
         match richardson(&points) {
             Ok(e) => LbmConvergence { extrapolated: Some(LbmExtrapolated { order: e.order, m2: e.limit, md: e.limit / DARCY_M2 * 1e3, gci: e.gci }), why_not: None, levels },
             Err(e) => why_not(e.to_string()),
+        }
+    }
+    /// One line: k on each lattice, then the extrapolation or why there is none.
+    pub fn summary(&self) -> String {
+        let join = |f: &dyn Fn(&LbmLevel) -> String| self.levels.iter().map(f).collect::<Vec<_>>().join(" / ");
+        let levels = format!("direct solve on {} nodes per voxel edge: {} mD", join(&|l| l.refine.to_string()), join(&|l| format!("{:.4}", l.md)));
+        match (&self.extrapolated, &self.why_not) {
+            (Some(e), _) => format!("{levels}; observed order {:.2}, extrapolated k = {:.4e} m² = {:.4} mD, uncertainty of the finest (GCI) {:.1} %", e.order, e.m2, e.md, 100.0 * e.gci),
+            (None, why) => format!("{levels}; no extrapolation: {}", why.as_deref().unwrap_or("")),
         }
     }
 }
@@ -185,19 +194,7 @@ impl LbmReport {
             );
         }
         for (axis, c) in &self.convergence {
-            let join = |f: &dyn Fn(&LbmLevel) -> String| c.levels.iter().map(f).collect::<Vec<_>>().join(" / ");
-            let _ = write!(s, "k_{axis} on {} nodes per voxel edge: {} mD", join(&|l| l.refine.to_string()), join(&|l| format!("{:.4}", l.md)));
-            let _ = match (&c.extrapolated, &c.why_not) {
-                (Some(e), _) => writeln!(
-                    s,
-                    "; observed order {:.2}, extrapolated k = {:.4e} m² = {:.4} mD, uncertainty of the finest (GCI) {:.1} %",
-                    e.order,
-                    e.m2,
-                    e.md,
-                    100.0 * e.gci
-                ),
-                (None, why) => writeln!(s, "; no extrapolation: {}", why.as_deref().unwrap_or("")),
-            };
+            let _ = writeln!(s, "k_{axis}: {}", c.summary());
         }
         s
     }
