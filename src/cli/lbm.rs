@@ -40,7 +40,8 @@ pub struct Args {
     /// Write the JSON report here ('-' = stdout instead of the text summary).
     #[arg(long)]
     pub json: Option<String>,
-    /// Write the flow field of each axis as VTK ImageData PREFIX_x.vti … for ParaView:
+    /// Write the flow field of each axis (of the finest `--refine` level, on its lattice) as
+    /// VTK ImageData PREFIX_x.vti … for ParaView:
     /// `darcy_field_m2` = μ u / (pressure gradient), whose flow-axis mean over the image is k.
     #[arg(long, value_name = "PREFIX")]
     pub vtk: Option<PathBuf>,
