@@ -23,6 +23,11 @@ use serde::Serialize;
 /// One darcy in m².
 pub const DARCY_M2: f64 = 9.869233e-13;
 
+/// `m2` (m²) in millidarcy.
+pub fn millidarcy(m2: f64) -> f64 {
+    m2 / DARCY_M2 * 1e3
+}
+
 /// Physical inputs of the flow solve.
 #[derive(Clone, Debug)]
 pub struct FlowParams {
@@ -158,7 +163,7 @@ pub fn permeability(net: &Network, axis: Axis, params: &FlowParams) -> Result<Ax
     out.percolating = true;
     out.q_m3_s = flow.q;
     out.m2 = flow.q * mu * length_m / (area_m2 * dp);
-    out.md = out.m2 / DARCY_M2 * 1e3;
+    out.md = millidarcy(out.m2);
     out.flux_balance = flow.flux_balance;
     out.formation_factor = Some(others / (elec.q * n_axis));
     out.solver = flow.method;

@@ -194,7 +194,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         println!("{}: {} {dims}, porosity {:.6}", out.display(), sample.kind, sample.pore.fraction_true());
         if let Some(a) = &sample.analytic {
             let h2 = args.voxel_size * args.voxel_size;
-            let md = a.permeability_voxel2 * h2 / (poresph_network::permeability::DARCY_M2 * 1e-3);
+            let md = poresph_network::permeability::millidarcy(a.permeability_voxel2 * h2);
             println!(
                 "  analytic k along {} = {:.6e} voxel² = {:.6e} m² = {md:.4e} mD ({})",
                 a.axis,

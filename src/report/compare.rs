@@ -6,7 +6,7 @@
 use super::lbm::{LbmConvergence, LbmImage};
 use poresph_network::direct_check::SizeClass;
 use poresph_network::grid::Axis;
-use poresph_network::permeability::DARCY_M2;
+use poresph_network::permeability::millidarcy;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -26,7 +26,7 @@ pub struct Permeability {
 impl Permeability {
     /// `m2` with its wall time.
     pub fn new(m2: f64, time_s: f64) -> Self {
-        Permeability { m2, md: m2 / DARCY_M2 * 1e3, time_s }
+        Permeability { m2, md: millidarcy(m2), time_s }
     }
 }
 

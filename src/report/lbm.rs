@@ -4,7 +4,7 @@
 use poresph_lbm::convergence::richardson;
 use poresph_lbm::{LbmParams, LbmResult};
 use poresph_network::grid::Axis;
-use poresph_network::permeability::DARCY_M2;
+use poresph_network::permeability::millidarcy;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -50,7 +50,7 @@ impl LbmAxis {
         let m2 = run.k_voxel2 * h * h;
         let along = dims[run.axis.dims_index()];
         let area = dims.iter().product::<usize>() / along;
-        LbmAxis { m2, md: m2 / DARCY_M2 * 1e3, length_m: along as f64 * h, area_m2: area as f64 * h * h, run, time_s }
+        LbmAxis { m2, md: millidarcy(m2), length_m: along as f64 * h, area_m2: area as f64 * h * h, run, time_s }
     }
 }
 
@@ -75,7 +75,7 @@ pub struct LbmLevel {
 impl LbmLevel {
     /// The level of a solve on `refine` nodes per voxel edge that gave `m2` (m²) in `time_s`.
     pub fn new(refine: usize, m2: f64, run: &LbmResult, time_s: f64) -> Self {
-        LbmLevel { refine, m2, md: m2 / DARCY_M2 * 1e3, steps: run.steps, converged: run.converged, time_s }
+        LbmLevel { refine, m2, md: millidarcy(m2), steps: run.steps, converged: run.converged, time_s }
     }
 }
 
@@ -119,10 +119,11 @@ impl LbmConvergence {
         }
         let points: Vec<(usize, f64)> = levels.iter().map(|l| (l.refine, l.m2)).collect();
         match richardson(&points) {
-            Ok(e) => LbmConvergence { extrapolated: Some(LbmExtrapolated { order: e.order, m2: e.limit, md: e.limit / DARCY_M2 * 1e3, gci: e.gci }), why_not: None, levels },
+            Ok(e) => LbmConvergence { extrapolated: Some(LbmExtrapolated { order: e.order, m2: e.limit, md: millidarcy(e.limit), gci: e.gci }), why_not: None, levels },
             Err(e) => why_not(e.to_string()),
         }
     }
+
     /// One line: k on each lattice, then the extrapolation or why there is none.
     pub fn summary(&self) -> String {
         let join = |f: &dyn Fn(&LbmLevel) -> String| self.levels.iter().map(f).collect::<Vec<_>>().join(" / ");
