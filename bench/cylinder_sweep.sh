@@ -19,7 +19,7 @@ out=$1; shift
 fractions=${*:-0.1 0.2 0.3 0.4 0.5 0.6}
 mkdir -p "$out"
 bin="$here/target/release/poresph"
-models="voxel-stokes-floor voxel-stokes hagen-poiseuille shape-factor"
+models="voxel-stokes-layers voxel-stokes-floor voxel-stokes hagen-poiseuille shape-factor"
 geometry="--cells 2 --cell-voxels 32 --length 16 --axis z --voxel-size 1e-6"
 echo "| c (voxelised) | porosity | flow | table k (voxel²) | direct solve | network | network vs direct | lubrication bound | voxel-stokes, hagen-poiseuille, shape-factor vs direct |"
 echo "|---|---|---|---|---|---|---|---|---|"

@@ -18,7 +18,7 @@ mkdir -p "$out"
 bin="$here/target/release/poresph"
 py=${PYTHON:-/work/venv-pnm/bin/python}
 ref=${REF:-$here/../shared/reference/ref_pnm.py}
-models="voxel-stokes-floor voxel-stokes hagen-poiseuille shape-factor"
+models="voxel-stokes-layers voxel-stokes-floor voxel-stokes hagen-poiseuille shape-factor"
 for c in $fractions; do
   "$bin" -q generate spheres --solid-fraction "$c" --cells 3 --cell-voxels 24 --voxel-size 1e-5 -o "$out/sc_$c.raw"
   # Roll by 12 voxels along z, y and x (C order [z, y, x], x fastest): faces through sphere centres.

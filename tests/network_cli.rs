@@ -145,9 +145,10 @@ fn bad_alpha_table_is_refused_with_file_and_line() {
 fn default_model_caps_the_gaps_between_dense_cylinders() {
     // Flow across a square array of cylinders at c = 0.6 (L = 32, 16 deep; the geometry of
     // network/tests/cylinder_arrays.rs): without the layer floor (`voxel-stokes`) the network
-    // is +66 % above the direct solve, the default with it +6 % (k −36 %, measured). The
-    // default must report itself, time its stage, and come out at least 20 % below
-    // `voxel-stokes`: less would mean the 4-voxel gaps were not capped.
+    // is +66 % above the direct solve, with it +6 % (`voxel-stokes-floor`) and +10 % (the
+    // default, which charges the open conduits by their own layers too), k −36 % and −34 %,
+    // measured. The default must report itself, time its stage, and come out at least 20 %
+    // below `voxel-stokes`: less would mean the 4-voxel gaps were not capped.
     let dir = tempfile::tempdir().unwrap();
     let a = 32.0 * (0.6f64 / std::f64::consts::PI).sqrt();
     let from_axis = |i: usize| (i % 32) as f64 + 0.5 - 16.0;
@@ -159,8 +160,8 @@ fn default_model_caps_the_gaps_between_dense_cylinders() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(v["network"]["conductance"], "voxel-stokes-floor");
-    assert!(v["timing_s"]["layer_floors"].is_number());
+    assert_eq!(v["network"]["conductance"], "voxel-stokes-layers");
+    assert!(v["timing_s"]["layer_resistances"].is_number());
     // The gap conduits are the ones capped, and the report says how many.
     assert!(v["network"]["floor_capped"][0].as_u64().unwrap() > 0, "{}", v["network"]);
     let floored = v["permeability"]["x"]["m2"].as_f64().unwrap();

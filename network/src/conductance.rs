@@ -35,29 +35,45 @@
 //!
 //! [`ConductanceModel::VoxelStokesFloor`] caps each hydraulic conduit at the lubrication
 //! floor of its pores' voxel layers ([`layers`](crate::extract::layers)), where the cone neck
-//! above is too short for a gap that opens slowly.
+//! above is too short for a gap that opens slowly. The default,
+//! [`ConductanceModel::VoxelStokesLayers`], charges the floor times the neck penalty of the
+//! conduit's walls ([`neck`](crate::extract::neck)), and an open conduit, whose sides do not
+//! narrow, by its layers alone: the series model above charges such a conduit as a duct with
+//! walls where its pores have none.
 
 use crate::extract::{FaceContact, Network};
 use std::sync::Arc;
 
 /// How a segment's hydraulic conductance per unit length follows from its section.
-/// [`Default`]: [`ConductanceModel::VoxelStokesFloor`].
+/// [`Default`]: [`ConductanceModel::VoxelStokesLayers`].
 #[derive(Clone, Debug, PartialEq)]
 pub enum ConductanceModel {
     /// ∫w dA of ∇²w = −1 solved on the voxel section itself (walls where the voxel across is
     /// solid): the exact Stokes conductance of the voxelised cross-section, in the series
     /// model of the module docs, uncapped.
     VoxelStokes,
-    /// Default. `VoxelStokes` with every conduit's hydraulic conductance capped at its layer
+    /// `VoxelStokes` with every conduit's hydraulic conductance capped at its layer
     /// floor, 1 / Σ Δx/S over the exact sections of its pores' voxel layers
     /// ([`layers`](crate::extract::layers), a lower bound on a channel's resistance): the
     /// cure for conduits whose throat opens slowly (dense cylinder arrays across: +29 / +44
     /// / +66 % → +2 / +9 / +6 % of the direct solve; Leopard y +32 → +4.5 %; BENCHMARKS.md,
     /// "The layer floor"). Straight channels and the SC sphere lattices are left as they are.
     /// It costs 0.3 s on blobs 256³ (a solve-free bound settles most conduits). Needs
-    /// [`add_layer_floors`](crate::extract::add_layer_floors) after extraction
-    /// ([`ConductanceModel::needs_layer_floors`]); without it no conduit is capped.
+    /// [`add_layer_resistances`](crate::extract::add_layer_resistances) after extraction
+    /// ([`ConductanceModel::needs_layer_resistances`]); without it no conduit is capped.
     VoxelStokesFloor,
+    /// Default. `VoxelStokesFloor` for the conduits that narrow (a side whose end section is
+    /// below 0.75² of its pore's mean section); an open conduit, whose sides do not narrow,
+    /// is charged by its own layers instead: their lubrication, each layer capped at the
+    /// pore's mean section, times the exact 3-D penalty of a hyperboloidal neck matched to the
+    /// end section's radius and its walls' curvature along the flow
+    /// ([`Throats::open_resistance`](crate::extract::Throats::open_resistance)). The series
+    /// model charges such a conduit as a duct with walls where the pore has none (SC sphere
+    /// arrays −19 … −25 % at c = 0.125, Leopard x −18 %); the layers see the open pore space,
+    /// and the penalty the flow turning around the grains (BENCHMARKS.md, "Wide-open
+    /// conduits"). Needs [`add_layer_resistances`](crate::extract::add_layer_resistances);
+    /// without it this is `VoxelStokes`.
+    VoxelStokesLayers,
     /// Hagen–Poiseuille on the cylinder of equal area: g′ = π r⁴/8 = A²/(8π).
     HagenPoiseuille,
     /// Patzek & Silin 2001 / Valvatne & Blunt 2004: g′ = κ A² G with G = A/P² and
@@ -148,6 +164,7 @@ impl std::str::FromStr for ConductanceModel {
         match s {
             "voxel-stokes" => Ok(ConductanceModel::VoxelStokes),
             "voxel-stokes-floor" => Ok(ConductanceModel::VoxelStokesFloor),
+            "voxel-stokes-layers" => Ok(ConductanceModel::VoxelStokesLayers),
             "hagen-poiseuille" => Ok(ConductanceModel::HagenPoiseuille),
             "shape-factor" => Ok(ConductanceModel::ShapeFactor),
             "seed" => Ok(ConductanceModel::Seed { alpha: SeedAlpha::Constant(1.0) }),
@@ -157,7 +174,7 @@ impl std::str::FromStr for ConductanceModel {
                     _ => Err(format!("seed:ALPHA needs a positive finite number α, got '{a}'")),
                 },
                 None => Err(format!(
-                    "unknown conductance model '{other}' (expected voxel-stokes, voxel-stokes-floor, hagen-poiseuille, shape-factor, seed, seed:ALPHA or seed-table:FILE)"
+                    "unknown conductance model '{other}' (expected voxel-stokes, voxel-stokes-floor, voxel-stokes-layers, hagen-poiseuille, shape-factor, seed, seed:ALPHA or seed-table:FILE)"
                 )),
             },
         }
@@ -166,15 +183,15 @@ impl std::str::FromStr for ConductanceModel {
 
 impl Default for ConductanceModel {
     fn default() -> Self {
-        ConductanceModel::VoxelStokesFloor
+        ConductanceModel::VoxelStokesLayers
     }
 }
 
 impl ConductanceModel {
-    /// True when the model caps conduits at their layer floors, which
-    /// [`add_layer_floors`](crate::extract::add_layer_floors) must have computed.
-    pub fn needs_layer_floors(&self) -> bool {
-        *self == ConductanceModel::VoxelStokesFloor
+    /// True when the model uses the layer resistances (floors, open conduits) that
+    /// [`add_layer_resistances`](crate::extract::add_layer_resistances) must have computed.
+    pub fn needs_layer_resistances(&self) -> bool {
+        matches!(self, ConductanceModel::VoxelStokesFloor | ConductanceModel::VoxelStokesLayers)
     }
 
     /// Name as accepted on the command line.
@@ -182,6 +199,7 @@ impl ConductanceModel {
         match self {
             ConductanceModel::VoxelStokes => "voxel-stokes".into(),
             ConductanceModel::VoxelStokesFloor => "voxel-stokes-floor".into(),
+            ConductanceModel::VoxelStokesLayers => "voxel-stokes-layers".into(),
             ConductanceModel::HagenPoiseuille => "hagen-poiseuille".into(),
             ConductanceModel::ShapeFactor => "shape-factor".into(),
             ConductanceModel::Seed { alpha: SeedAlpha::Constant(a) } => format!("seed:{a}"),
@@ -197,7 +215,7 @@ impl ConductanceModel {
             return 0.0;
         }
         match self {
-            ConductanceModel::VoxelStokes | ConductanceModel::VoxelStokesFloor => stokes,
+            ConductanceModel::VoxelStokes | ConductanceModel::VoxelStokesFloor | ConductanceModel::VoxelStokesLayers => stokes,
             ConductanceModel::HagenPoiseuille => a * a / (8.0 * PI),
             ConductanceModel::ShapeFactor => {
                 let g = a / (p * p);
@@ -306,7 +324,9 @@ pub fn throat_conductances(net: &Network, model: &ConductanceModel, kind: Transp
             let [l1, lt, l2] = t.conduit_lengths[i];
             let [b1, n1] = pore_side(net, p1 as usize, t.axis[i], l1, sec, SideEnd::Throat, kind);
             let [b2, n2] = pore_side(net, p2 as usize, t.axis[i], l2, sec, SideEnd::Throat, kind);
-            capped(series(model, kind, &[b1, n1, (lt, sec.0, sec.1, sec.2, sec.3), n2, b2]), t.layer_resistance.get(i), model, kind)
+            let g = series(model, kind, &[b1, n1, (lt, sec.0, sec.1, sec.2, sec.3), n2, b2]);
+            let at = |v: &Vec<f64>, none: f64| v.get(i).copied().unwrap_or(none);
+            layered(g, LayerTerms { floor: at(&t.layer_resistance, 0.0), open: at(&t.open_lubrication, 0.0), penalty: at(&t.neck_penalty, 1.0) }, model, kind)
         })
         .collect()
 }
@@ -321,33 +341,60 @@ pub fn contact_conductance(net: &Network, c: &FaceContact, model: &ConductanceMo
     let sec = (c.area, c.perimeter, c.stokes, c.xi);
     // A pore whose centroid lies in the face layer still has the half voxel to cross.
     let [body, neck] = pore_side(net, c.pore as usize, c.face.axis, (c.length - 0.5).max(0.0), sec, SideEnd::Face, kind);
-    capped(series(model, kind, &[body, neck, (0.5, c.area, c.perimeter, c.stokes, c.xi)]), Some(&c.layer_resistance), model, kind)
+    let g = series(model, kind, &[body, neck, (0.5, c.area, c.perimeter, c.stokes, c.xi)]);
+    layered(g, LayerTerms { floor: c.layer_resistance, open: c.open_lubrication, penalty: c.neck_penalty }, model, kind)
 }
 
-/// Conduits (throats, then face contacts) whose hydraulic conductance the layer floor caps:
-/// `[throats, contacts]` where [`ConductanceModel::VoxelStokesFloor`] lies below
-/// [`ConductanceModel::VoxelStokes`]. Zero until [`add_layer_floors`](crate::extract::add_layer_floors).
-pub fn floor_capped(net: &Network) -> [usize; 2] {
-    let (series, floor) = (ConductanceModel::VoxelStokes, ConductanceModel::VoxelStokesFloor);
-    let throats = throat_conductances(net, &floor, Transport::Hydraulic)
+/// Conduits `[throats, contacts]` that `model`'s layer floor caps: not open, and below the
+/// uncapped [`ConductanceModel::VoxelStokes`]. Zero until
+/// [`add_layer_resistances`](crate::extract::add_layer_resistances) and for models without
+/// a floor.
+pub fn floor_capped(net: &Network, model: &ConductanceModel) -> [usize; 2] {
+    let series = ConductanceModel::VoxelStokes;
+    let throats = throat_conductances(net, model, Transport::Hydraulic)
         .iter()
         .zip(throat_conductances(net, &series, Transport::Hydraulic))
-        .filter(|(f, s)| **f < *s)
+        .zip(net.throats.open_lubrication.iter().chain(std::iter::repeat(&0.0)))
+        .filter(|((f, s), &o)| o == 0.0 && **f < *s)
         .count();
     let contacts = net
         .contacts
         .iter()
-        .filter(|c| contact_conductance(net, c, &floor, Transport::Hydraulic) < contact_conductance(net, c, &series, Transport::Hydraulic))
+        .filter(|c| c.open_lubrication == 0.0 && contact_conductance(net, c, model, Transport::Hydraulic) < contact_conductance(net, c, &series, Transport::Hydraulic))
         .count();
     [throats, contacts]
 }
 
-/// Hydraulic conductance `g` capped at 1/R for [`ConductanceModel::VoxelStokesFloor`], R the
-/// conduit's layer floor (absent or 0: no floor); every other model and the electrical
-/// conductance as they are.
-fn capped(g: f64, floor: Option<&f64>, model: &ConductanceModel, kind: Transport) -> f64 {
-    match floor {
-        Some(&r) if kind == Transport::Hydraulic && model.needs_layer_floors() && r > 0.0 => g.min(1.0 / r),
+/// Open conduits `[throats, contacts]`: those that [`ConductanceModel::VoxelStokesLayers`]
+/// charges by their layers alone. Zero until
+/// [`add_layer_resistances`](crate::extract::add_layer_resistances).
+pub fn open_conduits(net: &Network) -> [usize; 2] {
+    let throats = net.throats.open_lubrication.iter().filter(|&&r| r > 0.0).count();
+    [throats, net.contacts.iter().filter(|c| c.open_lubrication > 0.0).count()]
+}
+
+/// What the layers say about one conduit (voxel⁻³ for μ = 1; see
+/// [`add_layer_resistances`](crate::extract::add_layer_resistances)): its floor (0: none),
+/// its open lubrication (0: not open) and its neck penalty F ≥ 1.
+struct LayerTerms {
+    floor: f64,
+    open: f64,
+    penalty: f64,
+}
+
+/// The layers' say over a conduit's hydraulic conductance `g` (the series model's):
+/// [`ConductanceModel::VoxelStokesFloor`] caps it at 1/R_floor;
+/// [`ConductanceModel::VoxelStokesLayers`] gives an open conduit 1/(L_open F) and caps the
+/// others at 1/(R_floor F). Zero terms leave `g`, as do every other model and the electrical
+/// conductance.
+fn layered(g: f64, t: LayerTerms, model: &ConductanceModel, kind: Transport) -> f64 {
+    if kind != Transport::Hydraulic {
+        return g;
+    }
+    match model {
+        ConductanceModel::VoxelStokesFloor if t.floor > 0.0 => g.min(1.0 / t.floor),
+        ConductanceModel::VoxelStokesLayers if t.open > 0.0 => 1.0 / (t.open * t.penalty),
+        ConductanceModel::VoxelStokesLayers if t.floor > 0.0 => g.min(1.0 / (t.floor * t.penalty)),
         _ => g,
     }
 }

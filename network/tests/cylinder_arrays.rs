@@ -77,12 +77,14 @@ fn flow_along_dense_arrays_within_10_percent_of_sparrow_loeffler() {
 #[test]
 fn flow_across_stays_below_the_lubrication_bound_of_its_voxels() {
     // The bound is rigorous for the Stokes flow of these voxels, so a k above it is wrong by
-    // more than any flow field could be. The default model caps each conduit at the
-    // lubrication sum of its own pores' layers (per chain of conduits, a tighter bound than
-    // the whole slices': a series of parallel channels conducts at least as well as the
-    // parallel of their series). Measured 5.263 / 1.703 / 0.5285 voxel² against bounds
-    // 6.585 / 1.842 / 0.5338 (the direct solve 5.18 / 1.57 / 0.497: +1.6 / +8.5 / +6.3 %):
-    // below, by the one-level layer solve's few per cent on the weak side at c = 0.6.
+    // more than any flow field could be. The default model caps each narrowing conduit at
+    // the lubrication sum of its own pores' layers times the neck penalty of its walls, and
+    // charges the open ones (here the face contacts) their layers' lubrication (per chain of
+    // conduits, a tighter bound than the whole slices': a series of parallel channels
+    // conducts at least as well as the parallel of their series). Measured 5.642 / 1.690 /
+    // 0.5093 voxel² against bounds 6.585 / 1.842 / 0.5338 (the direct solve 5.18 / 1.57 /
+    // 0.497: +8.9 / +7.6 / +2.5 %; without the neck penalty the open contacts put c = 0.4 at
+    // 6.676, 1.4 % above its bound).
     // Without the cap (`voxel-stokes`) the network is above the bound, 6.67 / 2.26 / 0.824:
     // a narrow gap opens parabolically over ≈ 0.59 √(a g) on each side while the conduit's
     // cone neck starts at the pore's inscribed radius, so the gap's conduit is charged

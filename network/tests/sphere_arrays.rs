@@ -43,7 +43,7 @@ fn check(c_nominal: f64, l: usize, tol: f64) {
     let err = r.m2 / k_exact - 1.0;
     eprintln!("SC c = {c_nominal} (voxelised {c:.4}), L = {l}: k/L² = {:.5}, Zick–Homsy {:.5}, error {:+.2} %",
         r.m2 / (l * l) as f64, k_exact / (l * l) as f64, 100.0 * err);
-    for m in [ConductanceModel::VoxelStokes, ConductanceModel::HagenPoiseuille, ConductanceModel::ShapeFactor] {
+    for m in [ConductanceModel::VoxelStokesFloor, ConductanceModel::VoxelStokes, ConductanceModel::HagenPoiseuille, ConductanceModel::ShapeFactor] {
         let k = k_voxel(&mask, Axis::X, m.clone()).m2;
         eprintln!("    {}: error {:+.2} %", m.name(), 100.0 * (k / k_exact - 1.0));
     }
@@ -51,33 +51,15 @@ fn check(c_nominal: f64, l: usize, tol: f64) {
 }
 
 #[test]
-#[ignore = "known gap: −18.0 % at c = 0.125 (issue asks 10 %); see the comment in the test"]
 fn sc_array_c0125_within_10_percent_of_zick_homsy() {
     // Issue tolerance 10 % for a network model of a periodic array (one pore per cell). The
     // extraction is ideal here (8 pores, 12 window throats); the error is the conduit model.
-    // Measured −18.0 % (−17.1 % before face contacts ended in half a voxel of their own
-    // section, −24.1 % before the bound counted the image faces as mirror planes).
-    // Where it comes from, measured (BENCHMARKS.md, "Throat by throat"):
-    // - `poresph compare` on the 72³ file of this lattice: an interior window conduit has
-    //   449 voxel³ in the network and 538 in the lattice Boltzmann solve (its flow over the
-    //   difference of the two pores' mean pressures), which is within 2.4 % of the 551 that
-    //   Zick & Homsy's k gives one conduit (k L, L = 24). So the deficit is the conduit
-    //   (−16 %), not the extraction or the boundary conduits. (That file between reservoirs is
-    //   itself 16 % below the lattice, the access loss where a reservoir meets the equatorial
-    //   discs of the cut spheres, and the network is −3.1 % from its direct solve; the
-    //   interior windows' 0.83 is the same with either buffer, BENCHMARKS.md, "Quiet sitting
-    //   and the reference's reservoirs".)
-    // - Sections alone cannot pin it. The lubrication integral ∫dx/S(x) over every slice of
-    //   the cell with its exact parallel-flow conductance S is an upper bound on k (dropping
-    //   the axial and transverse derivatives only lowers the dissipation): +40 %; with every
-    //   open-edged slice capped by the equal-area circle instead, −28 %. The 3-D axial-flow
-    //   bound (u along x only, flux fixed per slice) is still +13 %: the transverse flow
-    //   around the spheres, which no series of sections sees, carries the rest.
-    // - Where the pressure falls (BENCHMARKS.md, "Where the pressure falls in a sphere-lattice
-    //   cell", one periodic cell resolved): the pores' mean pressure is flat wherever a slice
-    //   misses the spheres, and within a sphere radius of the window the slabs conduct 0.6–0.8
-    //   of their exact slices. The network instead charges 23 of 24 voxels at the window
-    //   magnified to the pore's mean section: 1.22 × the resolved resistance.
+    // Every window conduit is open (its sides do not narrow, ρ = 0.89), so the default charges
+    // it by its pores' own layers (each capped at the pore's mean section) times the exact
+    // penalty of a hyperboloidal neck matched to the window's radius and the spheres'
+    // curvature (conductance.rs, `VoxelStokesLayers`). Measured +0.01 % (BENCHMARKS.md,
+    // "Wide-open conduits"); the series model of sections charged the pores as ducts with
+    // walls where they have none: −18.0 % (`voxel-stokes-floor`, printed below).
     check(0.125, 24, 0.10);
 }
 
@@ -87,25 +69,25 @@ fn sc_array_c0216_within_10_percent_of_zick_homsy() {
 }
 
 #[test]
-fn sc_array_c0216_within_10_percent_wherever_the_image_box_cuts_the_lattice() {
-    // Same lattice (c = 0.216, L = 24, 3³ cells) with the image faces through sphere centres
-    // or, shifted by L/2, through pore bodies and windows. Issue tolerance 10 % for both.
-    // Before the open-edge bound treated image faces as mirror planes and a wall-free section
-    // took the bound as its value (section.rs), the second placement gave −25 %: every
-    // window cut in half by a face was bounded as a whole window of half the area, and the
-    // face sections of the cut pores got artificial walls. Measured now −6.1 % and −2.8 %
-    // (+0.7 % in the second before a face contact's pore side was taken at the pore's own
-    // mean section instead of at least the face's; −4.9 % and +0.7 % before face contacts
-    // ended in half a voxel of their own section).
+fn sc_arrays_within_10_percent_wherever_the_image_box_cuts_the_lattice() {
+    // The lattices at both solid fractions of the issue (L = 24, 3³ cells) with the image
+    // faces through sphere centres or, shifted by L/2, through pore bodies and windows. Issue
+    // tolerance 10 % for both placements: a boundary convention must not change k. Measured
+    // +0.7 / +5.4 % at c = 0.125 and +0.8 / +4.0 % at c = 0.216 (sphere centres / pore
+    // bodies); the series model of sections gave −18.8 / −24.9 % and −6.1 / −2.8 %, and
+    // before the open-edge bound treated image faces as mirror planes (section.rs) the
+    // second placement of c = 0.216 gave −25 %.
     let l = 24;
-    let a = analytic::sphere_radius_over_cell(0.216, 1) * l as f64;
-    for shift in [0.0, l as f64 / 2.0] {
-        let mask = sc_array_shifted(l, 3, a, shift);
-        let c = 1.0 - mask.fraction_true();
-        let k_exact = (l * l) as f64 * analytic::sc_k_over_l2_from_drag(c, analytic::sc_spheres_drag_series(c));
-        let k = k_voxel(&mask, Axis::X, ConductanceModel::default()).m2;
-        eprintln!("SC c = 0.216 (voxelised {c:.4}), 3³ cells, shift {shift}: error {:+.2} %", 100.0 * (k / k_exact - 1.0));
-        assert!((k / k_exact - 1.0).abs() < 0.10, "shift {shift}: {k} vs {k_exact}");
+    for c_nominal in [0.125, 0.216] {
+        let a = analytic::sphere_radius_over_cell(c_nominal, 1) * l as f64;
+        for shift in [0.0, l as f64 / 2.0] {
+            let mask = sc_array_shifted(l, 3, a, shift);
+            let c = 1.0 - mask.fraction_true();
+            let k_exact = (l * l) as f64 * analytic::sc_k_over_l2_from_drag(c, analytic::sc_spheres_drag_series(c));
+            let k = k_voxel(&mask, Axis::X, ConductanceModel::default()).m2;
+            eprintln!("SC c = {c_nominal} (voxelised {c:.4}), 3³ cells, shift {shift}: error {:+.2} %", 100.0 * (k / k_exact - 1.0));
+            assert!((k / k_exact - 1.0).abs() < 0.10, "c = {c_nominal}, shift {shift}: {k} vs {k_exact}");
+        }
     }
 }
 

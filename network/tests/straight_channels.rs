@@ -5,7 +5,7 @@
 mod common;
 use common::*;
 use poresph_network::conductance::ConductanceModel;
-use poresph_network::extract::{add_layer_floors, extract, Network};
+use poresph_network::extract::{add_layer_resistances, extract, Network};
 use poresph_network::distance_transform::distance_transform;
 use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::{permeability, FlowParams};
@@ -123,7 +123,7 @@ fn tube_cut_into_many_regions_adds_resistances_exactly() {
     // A uniform channel has no neck: no side narrows below the pore's mean section, so the
     // layer-floor model leaves every conduit as it is.
     let mut net = net;
-    add_layer_floors(&mut net, &mask, &regions);
+    add_layer_resistances(&mut net, &mask, &regions);
     assert!(net.throats.layer_resistance.iter().all(|&r| r == 0.0));
     assert_eq!(permeability(&net, Axis::Z, &unit_params(ConductanceModel::VoxelStokesFloor)).unwrap().m2, split.m2);
 }
@@ -143,18 +143,21 @@ fn split_at_x10_with_floors(mask: &Grid<bool>) -> (Network, f64) {
     let dt = distance_transform(mask);
     let mut net = extract(mask, &dt, &regions);
     let series = permeability(&net, Axis::X, &unit_params(ConductanceModel::VoxelStokes)).unwrap().m2;
-    add_layer_floors(&mut net, mask, &regions);
+    add_layer_resistances(&mut net, mask, &regions);
     (net, series)
 }
 
 #[test]
-fn short_neck_below_its_series_resistance_is_settled_without_a_cap() {
+fn short_neck_below_its_series_resistance_is_not_capped() {
     // A slit between walls in y, 4 voxels deep in z (image faces, free-slip), 8 voxels wide
     // except a 4-wide neck at x = 9, 10; two regions split at x = 10. Its sides narrow
     // (ρ = 0.73 < 0.75), but every layer is a plane Poiseuille slab, S = 4 g³/12, and the
     // exact floor 2 (4.237/S₈ + 1/S₄) = 0.14 is below the series resistance 1/g = 0.19 (the series
     // model charges the wide part at the 4-gap section magnified, far less conductive than
-    // the 8-gap slab). The solve-free layer bounds must show that: R = 0, k as without the cap.
+    // the 8-gap slab). Without the neck penalty the solve-free layer bounds settle it (R = 0);
+    // with it (the notch's corners turn the flow) the floor is solved, and must come out at
+    // that sum: the one-level layer solve lies above S by 2/n² on a slab of n fine cells,
+    // ≥ 8 here, so R within 3 % below it. Either way the floor model must not cap it.
     let (nx, ny, nz) = (20, 12, 4);
     let gap = |x: usize| if x == 9 || x == 10 { 4 } else { 8 };
     let mask = Grid::from_fn(dims(nz, ny, nx), |_, y, x| {
@@ -162,7 +165,10 @@ fn short_neck_below_its_series_resistance_is_settled_without_a_cap() {
         (lo..lo + gap(x)).contains(&y)
     });
     let (net, series) = split_at_x10_with_floors(&mask);
-    assert_eq!(net.throats.layer_resistance, [0.0]);
+    let slab = |g: f64| 4.0 * g.powi(3) / 12.0;
+    let exact = 2.0 * (4.237 / slab(8.0) + 1.0 / slab(4.0));
+    let r = net.throats.layer_resistance[0];
+    assert!(r == 0.0 || (r <= exact && r > 0.97 * exact), "floor {r} vs the layer sum {exact}");
     assert_eq!(permeability(&net, Axis::X, &unit_params(ConductanceModel::VoxelStokesFloor)).unwrap().m2, series);
 }
 

@@ -14,7 +14,7 @@ use anyhow::Context;
 use poresph_lbm::LbmParams;
 use poresph_network::conductance::ConductanceModel;
 use poresph_network::direct_check::{check_face_contacts, check_throats, coarsened, summarise, ConduitCheck, Conduit, NetworkPressures, ResolvedFlow};
-use poresph_network::extract::{add_layer_floors, Network};
+use poresph_network::extract::{add_layer_resistances, Network};
 use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::{permeability, FlowParams};
 use poresph_network::pipeline::extract_network_and_regions;
@@ -42,7 +42,7 @@ pub struct Args {
     #[command(flatten)]
     pub refine: RefineArgs,
     /// The network's conduit model, as for `poresph network --conductance`.
-    #[arg(long, default_value = "voxel-stokes-floor")]
+    #[arg(long, default_value = "voxel-stokes-layers")]
     pub conductance: String,
     /// Write the JSON report here ('-' = stdout instead of the text summary).
     #[arg(long)]
@@ -78,8 +78,8 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     progress.stage("network: labels, distance transform, watershed, extraction");
     let t = Instant::now();
     let (mut ex, regions) = extract_network_and_regions(&mask, &WatershedParams::default()).with_context(|| format!("{}", path.display()))?;
-    if model.needs_layer_floors() {
-        add_layer_floors(&mut ex.network, &mask, &regions);
+    if model.needs_layer_resistances() {
+        add_layer_resistances(&mut ex.network, &mask, &regions);
     }
     let extraction_time_s = t.elapsed().as_secs_f64();
     let net = &ex.network;

@@ -9,8 +9,8 @@ use crate::export::{csv, network_vtk, statoil};
 use crate::report::network::{ImageSummary, NetworkReport, NetworkSummary, BOUNDARY};
 use crate::report::plots::histogram_png;
 use anyhow::Context;
-use poresph_network::conductance::{floor_capped, ConductanceModel, SeedAlpha};
-use poresph_network::extract::add_layer_floors;
+use poresph_network::conductance::{floor_capped, open_conduits, ConductanceModel, SeedAlpha};
+use poresph_network::extract::add_layer_resistances;
 use poresph_network::permeability::{permeability, FlowParams};
 use poresph_network::pipeline::extract_network_and_regions;
 use poresph_network::solve::SolveParams;
@@ -28,12 +28,14 @@ pub struct Args {
     /// Dynamic viscosity in Pa·s (k does not depend on it; Q does). Default: water, 1.0e-3.
     #[arg(allow_hyphen_values = true, long, default_value_t = 1.0e-3)]
     pub viscosity: f64,
-    /// Conduit model: voxel-stokes-floor (default: the exact Stokes flow of each voxel section
-    /// in series, each conduit capped at the lubrication floor of its pores' voxel layers),
-    /// voxel-stokes (the same without the cap), hagen-poiseuille, shape-factor, seed, seed:ALPHA, or seed-table:FILE (α(ξ) from a CSV of 'xi,alpha' lines; ξ = θ^(1/3)/γ^(1/2) with θ the
+    /// Conduit model: voxel-stokes-layers (default: the exact Stokes flow of each voxel
+    /// section in series, each narrowing conduit capped at the lubrication floor of its pores'
+    /// voxel layers, each open conduit charged by those layers with the 3-D penalty of its
+    /// walls' curvature), voxel-stokes-floor (the same with open conduits in series too),
+    /// voxel-stokes (the series model uncapped), hagen-poiseuille, shape-factor, seed, seed:ALPHA, or seed-table:FILE (α(ξ) from a CSV of 'xi,alpha' lines; ξ = θ^(1/3)/γ^(1/2) with θ the
     /// section's convexity and γ its elongation, see the docs of
     /// poresph_network::extract::section_shape).
-    #[arg(long, default_value = "voxel-stokes-floor")]
+    #[arg(long, default_value = "voxel-stokes-layers")]
     pub conductance: String,
     /// Write the JSON report here ('-' = stdout instead of the text summary).
     #[arg(long)]
@@ -75,11 +77,11 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     for (k, v) in &ex.timing_s {
         timing.insert(k.to_string(), *v);
     }
-    if model.needs_layer_floors() {
-        progress.stage("layer floors");
+    if model.needs_layer_resistances() {
+        progress.stage("layer resistances");
         let t = Instant::now();
-        add_layer_floors(&mut ex.network, &mask, &regions);
-        timing.insert("layer_floors".to_string(), t.elapsed().as_secs_f64());
+        add_layer_resistances(&mut ex.network, &mask, &regions);
+        timing.insert("layer_resistances".to_string(), t.elapsed().as_secs_f64());
     }
     drop(regions);
     let net = &ex.network;
@@ -117,7 +119,8 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
             pores: net.pores.len(),
             throats: net.throats.len(),
             conductance: model.name(),
-            floor_capped: model.needs_layer_floors().then(|| floor_capped(net)),
+            floor_capped: model.needs_layer_resistances().then(|| floor_capped(net, &model)),
+            open_conduits: (model == ConductanceModel::VoxelStokesLayers).then(|| open_conduits(net)),
             boundary: BOUNDARY.to_string(),
         },
         viscosity_pa_s: args.viscosity,

@@ -37,6 +37,10 @@ pub struct NetworkSummary {
     /// floor only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub floor_capped: Option<[usize; 2]>,
+    /// Open throats and face contacts `[throats, contacts]`, charged by their own layers
+    /// (`voxel-stokes-layers` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub open_conduits: Option<[usize; 2]>,
     /// The boundary convention in words.
     pub boundary: String,
 }
@@ -69,9 +73,11 @@ every pore touching a face voxel connects to it through a conduit from its centr
 no-flow; L = image length along the axis, A = full image cross-section (solid included)";
 
 impl NetworkSummary {
-    /// " (layer floor caps T throats and C face contacts)" when the model has a floor, else "".
+    /// " (layer floor caps T throats and C face contacts[; T′ throats and C′ face contacts
+    /// open])" when the model has a floor, else "".
     fn floor_capped_text(&self) -> String {
-        self.floor_capped.map_or(String::new(), |[t, c]| format!(" (layer floor caps {t} throats and {c} face contacts)"))
+        let open = self.open_conduits.map_or(String::new(), |[t, c]| format!("; {t} throats and {c} face contacts open"));
+        self.floor_capped.map_or(String::new(), |[t, c]| format!(" (layer floor caps {t} throats and {c} face contacts{open})"))
     }
 }
 

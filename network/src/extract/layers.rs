@@ -1,5 +1,7 @@
 //! Lubrication floor of every conduit (throats and face contacts) from the exact sections
-//! of its pores' voxel layers.
+//! of its pores' voxel layers, and the lubrication of the open conduits, which
+//! [`ConductanceModel::VoxelStokesLayers`](crate::conductance::ConductanceModel::VoxelStokesLayers)
+//! charges by their layers instead of the series model.
 //!
 //! A conduit pore₁ → interface → pore₂ is cut, normal to the throat's axis, into the voxel
 //! layers of each pore's region, from the pore centroid's plane to the interface's (a face
@@ -14,7 +16,16 @@
 //! its own layers allow is over-conductive (the series model's cone neck is too short for a
 //! gap that opens parabolically, BENCHMARKS.md, "Cylinder arrays").
 //! [`ConductanceModel::VoxelStokesFloor`](crate::conductance::ConductanceModel::VoxelStokesFloor)
-//! caps the conduits at 1/R.
+//! caps the conduits at 1/R, `VoxelStokesLayers` at 1/(R F) with F the neck penalty of the
+//! conduit's walls ([`neck`](super::neck)), which may cap more of them: the bounds below are
+//! taken times F.
+//!
+//! An open conduit, one whose sides do not narrow (see [`NARROW`]), is not a channel whose
+//! walls the series model gets wrong by too short a neck but a passage between two wide pores:
+//! the series model charges it as a duct with walls where the pores have none. Its
+//! lubrication is the sum over all its layers from the centroids to the throat, each layer
+//! wider than its pore's mean section taken as shrunk to it (the pore's other throats share
+//! its wide layers), solved converged near the throat ([`CONVERGED`]).
 //!
 //! A layer with a wall-free piece (open pore space cut across) resists nothing; R = 0 when
 //! every layer is such, and then there is no cap. To keep the cost within the extraction's,
@@ -43,14 +54,32 @@ const WIDE: f64 = 4.0;
 /// Area, 1/S bound and 1/S per layer of one pore normal to one axis, for the layers
 /// `first ..` in order. `bound` is 1 / [`Section::layer_conductance_lower_bound`], an upper
 /// bound on 1/S from no solve; `exact` is 1 / [`Section::layer_conductance`] for the layers
-/// some conduit needs exactly, NaN elsewhere (both NaN for a layer too wide for every
-/// conduit that spans it).
+/// some floor needs exactly, NaN elsewhere (both NaN for a layer too wide for every
+/// conduit that spans it); `open` is 1 / [`Section::layer_conductance_converged`] (converged, not
+/// a bound) for the layers of open conduits, NaN elsewhere.
 struct LayerStack {
     first: usize,
     area: Vec<f64>,
     bound: Vec<f64>,
     exact: Vec<f64>,
+    open: Vec<f64>,
 }
+
+/// What a layer is solved for (bits of the `wanted` flags): a floor (one level, a bound), an
+/// open conduit (one level), an open conduit near its end (converged, see [`CONVERGED`]).
+const FOR_FLOOR: u8 = 1;
+const FOR_OPEN: u8 = 2;
+const FOR_OPEN_CONVERGED: u8 = 4;
+
+/// An open conduit's layers no wider than `CONVERGED` × its end section are solved converged
+/// ([`Section::layer_conductance_converged`]), the wider ones at one level
+/// ([`Section::layer_conductance`], a few per cent above the converged S: +4 % on the SC
+/// window layers, +9 % on a staircase disc of radius 6). The narrow layers near the end
+/// carry most of the resistance (1/S ∝ 1/A² at a shape), and the converged solve costs
+/// about 9× the one-level one. On blobs 256³ this solves 2660 layers converged instead of
+/// 8788 (1.2 s instead of 3.4 s) for k within 1 % of converging every layer up to 2 × the end
+/// section, and SC c = 0.125 by 3.3 points (BENCHMARKS.md, "Wide-open conduits").
+const CONVERGED: f64 = 1.0;
 
 impl LayerStack {
     /// Indices (into the stack) of the layers between the planes at coordinates `a` and `b`
@@ -79,7 +108,8 @@ fn span(a: f64, b: f64) -> (usize, usize) {
 }
 
 /// Sides whose end section is at least `NARROW`² of the pore's mean section (size ratio
-/// ρ = √(A_end / A_pore) ≥ 0.75) get no floor: they have no neck to overcharge. Against the
+/// ρ = √(A_end / A_pore) ≥ 0.75) get no floor: they have no neck to overcharge; a conduit with
+/// no other sides is open (module docs). Against the
 /// direct solve the series model's conduits at ρ ≥ 0.7 are at or below their resolved
 /// conductance on every sample measured (0.61…0.99, BENCHMARKS.md, "Throat by throat"); the
 /// overcharged ones (×1.14…2.05) lie below ρ = 0.7. Leaving the wide sides out (again only lowering R)
@@ -112,20 +142,33 @@ impl Side {
         self.end_area < NARROW * NARROW * pores.mean_section(self.pore, Axis::ALL[self.axis])
     }
 
-    /// The side's layer stack among `stacks` and what [`LayerStack::between`] takes: the two
-    /// planes (pore centroid, end) and the widest layer counted.
-    fn in_stack<'s>(&self, pores: &Pores, stacks: &'s [[Option<LayerStack>; 3]]) -> (&'s LayerStack, f64, f64, f64) {
-        let s = stacks[self.pore][self.axis].as_ref().expect("every narrow side has its stack");
-        (s, pores.centroid[self.pore][self.axis], self.end, WIDE * self.end_area)
+    /// The side's layer stack among `stacks` and the two planes [`LayerStack::between`] takes
+    /// (pore centroid, end).
+    fn in_stack<'s>(&self, pores: &Pores, stacks: &'s [[Option<LayerStack>; 3]]) -> (&'s LayerStack, f64, f64) {
+        let s = stacks[self.pore][self.axis].as_ref().expect("every side counted has its stack");
+        (s, pores.centroid[self.pore][self.axis], self.end)
     }
 }
 
-/// R (voxel⁻³, μ = 1) of every throat's conduit and of every face contact's (pore centroid →
-/// image face), see module docs, where it may cap the series model; 0 where it cannot.
-/// `series` holds the uncapped conductances (voxel³) of the throats' and the contacts'
-/// conduits. A conduit whose R, summed with the solve-free upper bounds on each layer's 1/S,
-/// stays ≤ 1/g cannot be capped and gets 0 without a layer solve; the others get the exact
-/// sum, and only their layers are solved.
+/// What the layers give each conduit (throats', then contacts', voxel⁻³ with μ = 1).
+pub(super) struct ConduitLayers {
+    /// The floor R (module docs) where it may cap the series model, 0 where it cannot and
+    /// for open conduits.
+    pub floor: Vec<f64>,
+    /// For an open conduit (no side narrows, see [`NARROW`]): the lubrication Σ Δx / S of
+    /// every layer of its sides from the pore centroid to the end, each layer wider than the
+    /// pore's mean section A_p charged as shrunk to it (S (A_p/A)², its shape kept); 0 for the
+    /// others.
+    pub open: Vec<f64>,
+}
+
+/// The layer resistances of every throat's conduit and every face contact's (pore centroid →
+/// image face), see module docs and [`ConduitLayers`]. `series` holds the uncapped
+/// conductances (voxel³) of the throats' and the contacts' conduits and `penalty` the factor
+/// ≥ 1 a cap is charged at ([`neck`](super::neck)), both in the conduits' order. A narrowing
+/// conduit whose R, summed with the solve-free upper bounds on each layer's 1/S and times its
+/// penalty, stays ≤ 1/g cannot be capped and gets 0 without a layer solve; the others get the
+/// exact sum. Only the layers of those and of the open conduits are solved.
 pub(super) fn conduit_resistances(
     mask: &Grid<bool>,
     regions: &Regions,
@@ -133,54 +176,80 @@ pub(super) fn conduit_resistances(
     throats: &Throats,
     contacts: &[FaceContact],
     series: (&[f64], &[f64]),
-) -> (Vec<f64>, Vec<f64>) {
+    penalty: &[f64],
+) -> ConduitLayers {
     let d = mask.dims();
-    let narrow = |sd: Side| sd.narrow(pores).then_some(sd);
     let throat_sides = (0..throats.len()).map(|t| {
         let axis = throats.axis[t].xyz_index();
-        throats.conns[t].map(|p| narrow(Side { pore: p as usize, axis, end: throats.centroid[t][axis], end_area: throats.area[t] }))
+        throats.conns[t].map(|p| Some(Side { pore: p as usize, axis, end: throats.centroid[t][axis], end_area: throats.area[t] }))
     });
     let contact_sides = contacts.iter().map(|c| {
         let end = if c.face.high { d.extent(c.face.axis) as f64 - 0.5 } else { -0.5 };
-        [narrow(Side { pore: c.pore as usize, axis: c.face.axis.xyz_index(), end, end_area: c.area }), None]
+        [Some(Side { pore: c.pore as usize, axis: c.face.axis.xyz_index(), end, end_area: c.area }), None]
     });
-    // Conduits: the throats', then the contacts', each with its narrow sides and its g.
-    let conduits: Vec<([Option<Side>; 2], f64)> = throat_sides.chain(contact_sides).zip(series.0.iter().chain(series.1).copied()).collect();
+    // Conduits: the throats', then the contacts', each with its sides, its g and whether it
+    // may be open (no side narrows); a narrowing conduit keeps only its narrow sides for the
+    // floor.
+    let conduits: Vec<([Option<Side>; 2], f64, bool)> = throat_sides
+        .chain(contact_sides)
+        .zip(series.0.iter().chain(series.1).copied())
+        .map(|(sides, g)| {
+            let open = sides.iter().flatten().all(|sd| !sd.narrow(pores));
+            (if open { sides } else { sides.map(|sd| sd.filter(|sd| sd.narrow(pores))) }, g, open)
+        })
+        .collect();
+    let widest = |sd: &Side, open: bool| if open { f64::INFINITY } else { WIDE * sd.end_area };
     let mut need: Vec<[Option<Need>; 3]> = vec![[None; 3]; pores.len()];
-    for sd in conduits.iter().flat_map(|(sides, _)| sides.iter().flatten()) {
-        let (first, last) = span(pores.centroid[sd.pore][sd.axis], sd.end);
-        let widest = WIDE * sd.end_area;
-        let n = &mut need[sd.pore][sd.axis];
-        *n = Some(n.map_or(Need { first, last, widest }, |n| Need { first: n.first.min(first), last: n.last.max(last), widest: n.widest.max(widest) }));
+    for (sides, _, open) in &conduits {
+        for sd in sides.iter().flatten() {
+            let (first, last) = span(pores.centroid[sd.pore][sd.axis], sd.end);
+            let widest = widest(sd, *open);
+            let n = &mut need[sd.pore][sd.axis];
+            *n = Some(n.map_or(Need { first, last, widest }, |n| Need { first: n.first.min(first), last: n.last.max(last), widest: n.widest.max(widest) }));
+        }
     }
     let mut stacks: Vec<[Option<LayerStack>; 3]> =
         need.par_iter().enumerate().map(|(p, needs)| bounded_layers(mask, regions, pores, p, needs)).collect();
     let side_layers = |sd: &Side, stacks: &[[Option<LayerStack>; 3]], inverse: fn(&LayerStack) -> &[f64]| -> f64 {
-        let (s, a, b, widest) = sd.in_stack(pores, stacks);
-        s.resistance(a, b, widest, inverse(s))
+        let (s, a, b) = sd.in_stack(pores, stacks);
+        s.resistance(a, b, widest(sd, false), inverse(s))
     };
-    let undecided: Vec<bool> = conduits
+    // Narrowing conduits the floor may cap (decided by the bounds), and the open ones.
+    let solved: Vec<bool> = conduits
         .iter()
-        .map(|(sides, g)| *g * sides.iter().flatten().map(|sd| side_layers(sd, &stacks, |s| &s.bound)).sum::<f64>() > 1.0)
+        .zip(penalty)
+        .map(|((sides, g, open), f)| *open || *g * f * sides.iter().flatten().map(|sd| side_layers(sd, &stacks, |s| &s.bound)).sum::<f64>() > 1.0)
         .collect();
-    // Layers some undecided conduit spans, per pore and axis.
-    let mut wanted: Vec<[Vec<bool>; 3]> = stacks.iter().map(|ax| ax.each_ref().map(|s| vec![false; s.as_ref().map_or(0, |s| s.area.len())])).collect();
-    for ((sides, _), _) in conduits.iter().zip(&undecided).filter(|(_, &u)| u) {
+    let mut wanted: Vec<[Vec<u8>; 3]> = stacks.iter().map(|ax| ax.each_ref().map(|s| vec![0; s.as_ref().map_or(0, |s| s.area.len())])).collect();
+    for ((sides, _, open), _) in conduits.iter().zip(&solved).filter(|(_, &u)| u) {
         for sd in sides.iter().flatten() {
-            let (s, a, b, widest) = sd.in_stack(pores, &stacks);
-            for (k, _) in s.between(a, b, widest) {
-                wanted[sd.pore][sd.axis][k] = true;
+            let (s, a, b) = sd.in_stack(pores, &stacks);
+            for (k, _) in s.between(a, b, widest(sd, *open)) {
+                wanted[sd.pore][sd.axis][k] |= match *open {
+                    true if s.area[k] <= CONVERGED * sd.end_area => FOR_OPEN_CONVERGED,
+                    true => FOR_OPEN,
+                    false => FOR_FLOOR,
+                };
             }
         }
     }
     stacks.par_iter_mut().zip(&wanted).enumerate().for_each(|(p, (stack, wanted))| solve_wanted(mask, regions, pores, p, stack, wanted));
-    let mut throat_r: Vec<f64> = conduits
+    // An open side's lubrication, each layer capped at the pore's mean section.
+    let open_side = |sd: &Side| -> f64 {
+        let (s, a, b) = sd.in_stack(pores, &stacks);
+        let ap = pores.mean_section(sd.pore, Axis::ALL[sd.axis]);
+        s.between(a, b, f64::INFINITY).map(|(k, overlap)| overlap * s.open[k] * (s.area[k] / ap).max(1.0).powi(2)).sum::<f64>()
+    };
+    let (floor, open) = conduits
         .iter()
-        .zip(&undecided)
-        .map(|((sides, _), &u)| if u { sides.iter().flatten().map(|sd| side_layers(sd, &stacks, |s| &s.exact)).sum() } else { 0.0 })
-        .collect();
-    let contact_r = throat_r.split_off(throats.len());
-    (throat_r, contact_r)
+        .zip(&solved)
+        .map(|((sides, _, open), &u)| match (*open, u) {
+            (true, _) => (0.0, sides.iter().flatten().map(open_side).sum()),
+            (false, true) => (sides.iter().flatten().map(|sd| side_layers(sd, &stacks, |s| &s.exact)).sum(), 0.0),
+            (false, false) => (0.0, 0.0),
+        })
+        .unzip();
+    ConduitLayers { floor, open }
 }
 
 /// A voxel of a layer: its coordinates `[x, y, z]` and which of its six neighbours are solid
@@ -257,16 +326,17 @@ fn bounded_layers(mask: &Grid<bool>, regions: &Regions, pores: &Pores, p: usize,
                 }
             })
             .collect();
-        Some(LayerStack { first: need.first, exact: vec![f64::NAN; area.len()], area, bound })
+        Some(LayerStack { first: need.first, exact: vec![f64::NAN; area.len()], open: vec![f64::NAN; area.len()], area, bound })
     })
 }
 
-/// Solves the `wanted` layers of pore `p`'s stacks (per axis; none wanted: nothing done).
-fn solve_wanted(mask: &Grid<bool>, regions: &Regions, pores: &Pores, p: usize, stacks: &mut [Option<LayerStack>; 3], wanted: &[Vec<bool>; 3]) {
+/// Solves the `wanted` layers of pore `p`'s stacks (per axis, flags [`FOR_FLOOR`],
+/// [`FOR_OPEN`] and [`FOR_OPEN_CONVERGED`]; none wanted: nothing done).
+fn solve_wanted(mask: &Grid<bool>, regions: &Regions, pores: &Pores, p: usize, stacks: &mut [Option<LayerStack>; 3], wanted: &[Vec<u8>; 3]) {
     let range = |k: usize| {
         let s = stacks[k].as_ref()?;
-        let first = wanted[k].iter().position(|&w| w)?;
-        let last = wanted[k].iter().rposition(|&w| w)?;
+        let first = wanted[k].iter().position(|&w| w != 0)?;
+        let last = wanted[k].iter().rposition(|&w| w != 0)?;
         Some((s.first + first, s.first + last))
     };
     let ranges = [range(0), range(1), range(2)];
@@ -277,16 +347,31 @@ fn solve_wanted(mask: &Grid<bool>, regions: &Regions, pores: &Pores, p: usize, s
     for (k, stack) in stacks.iter_mut().enumerate() {
         let (Some(stack), Some((first, _))) = (stack.as_mut(), ranges[k]) else { continue };
         let axis = Axis::ALL[k];
-        let solved: Vec<(usize, f64)> = layers[k]
+        let solved: Vec<(usize, f64, f64)> = layers[k]
             .par_iter()
             .enumerate()
             .filter_map(|(j, layer)| {
                 let idx = first + j - stack.first;
-                wanted[k][idx].then(|| (idx, if layer.is_empty() { 0.0 } else { 1.0 / layer_section(axis, layer).layer_conductance() }))
+                let w = wanted[k][idx];
+                (w != 0).then(|| {
+                    let sec = (!layer.is_empty()).then(|| layer_section(axis, layer));
+                    let inv = |want: u8, solve: fn(&Section) -> f64| match &sec {
+                        _ if w & want == 0 => f64::NAN,
+                        Some(sec) => 1.0 / solve(sec),
+                        None => 0.0,
+                    };
+                    let open = if w & FOR_OPEN_CONVERGED != 0 {
+                        inv(FOR_OPEN_CONVERGED, Section::layer_conductance_converged)
+                    } else {
+                        inv(FOR_OPEN, Section::layer_conductance)
+                    };
+                    (idx, inv(FOR_FLOOR, Section::layer_conductance), open)
+                })
             })
             .collect();
-        for (idx, inv) in solved {
-            stack.exact[idx] = inv;
+        for (idx, exact, open) in solved {
+            stack.exact[idx] = exact;
+            stack.open[idx] = open;
         }
     }
 }
@@ -327,7 +412,7 @@ mod tests {
     #[test]
     fn stack_weights_each_layer_by_its_overlap() {
         let inverse = vec![1.0, 2.0, 4.0, f64::NAN, 16.0];
-        let s = LayerStack { first: 3, area: vec![9.0, 9.0, 9.0, 20.0, 9.0], bound: inverse.clone(), exact: vec![f64::NAN; 5] };
+        let s = LayerStack { first: 3, area: vec![9.0, 9.0, 9.0, 20.0, 9.0], bound: inverse.clone(), exact: vec![f64::NAN; 5], open: vec![f64::NAN; 5] };
         // Planes at 3 and 7.5: half of layer 3, layers 4…6 whole, all of layer 7 (6.5…7.5);
         // layer 6 is wider than counted (and not solved).
         assert_eq!(s.resistance(3.0, 7.5, 10.0, &inverse), 0.5 + 2.0 + 4.0 + 16.0);

@@ -15,11 +15,13 @@
 //! [`face_split`](crate::face_split), before it becomes a pore.)
 
 pub mod layers;
+mod neck;
 mod pores;
 pub mod section;
 pub mod section_shape;
 mod section_solve;
 mod throats;
+mod wall_curvature;
 
 use crate::grid::{Axis, Dims, Grid};
 use crate::watershed::Regions;
@@ -111,8 +113,18 @@ pub struct Throats {
     /// Lubrication resistance Σ Δx / S of the conduit's own voxel layers (voxel⁻³, μ = 1),
     /// a floor under the conduit's resistance, where it may cap the series model; 0 where it
     /// provably cannot (a bound shows it below the series resistance) or every layer has a
-    /// wall-free piece. See [`layers`]; empty until [`add_layer_floors`].
+    /// wall-free piece. See [`layers`]; empty until [`add_layer_resistances`].
     pub layer_resistance: Vec<f64>,
+    /// Lubrication of an open conduit, one whose sides do not narrow (voxel⁻³, μ = 1): Σ Δx / S
+    /// over all its pores' layers, each capped at its pore's mean section; 0 for the others.
+    /// See [`layers`]; empty until [`add_layer_resistances`].
+    pub open_lubrication: Vec<f64>,
+    /// The exact 3-D penalty F ≥ 1 of a hyperboloidal neck matched to the throat section's
+    /// radius and its walls' curvature along the flow ([`neck`], [`wall_curvature`]), that
+    /// the layers' lubrication is charged at by
+    /// [`ConductanceModel::VoxelStokesLayers`](crate::conductance::ConductanceModel::VoxelStokesLayers);
+    /// empty until [`add_layer_resistances`].
+    pub neck_penalty: Vec<f64>,
 }
 
 impl Throats {
@@ -148,8 +160,13 @@ pub struct FaceContact {
     /// Distance from the pore centroid to the face plane along its normal (voxels).
     pub length: f64,
     /// Lubrication resistance of the pore's layers from its centroid to the face (voxel⁻³,
-    /// μ = 1), as [`Throats::layer_resistance`]; 0 until [`add_layer_floors`].
+    /// μ = 1), as [`Throats::layer_resistance`]; 0 until [`add_layer_resistances`].
     pub layer_resistance: f64,
+    /// As [`Throats::open_lubrication`] for this boundary conduit; 0 until
+    /// [`add_layer_resistances`].
+    pub open_lubrication: f64,
+    /// As [`Throats::neck_penalty`] for the face section; 1 until [`add_layer_resistances`].
+    pub neck_penalty: f64,
 }
 
 /// The extracted pore network (voxel units; see module docs).
@@ -173,20 +190,35 @@ pub fn extract(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> Network 
     Network { dims: mask.dims(), pores, throats, contacts }
 }
 
-/// Fills [`Throats::layer_resistance`] and [`FaceContact::layer_resistance`] of `net`, the
-/// network [`extract`] built from `mask` and `regions` (see [`layers`]); the floors
-/// [`ConductanceModel::VoxelStokesFloor`](crate::conductance::ConductanceModel::VoxelStokesFloor)
-/// caps conduits at.
-pub fn add_layer_floors(net: &mut Network, mask: &Grid<bool>, regions: &Regions) {
+/// Fills the layer resistances of `net`, the network [`extract`] built from `mask` and
+/// `regions` ([`layers`], [`neck`], [`wall_curvature`]): [`Throats::layer_resistance`],
+/// [`Throats::open_lubrication`] and [`Throats::neck_penalty`], and the same of each
+/// [`FaceContact`].
+pub fn add_layer_resistances(net: &mut Network, mask: &Grid<bool>, regions: &Regions) {
     use crate::conductance::{contact_conductance, throat_conductances, ConductanceModel, Transport};
+    use wall_curvature::WallSection;
     // The series model the floors cap: conduits it cannot cap need no layer solve.
     let model = ConductanceModel::VoxelStokes;
     let throat_g = throat_conductances(net, &model, Transport::Hydraulic);
     let contact_g: Vec<f64> = net.contacts.iter().map(|c| contact_conductance(net, c, &model, Transport::Hydraulic)).collect();
-    let (throat_r, contact_r) = layers::conduit_resistances(mask, regions, &net.pores, &net.throats, &net.contacts, (&throat_g, &contact_g));
-    net.throats.layer_resistance = throat_r;
-    for (c, r) in net.contacts.iter_mut().zip(contact_r) {
+    let sections: Vec<WallSection> = (0..net.throats.len())
+        .map(|t| WallSection::Interface { pores: net.throats.conns[t], axis: net.throats.axis[t].xyz_index() })
+        .chain(net.contacts.iter().map(|c| WallSection::Face { pore: c.pore, axis: c.face.axis.xyz_index(), high: c.face.high }))
+        .collect();
+    let stokes = net.throats.stokes.iter().chain(net.contacts.iter().map(|c| &c.stokes));
+    let mut penalty: Vec<f64> =
+        wall_curvature::wall_curvatures(mask, regions, &sections).iter().zip(stokes).map(|(&k, &s)| neck::penalty_at(s, k)).collect();
+    let layers = layers::conduit_resistances(mask, regions, &net.pores, &net.throats, &net.contacts, (&throat_g, &contact_g), &penalty);
+    let nt = net.throats.len();
+    let (mut floor, mut open) = (layers.floor, layers.open);
+    let (contact_floor, contact_open, contact_penalty) = (floor.split_off(nt), open.split_off(nt), penalty.split_off(nt));
+    net.throats.layer_resistance = floor;
+    net.throats.open_lubrication = open;
+    net.throats.neck_penalty = penalty;
+    for (c, ((r, o), f)) in net.contacts.iter_mut().zip(contact_floor.into_iter().zip(contact_open).zip(contact_penalty)) {
         c.layer_resistance = r;
+        c.open_lubrication = o;
+        c.neck_penalty = f;
     }
 }
 

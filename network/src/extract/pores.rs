@@ -139,6 +139,8 @@ pub(super) fn face_contacts(mask: &Grid<bool>, regions: &Regions, pores: &Pores)
                 xi: section_shape::xi(&sec),
                 length: (plane - c).abs(),
                 layer_resistance: 0.0,
+                open_lubrication: 0.0,
+                neck_penalty: 1.0,
             }
         })
         .collect()

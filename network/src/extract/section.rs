@@ -139,6 +139,18 @@ impl Section {
         ((4.0 * q2 - q1) / 3.0).max(0.0)
     }
 
+    /// [`Section::layer_conductance`] converged instead of bounded: open edges free-slip and
+    /// unbounded, +∞ when the section has no wall or a piece without one, otherwise the value
+    /// Richardson-extrapolated over two refinement levels as for the throats
+    /// ([`Section::stokes_conductance`]). The value of an open conduit's layers
+    /// ([`layers`](super::layers)), where it is the conduit's resistance, not a bound on it.
+    pub fn layer_conductance_converged(&self) -> f64 {
+        if self.steps_to_walls().is_none() {
+            return f64::INFINITY;
+        }
+        self.stokes_unbounded()
+    }
+
     /// ∫ w dA (voxel⁴) of the section as one slice of a lubrication bound
     /// ([`layers`](super::layers)): open edges free-slip and unbounded (no
     /// [`Section::open_edge_bound`]: the bound must not be tightened by a guess), +∞ when the

@@ -1,0 +1,278 @@
+//! Curvature of the solid walls around a section, along the flow axis: how fast the grains
+//! that form a throat turn away from it.
+//!
+//! Each solid voxel across one of the section's wall edges (the in-plane face neighbour of
+//! one of its pore voxels) belongs
+//! to a grain, found by steepest ascent of the solid phase's distance map from that voxel to
+//! a local maximum, the grain's centre. There the grain has its inscribed radius R_g (the
+//! distance map's value) across and its half run ℓ along the axis (solid voxels through the
+//! centre, both ways). Taken as an ellipse with semi-axes ℓ along the flow and R_g across, the
+//! wall's curvature at its widest point is R_g / ℓ²: 1/R on a sphere or on a cylinder across
+//! the flow, 0 along a cylinder's axis, whose wall does not turn. A run that reaches the image
+//! box is mirrored there (the faces are mirror planes, as for the sections): the other side's
+//! run stands for both, or ℓ = ∞ when both reach the box. Where several neighbours tie for
+//! the steepest ascent, a voxel's curvature is the mean of theirs, so that κ does not depend
+//! on the scan order (a rotated image gives the same). The section's curvature κ is the mean
+//! over its wall voxels, each counted once.
+//!
+//! Units: voxels (κ in 1/voxel).
+
+use crate::distance_transform::distance_transform;
+use crate::grid::{Dims, Grid};
+use crate::watershed::Regions;
+use rayon::prelude::*;
+use std::collections::HashMap;
+
+/// A section whose wall curvature is wanted: the interface between two pores' regions, or a
+/// pore's voxels in an image face layer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum WallSection {
+    /// Between pores `[p1, p2]` (ids), flow along axis index `axis` (0 = x, 1 = y, 2 = z).
+    Interface { pores: [u32; 2], axis: usize },
+    /// Pore `pore` in the face layer `high` (false: coordinate 0) normal to axis index `axis`.
+    Face { pore: u32, axis: usize, high: bool },
+}
+
+/// κ (1/voxel) of each of `sections`, in their order; 0 where no solid voxel touches one.
+pub(crate) fn wall_curvatures(mask: &Grid<bool>, regions: &Regions, sections: &[WallSection]) -> Vec<f64> {
+    if sections.is_empty() {
+        return Vec::new();
+    }
+    let index: HashMap<WallSection, u32> = sections.iter().enumerate().map(|(i, s)| (*s, i as u32)).collect();
+    let mut pairs = wall_voxels(mask, regions, &index);
+    pairs.par_sort_unstable();
+    pairs.dedup();
+    let sdt = distance_transform(&mask.map(|&p| !p));
+    let axis_of = |s: u32| match sections[s as usize] {
+        WallSection::Interface { axis, .. } | WallSection::Face { axis, .. } => axis,
+    };
+    // One memo per axis (the climbs of neighbouring wall voxels share their paths), the three
+    // axes in parallel.
+    let per_axis: Vec<Vec<(u32, f64)>> = (0..3)
+        .into_par_iter()
+        .map(|axis| {
+            let mut memo = Memo::default();
+            pairs.iter().filter(|&&(s, _)| axis_of(s) == axis).map(|&(s, j)| (s, grain_curvature(mask, &sdt, j as usize, axis, &mut memo))).collect()
+        })
+        .collect();
+    let per_voxel = per_axis.into_iter().flatten();
+    let mut sum = vec![(0.0, 0usize); sections.len()];
+    for (s, k) in per_voxel {
+        sum[s as usize].0 += k;
+        sum[s as usize].1 += 1;
+    }
+    sum.into_iter().map(|(k, n)| if n > 0 { k / n as f64 } else { 0.0 }).collect()
+}
+
+/// `(section, solid voxel)` for every solid voxel across a wall edge of a wanted section
+/// (with repeats).
+fn wall_voxels(mask: &Grid<bool>, regions: &Regions, index: &HashMap<WallSection, u32>) -> Vec<(u32, u32)> {
+    let d = mask.dims();
+    let [nz, ny, nx] = d.zyx();
+    let (reg, m) = (regions.grid.as_slice(), mask.as_slice());
+    (0..nz)
+        .into_par_iter()
+        .flat_map_iter(|z| {
+            let mut out = Vec::new();
+            let mut here = Vec::new();
+            for y in 0..ny {
+                for x in 0..nx {
+                    let a = reg[d.index(z, y, x)];
+                    if a == 0 {
+                        continue;
+                    }
+                    here.clear();
+                    // (section, its axis) of every wanted section this voxel lies in.
+                    let c = [x, y, z];
+                    for (axis, &n) in [nx, ny, nz].iter().enumerate() {
+                        for step in [-1i64, 1] {
+                            let mut q = c.map(|v| v as i64);
+                            q[axis] += step;
+                            if q[axis] < 0 || q[axis] >= n as i64 {
+                                let face = WallSection::Face { pore: a - 1, axis, high: step > 0 };
+                                here.extend(index.get(&face).map(|&s| (s, axis)));
+                                continue;
+                            }
+                            let b = reg[d.index(q[2] as usize, q[1] as usize, q[0] as usize)];
+                            if b != 0 && b != a {
+                                let pores = [a.min(b) - 1, a.max(b) - 1];
+                                here.extend(index.get(&WallSection::Interface { pores, axis }).map(|&s| (s, axis)));
+                            }
+                        }
+                    }
+                    if here.is_empty() {
+                        continue;
+                    }
+                    for &(s, axis) in &here {
+                        for j in in_plane(d, c, axis).filter(|&j| !m[j]) {
+                            out.push((s, j as u32));
+                        }
+                    }
+                }
+            }
+            out
+        })
+        .collect()
+}
+
+/// Linear indices of the 4 face neighbours of voxel `c` = `[x, y, z]` in the plane normal to
+/// axis index `axis`, inside the image.
+fn in_plane(d: Dims, c: [usize; 3], axis: usize) -> impl Iterator<Item = usize> {
+    let n = [d.nx, d.ny, d.nz];
+    (0..3).filter(move |&k| k != axis).flat_map(move |k| {
+        [-1i64, 1].into_iter().filter_map(move |step| {
+            let mut q = c.map(|v| v as i64);
+            q[k] += step;
+            (0..n[k] as i64).contains(&q[k]).then(|| d.index(q[2] as usize, q[1] as usize, q[0] as usize))
+        })
+    })
+}
+
+/// Linear indices of the 26 neighbours of voxel `[x, y, z]` inside the image.
+fn neighbours(d: Dims, [x, y, z]: [usize; 3]) -> impl Iterator<Item = usize> {
+    let [nz, ny, nx] = d.zyx().map(|n| n as i64);
+    let (x, y, z) = (x as i64, y as i64, z as i64);
+    (-1i64..=1).flat_map(move |dz| {
+        (-1i64..=1).flat_map(move |dy| {
+            (-1i64..=1).filter_map(move |dx| {
+                let (a, b, c) = (z + dz, y + dy, x + dx);
+                let inside = (0..nz).contains(&a) && (0..ny).contains(&b) && (0..nx).contains(&c);
+                (inside && (dz, dy, dx) != (0, 0, 0)).then(|| d.index(a as usize, b as usize, c as usize))
+            })
+        })
+    })
+}
+
+/// Curvatures of the solid voxels climbed so far, by voxel index.
+type Memo = HashMap<u32, f64, std::hash::BuildHasherDefault<IndexHasher>>;
+
+/// Hasher for voxel indices: one multiply (Fibonacci hashing). The std SipHash costs more
+/// than the climb it memoises; the keys are not adversarial.
+#[derive(Default)]
+struct IndexHasher(u64);
+
+impl std::hash::Hasher for IndexHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 << 8 | b as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        }
+    }
+    fn write_u32(&mut self, i: u32) {
+        self.0 = (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+}
+
+/// R_g / ℓ² (module docs) of the grain that steepest ascent of the solid distance map `sdt`
+/// reaches from solid voxel `j` (26 neighbours, the largest rise per unit distance), along
+/// axis index `axis`; the mean over the neighbours that tie for the steepest step. `memo` holds the voxels done.
+fn grain_curvature(mask: &Grid<bool>, sdt: &Grid<f32>, j: usize, axis: usize, memo: &mut Memo) -> f64 {
+    let d = mask.dims();
+    let (m, s) = (mask.as_slice(), sdt.as_slice());
+    // The neighbours of the steepest rise per unit distance (face, edge or corner step).
+    let steepest = |v: usize| -> Vec<usize> {
+        let (z, y, x) = d.coords(v);
+        let slope = |k: usize| {
+            let (a, b, c) = d.coords(k);
+            let steps = (a != z) as u8 + (b != y) as u8 + (c != x) as u8;
+            (s[k] - s[v]) as f64 / [1.0, 1.0, std::f64::consts::SQRT_2, 3f64.sqrt()][steps as usize]
+        };
+        let up: Vec<(usize, f64)> = neighbours(d, [x, y, z]).filter(|&k| !m[k] && s[k] > s[v]).map(|k| (k, slope(k))).collect();
+        let best = up.iter().map(|u| u.1).fold(f64::NEG_INFINITY, f64::max);
+        up.into_iter().filter(|u| u.1 == best).map(|u| u.0).collect()
+    };
+    let mut stack = vec![j];
+    while let Some(&v) = stack.last() {
+        if memo.contains_key(&(v as u32)) {
+            stack.pop();
+            continue;
+        }
+        let up = steepest(v);
+        if up.is_empty() {
+            let l = half_run(mask, d, v, axis);
+            memo.insert(v as u32, s[v] as f64 / (l * l));
+            stack.pop();
+            continue;
+        }
+        let missing: Vec<usize> = up.iter().copied().filter(|k| !memo.contains_key(&(*k as u32))).collect();
+        if missing.is_empty() {
+            let mean = up.iter().map(|k| memo[&(*k as u32)]).sum::<f64>() / up.len() as f64;
+            memo.insert(v as u32, mean);
+            stack.pop();
+        } else {
+            stack.extend(missing);
+        }
+    }
+    memo[&(j as u32)]
+}
+
+/// Half the grain's extent along axis index `axis` through voxel `top` (voxels), mirrored at
+/// the image box (module docs).
+fn half_run(mask: &Grid<bool>, d: Dims, top: usize, axis: usize) -> f64 {
+    let (z, y, x) = d.coords(top);
+    let n = d.zyx()[2 - axis] as i64;
+    let run = |step: i64| -> Option<usize> {
+        let mut q = [x as i64, y as i64, z as i64];
+        let mut count = 0;
+        loop {
+            q[axis] += step;
+            if q[axis] < 0 || q[axis] >= n {
+                return None;
+            }
+            if *mask.get(q[2] as usize, q[1] as usize, q[0] as usize) {
+                return Some(count);
+            }
+            count += 1;
+        }
+    };
+    match (run(-1), run(1)) {
+        (None, None) => f64::INFINITY,
+        (Some(r), None) | (None, Some(r)) => r as f64 + 0.5,
+        (Some(a), Some(b)) => 0.5 * (a + b + 1) as f64,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Dims;
+
+    fn regions_of(mask: &Grid<bool>) -> Regions {
+        // One region: every pore voxel in pore 0.
+        Regions { grid: mask.map(|&p| p as u32), count: 1 }
+    }
+
+    #[test]
+    fn a_sphere_at_a_face_curves_as_its_radius() {
+        // Solid ball of radius 8 centred on the low x face; the face layer's wall curves at
+        // 1/R. Voxelisation: R_g is the distance from the centre voxel to the nearest pore
+        // voxel centre (≥ R) and ℓ the voxel run, so κ R lies within a voxel of 1 (± 1/8).
+        let r = 8.0;
+        let dims = Dims::new(20, 20, 12).unwrap();
+        let mask = Grid::from_fn(dims, |z, y, x| {
+            let (dz, dy, dx) = (z as f64 - 9.5, y as f64 - 9.5, x as f64);
+            dz * dz + dy * dy + dx * dx > r * r
+        });
+        let k = wall_curvatures(&mask, &regions_of(&mask), &[WallSection::Face { pore: 0, axis: 0, high: false }]);
+        assert!((k[0] * r - 1.0).abs() < 1.0 / r, "κ R = {}", k[0] * r);
+    }
+
+    #[test]
+    fn a_cylinder_along_the_flow_does_not_curve_and_across_it_does() {
+        // Solid cylinder of radius 6 along z, its axis on the low x face: the z face's wall
+        // has κ = 0 exactly (the run along z reaches both ends of the box); the x face's sees
+        // the circle, κ ≈ 1/R as for the sphere.
+        let r = 6.0;
+        let dims = Dims::new(10, 24, 12).unwrap();
+        let mask = Grid::from_fn(dims, |_, y, x| {
+            let (dy, dx) = (y as f64 - 11.5, x as f64);
+            dy * dy + dx * dx > r * r
+        });
+        let sections = [WallSection::Face { pore: 0, axis: 2, high: false }, WallSection::Face { pore: 0, axis: 0, high: false }];
+        let k = wall_curvatures(&mask, &regions_of(&mask), &sections);
+        assert_eq!(k[0], 0.0);
+        assert!((k[1] * r - 1.0).abs() < 1.0 / r, "κ R = {}", k[1] * r);
+    }
+}
