@@ -2,9 +2,9 @@
 //! that form a throat turn away from it.
 //!
 //! Each solid voxel across one of the section's wall edges (the in-plane face neighbour of
-//! one of its pore voxels) belongs
-//! to a grain, found by steepest ascent of the solid phase's distance map from that voxel to
-//! a local maximum, the grain's centre. There the grain has its inscribed radius R_g (the
+//! one of its pore voxels) belongs to a grain, found by steepest ascent of the solid phase's
+//! distance map (the largest rise per unit distance) from that voxel to a local maximum, the
+//! grain's centre. There the grain has its inscribed radius R_g (the
 //! distance map's value) across and its half run ℓ along the axis (solid voxels through the
 //! centre, both ways). Taken as an ellipse with semi-axes ℓ along the flow and R_g across, the
 //! wall's curvature at its widest point is R_g / ℓ²: 1/R on a sphere or on a cylinder across
