@@ -62,12 +62,14 @@ pub enum ConductanceModel {
     /// [`add_layer_resistances`](crate::extract::add_layer_resistances) after extraction
     /// ([`ConductanceModel::needs_layer_resistances`]); without it no conduit is capped.
     VoxelStokesFloor,
-    /// Default. `VoxelStokesFloor` for the conduits that narrow (a side whose end section is
-    /// below 0.75² of its pore's mean section); an open conduit, whose sides do not narrow,
-    /// is charged by its own layers instead: their lubrication, each layer capped at the
-    /// pore's mean section, times the exact 3-D penalty of a hyperboloidal neck matched to the
-    /// end section's radius and its walls' curvature along the flow
-    /// ([`Throats::open_resistance`](crate::extract::Throats::open_resistance)). The series
+    /// Default. The series model for the conduits that narrow (a side whose end section is
+    /// below 0.75² of its pore's mean section), capped at the layer floor times the exact 3-D
+    /// penalty of a hyperboloidal neck matched to the end section's radius and its walls'
+    /// curvature along the flow
+    /// ([`Throats::neck_penalty`](crate::extract::Throats::neck_penalty)); an open conduit,
+    /// whose sides do not narrow, is charged by its own layers instead, their lubrication
+    /// ([`Throats::open_lubrication`](crate::extract::Throats::open_lubrication), each layer
+    /// capped at the pore's mean section) times the same penalty. The series
     /// model charges such a conduit as a duct with walls where the pore has none (SC sphere
     /// arrays −19 … −25 % at c = 0.125, Leopard x −18 %); the layers see the open pore space,
     /// and the penalty the flow turning around the grains (BENCHMARKS.md, "Wide-open

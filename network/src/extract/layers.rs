@@ -20,12 +20,12 @@
 //! conduit's walls ([`neck`](super::neck)), which may cap more of them: the bounds below are
 //! taken times F.
 //!
-//! An open conduit, one whose sides do not narrow (see [`NARROW`]), is not a channel whose
+//! An open conduit, one whose sides do not narrow (see `NARROW`), is not a channel whose
 //! walls the series model gets wrong by too short a neck but a passage between two wide pores:
 //! the series model charges it as a duct with walls where the pores have none. Its
 //! lubrication is the sum over all its layers from the centroids to the throat, each layer
 //! wider than its pore's mean section taken as shrunk to it (the pore's other throats share
-//! its wide layers), solved converged near the throat ([`CONVERGED`]).
+//! its wide layers), solved converged near the throat (`CONVERGED`).
 //!
 //! A layer with a wall-free piece (open pore space cut across) resists nothing; R = 0 when
 //! every layer is such, and then there is no cap. To keep the cost within the extraction's,
@@ -36,8 +36,8 @@
 //! first gets a solve-free lower bound on S
 //! ([`Section::layer_conductance_lower_bound`], O(A)), hence an upper bound on R; a conduit
 //! whose upper bound stays ≤ 1/g gets R = 0 (no cap) and only the layers of the others are
-//! solved. On blobs 256³ the bound settles 1772 of 1911 conduits, and 1288 of 19286 layers
-//! (2 % of their area) are solved. The caps, and so k, are those of solving every layer.
+//! solved. On blobs 256³ the bound settled 1772 of 1911 conduits, and 1288 of 19286 layers
+//! (2 % of their area) were solved (before the open conduits and the neck penalty). The caps, and so k, are those of solving every layer.
 
 use super::section::Section;
 use super::{to_plane, FaceContact, Pores, Throats};

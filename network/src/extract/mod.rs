@@ -15,13 +15,13 @@
 //! [`face_split`](crate::face_split), before it becomes a pore.)
 
 pub mod layers;
-mod neck;
+pub mod neck;
 mod pores;
 pub mod section;
 pub mod section_shape;
 mod section_solve;
 mod throats;
-mod wall_curvature;
+pub mod wall_curvature;
 
 use crate::grid::{Axis, Dims, Grid};
 use crate::watershed::Regions;
