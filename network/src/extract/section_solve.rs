@@ -32,6 +32,9 @@ const LEAF: usize = 8;
 /// Position marker of a cell that is not in the current front.
 const NONE: u32 = u32::MAX;
 
+/// Columns a block of the dense partial Cholesky holds ([`partial_cholesky`]).
+const BLOCK: usize = 4;
+
 /// The refined section on its bounding rectangle, row-major (`u * nv + v`).
 pub(super) struct FineGrid {
     /// Rows of the rectangle (fine cells along u).
@@ -52,17 +55,19 @@ impl FineGrid {
         let mut f = Frontal {
             grid: self,
             pos: vec![NONE; self.diag.len()],
+            depth: vec![0; self.diag.len()],
             idx: Vec::new(),
             front: Vec::new(),
             rhs: Vec::new(),
             at: Vec::new(),
+            run_end: Vec::new(),
             pending: Vec::new(),
             pending_idx: Vec::new(),
             pending_schur: Vec::new(),
             pending_rhs: Vec::new(),
             sum: 0.0,
         };
-        f.node(Rect { u0: 0, u1: self.nu, v0: 0, v1: self.nv });
+        f.node(Rect { u0: 0, u1: self.nu, v0: 0, v1: self.nv }, 0);
         debug_assert!(f.pending.iter().all(|&nb| nb == 0), "the root has no boundary");
         f.sum
     }
@@ -90,14 +95,19 @@ struct Frontal<'g> {
     grid: &'g FineGrid,
     /// Position of each grid cell in the current front; [`NONE`] for cells outside it.
     pos: Vec<u32>,
+    /// Depth in the dissection tree of the node that eliminates each separator cell (set
+    /// when the node splits, before its children run; the root is 0).
+    depth: Vec<u32>,
     /// Cells of the current front: own cells first, then boundary cells.
     idx: Vec<u32>,
     /// The current front, n × n column-major (only the lower triangle is kept), and its
     /// right-hand side.
     front: Vec<f64>,
     rhs: Vec<f64>,
-    /// Front positions of a child's boundary cells during its extend-add.
+    /// Front positions of a child's boundary cells during its extend-add, and where each
+    /// one's run of consecutive positions ends.
     at: Vec<usize>,
+    run_end: Vec<usize>,
     /// Boundary sizes of the pending updates, and their cells, Schur complements and
     /// right-hand sides, stacked in that order.
     pending: Vec<usize>,
@@ -109,9 +119,16 @@ struct Frontal<'g> {
 }
 
 impl Frontal<'_> {
-    /// Eliminates every cell of `r` (children first, then its own cells) and pushes the
-    /// update for its parent; returns false (nothing pushed) when `r` holds no cell.
-    fn node(&mut self, r: Rect) -> bool {
+    /// Eliminates every cell of `r`, a node at `depth` of the tree (children first, then its
+    /// own cells), and pushes the update for its parent; returns false (nothing pushed) when
+    /// `r` holds no cell.
+    ///
+    /// Front order: own cells by index, then boundary cells by the depth of the node that
+    /// eliminates them (deepest, i.e. soonest, first), then by index. Every front is then
+    /// sorted by one key, the own cells (this node's depth) before any boundary cell (an
+    /// ancestor's), so a child's boundary cells keep their order in the parent's front
+    /// and its Schur complement's lower triangle lands in the parent's lower triangle.
+    fn node(&mut self, r: Rect, depth: u32) -> bool {
         let Some((r, count)) = self.shrink(r) else {
             return false;
         };
@@ -119,7 +136,10 @@ impl Frontal<'_> {
             (r, 0)
         } else {
             let (lo, sep, hi) = split(r);
-            (sep, self.node(lo) as usize + self.node(hi) as usize)
+            for u in sep.u0..sep.u1 {
+                self.depth[u * self.grid.nv + sep.v0..u * self.grid.nv + sep.v1].fill(depth);
+            }
+            (sep, self.node(lo, depth + 1) as usize + self.node(hi, depth + 1) as usize)
         };
         let g = self.grid;
         self.idx.clear();
@@ -183,30 +203,29 @@ impl Frontal<'_> {
         (count > 0).then_some((b, count))
     }
 
-    /// Appends the boundary of `r` to `idx`: cells just outside it that are 4-adjacent to a
-    /// cell inside. (A cell outside touches at most one cell inside, so none is pushed twice.)
+    /// Appends the boundary of `r` to `idx` in front order (see [`Frontal::node`]): cells
+    /// just outside it that are 4-adjacent to a cell inside. (A cell outside touches at most
+    /// one cell inside, so none is pushed twice.) Each side of `r` lies on one ancestor's
+    /// separator, so its cells share a depth and come in index order: ordering the four
+    /// sides by depth orders the boundary.
     fn push_boundary(&mut self, r: Rect) {
         let g = self.grid;
-        let idx = &mut self.idx;
-        let mut push = |outside: (usize, usize), inside: (usize, usize)| {
-            if g.present(outside.0, outside.1) && g.present(inside.0, inside.1) {
-                idx.push((outside.0 * g.nv + outside.1) as u32);
-            }
-        };
-        for v in r.v0..r.v1 {
-            if r.u0 > 0 {
-                push((r.u0 - 1, v), (r.u0, v));
-            }
-            if r.u1 < g.nu {
-                push((r.u1, v), (r.u1 - 1, v));
-            }
-        }
-        for u in r.u0..r.u1 {
-            if r.v0 > 0 {
-                push((u, r.v0 - 1), (u, r.v0));
-            }
-            if r.v1 < g.nv {
-                push((u, r.v1), (u, r.v1 - 1));
+        // (first outside cell, step to the next, matching step inwards, count) per side.
+        let (nv, nu) = (g.nv, g.nu);
+        let mut sides: [Option<(usize, usize, usize, usize)>; 4] = [
+            (r.u0 > 0).then(|| ((r.u0 - 1) * nv + r.v0, 1, nv, r.v1 - r.v0)),
+            (r.u1 < nu).then(|| (r.u1 * nv + r.v0, 1, nv.wrapping_neg(), r.v1 - r.v0)),
+            (r.v0 > 0).then(|| (r.u0 * nv + r.v0 - 1, nv, 1, r.u1 - r.u0)),
+            (r.v1 < nv).then(|| (r.u0 * nv + r.v1, nv, usize::MAX, r.u1 - r.u0)),
+        ];
+        let depth = |side: &Option<(usize, usize, usize, usize)>| side.map(|(c, ..)| self.depth[c]);
+        sides.sort_by_key(|side| std::cmp::Reverse(depth(side)));
+        for (first, step, inward, count) in sides.into_iter().flatten() {
+            for k in 0..count {
+                let c = first + k * step;
+                if g.diag[c] != 0.0 && g.diag[c.wrapping_add(inward)] != 0.0 {
+                    self.idx.push(c as u32);
+                }
             }
         }
     }
@@ -248,12 +267,28 @@ impl Frontal<'_> {
         at.clear();
         at.extend(self.pending_idx[idx_base..].iter().map(|&c| self.pos[c as usize] as usize));
         debug_assert!(at.iter().all(|&q| q < n), "child boundary inside the parent's front");
-        let mut schur = self.pending_schur[schur_base..].iter();
+        debug_assert!(at.windows(2).all(|w| w[0] < w[1]), "fronts share one order (see `node`)");
+        // Runs of consecutive front positions: `run_end[i]` ends the run holding child cell i,
+        // so each column's update is a few contiguous adds.
+        let run_end = &mut self.run_end;
+        run_end.clear();
+        run_end.resize(nb, nb);
+        for i in (0..nb.saturating_sub(1)).rev() {
+            run_end[i] = if at[i + 1] == at[i] + 1 { run_end[i + 1] } else { i + 1 };
+        }
+        let mut schur = &self.pending_schur[schur_base..];
         for (j, &pj) in at.iter().enumerate() {
             self.rhs[pj] += self.pending_rhs[idx_base + j];
-            for (&pi, &s) in at[j..].iter().zip(schur.by_ref()) {
-                let (row, col) = (pi.max(pj), pi.min(pj));
-                self.front[col * n + row] += s;
+            let col = &mut self.front[pj * n..(pj + 1) * n];
+            let (column, later) = schur.split_at(nb - j);
+            schur = later;
+            let mut i = j;
+            while i < nb {
+                let len = run_end[i] - i;
+                for (t, &s) in col[at[i]..at[i] + len].iter_mut().zip(&column[i - j..i - j + len]) {
+                    *t += s;
+                }
+                i += len;
             }
         }
         self.pending_idx.truncate(idx_base);
@@ -265,32 +300,49 @@ impl Frontal<'_> {
 /// Partial Cholesky of `front` (n × n, column-major, lower triangle) over its first `own`
 /// columns, with the forward substitution of `rhs` alongside; returns Σ y² over the own rows
 /// of y = L⁻¹ b and leaves the Schur complement in the trailing block.
+///
+/// Right-looking in blocks of [`BLOCK`] columns: a block is factored, then every later
+/// column j gets the block's whole update A[j.., j] −= L[j.., block] L[j, block]ᵀ in one
+/// pass, so it is loaded and stored once per block, not once per pivot.
 fn partial_cholesky(front: &mut [f64], rhs: &mut [f64], n: usize, own: usize) -> f64 {
     let mut sum = 0.0;
-    for k in 0..own {
-        let (done, rest) = front.split_at_mut((k + 1) * n);
-        let col = &mut done[k * n + k..];
-        let d = col[0];
-        debug_assert!(d > 0.0, "A is SPD: pivot {d}");
-        let l = d.sqrt();
-        let col = &mut col[1..];
-        for x in col.iter_mut() {
-            *x /= l;
-        }
-        let y = rhs[k] / l;
-        sum += y * y;
-        for (r, &x) in rhs[k + 1..].iter_mut().zip(col.iter()) {
-            *r -= x * y;
-        }
-        // Rank-one update of the trailing lower triangle, column by column.
-        for j in k + 1..n {
-            let a = col[j - k - 1];
-            if a == 0.0 {
-                continue;
+    for kb in (0..own).step_by(BLOCK) {
+        let ke = (kb + BLOCK).min(own);
+        for k in kb..ke {
+            let (done, rest) = front.split_at_mut((k + 1) * n);
+            let col = &mut done[k * n + k..];
+            let d = col[0];
+            debug_assert!(d > 0.0, "A is SPD: pivot {d}");
+            let inv = 1.0 / d.sqrt();
+            let col = &mut col[1..];
+            for x in col.iter_mut() {
+                *x *= inv;
             }
-            let target = &mut rest[(j - k - 1) * n + j..(j - k) * n];
-            for (t, &x) in target.iter_mut().zip(&col[j - k - 1..]) {
-                *t -= a * x;
+            let y = rhs[k] * inv;
+            sum += y * y;
+            for (r, &x) in rhs[k + 1..].iter_mut().zip(col.iter()) {
+                *r -= x * y;
+            }
+            // The block's own later columns, one pivot at a time.
+            for j in k + 1..ke {
+                let a = col[j - k - 1];
+                let target = &mut rest[(j - k - 1) * n + j..(j - k) * n];
+                for (t, &x) in target.iter_mut().zip(&col[j - k - 1..]) {
+                    *t -= a * x;
+                }
+            }
+        }
+        let (block, later) = front.split_at_mut(ke * n);
+        for j in ke..n {
+            let target = &mut later[(j - ke) * n + j..(j - ke + 1) * n];
+            let len = target.len();
+            // A short last block is padded with copies of its first column at weight 0.
+            let col = |k: usize| &block[k.min(ke - 1) * n + j..k.min(ke - 1) * n + j + len];
+            let weight = |k: usize, c: &[f64]| if k < ke { c[0] } else { 0.0 };
+            let (c0, c1, c2, c3) = (col(kb), col(kb + 1), col(kb + 2), col(kb + 3));
+            let (a0, a1, a2, a3) = (c0[0], weight(kb + 1, c1), weight(kb + 2, c2), weight(kb + 3, c3));
+            for i in 0..len {
+                target[i] -= a0 * c0[i] + a1 * c1[i] + a2 * c2[i] + a3 * c3[i];
             }
         }
     }

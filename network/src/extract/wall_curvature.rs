@@ -46,18 +46,23 @@ pub(crate) fn wall_curvatures(mask: &Grid<bool>, regions: &Regions, sections: &[
     let axis_of = |s: u32| match sections[s as usize] {
         WallSection::Interface { axis, .. } | WallSection::Face { axis, .. } => axis,
     };
-    // One memo per axis (the climbs of neighbouring wall voxels share their paths), the three
-    // axes in parallel.
-    let per_axis: Vec<Vec<(u32, f64)>> = (0..3)
-        .into_par_iter()
-        .map(|axis| {
+    // Each wall voxel climbs once for all three axes. The voxels in index order, cut into
+    // slabs climbed in parallel, one memo per slab (the climbs of neighbouring wall voxels
+    // share their paths); the memo only saves work, so κ does not depend on the cut.
+    let mut voxels: Vec<u32> = pairs.iter().map(|&(_, j)| j).collect();
+    voxels.par_sort_unstable();
+    voxels.dedup();
+    let slab = voxels.len().div_ceil(4 * rayon::current_num_threads()).max(1);
+    let kappa: Vec<[f64; 3]> = voxels
+        .par_chunks(slab)
+        .flat_map_iter(|slab| {
             let mut memo = Memo::default();
-            pairs.iter().filter(|&&(s, _)| axis_of(s) == axis).map(|&(s, j)| (s, grain_curvature(mask, &sdt, j as usize, axis, &mut memo))).collect()
+            slab.iter().map(|&j| grain_curvature(mask, &sdt, j as usize, &mut memo)).collect::<Vec<_>>()
         })
         .collect();
-    let per_voxel = per_axis.into_iter().flatten();
     let mut sum = vec![(0.0, 0usize); sections.len()];
-    for (s, k) in per_voxel {
+    for &(s, j) in &pairs {
+        let k = kappa[voxels.binary_search(&j).expect("every wall voxel climbed")][axis_of(s)];
         sum[s as usize].0 += k;
         sum[s as usize].1 += 1;
     }
@@ -143,8 +148,8 @@ fn neighbours(d: Dims, [x, y, z]: [usize; 3]) -> impl Iterator<Item = usize> {
     })
 }
 
-/// Curvatures of the solid voxels climbed so far, by voxel index.
-type Memo = HashMap<u32, f64, std::hash::BuildHasherDefault<IndexHasher>>;
+/// Curvatures along x, y and z of the solid voxels climbed so far, by voxel index.
+type Memo = HashMap<u32, [f64; 3], std::hash::BuildHasherDefault<IndexHasher>>;
 
 /// Hasher for voxel indices: one multiply (Fibonacci hashing). The std SipHash costs more
 /// than the climb it memoises; the keys are not adversarial.
@@ -165,47 +170,72 @@ impl std::hash::Hasher for IndexHasher {
     }
 }
 
-/// R_g / ℓ² (module docs) of the grain that steepest ascent of the solid distance map `sdt`
-/// reaches from solid voxel `j` (26 neighbours, the largest rise per unit distance), along
-/// axis index `axis`; the mean over the neighbours that tie for the steepest step. `memo` holds the voxels done.
-fn grain_curvature(mask: &Grid<bool>, sdt: &Grid<f32>, j: usize, axis: usize, memo: &mut Memo) -> f64 {
+/// R_g / ℓ² (module docs) along x, y and z of the grain that steepest ascent of the solid
+/// distance map `sdt` reaches from solid voxel `j` (26 neighbours, the largest rise per unit
+/// distance); the mean over the neighbours that tie for the steepest step. `memo` holds the
+/// voxels done.
+fn grain_curvature(mask: &Grid<bool>, sdt: &Grid<f32>, j: usize, memo: &mut Memo) -> [f64; 3] {
     let d = mask.dims();
-    let (m, s) = (mask.as_slice(), sdt.as_slice());
-    // The neighbours of the steepest rise per unit distance (face, edge or corner step).
-    let steepest = |v: usize| -> Vec<usize> {
-        let (z, y, x) = d.coords(v);
-        let slope = |k: usize| {
-            let (a, b, c) = d.coords(k);
-            let steps = (a != z) as u8 + (b != y) as u8 + (c != x) as u8;
-            (s[k] - s[v]) as f64 / [1.0, 1.0, std::f64::consts::SQRT_2, 3f64.sqrt()][steps as usize]
-        };
-        let up: Vec<(usize, f64)> = neighbours(d, [x, y, z]).filter(|&k| !m[k] && s[k] > s[v]).map(|k| (k, slope(k))).collect();
-        let best = up.iter().map(|u| u.1).fold(f64::NEG_INFINITY, f64::max);
-        up.into_iter().filter(|u| u.1 == best).map(|u| u.0).collect()
-    };
-    let mut stack = vec![j];
-    while let Some(&v) = stack.last() {
-        if memo.contains_key(&(v as u32)) {
-            stack.pop();
+    let s = sdt.as_slice();
+    if let Some(&k) = memo.get(&(j as u32)) {
+        return k;
+    }
+    // Depth-first over the ascent: each frame a voxel and its steepest neighbours, found
+    // once; a frame is done when all of those are, a peak at once.
+    let mut stack = vec![Ascent::of(mask, sdt, j)];
+    while let Some(top) = stack.last() {
+        if let Some(&k) = top.up().iter().find(|&&k| !memo.contains_key(&k)) {
+            stack.push(Ascent::of(mask, sdt, k as usize));
             continue;
         }
-        let up = steepest(v);
-        if up.is_empty() {
-            let l = half_run(mask, d, v, axis);
-            memo.insert(v as u32, s[v] as f64 / (l * l));
-            stack.pop();
-            continue;
-        }
-        let missing: Vec<usize> = up.iter().copied().filter(|k| !memo.contains_key(&(*k as u32))).collect();
-        if missing.is_empty() {
-            let mean = up.iter().map(|k| memo[&(*k as u32)]).sum::<f64>() / up.len() as f64;
-            memo.insert(v as u32, mean);
-            stack.pop();
+        let top = stack.pop().expect("the stack has a top");
+        let kappa = if top.up().is_empty() {
+            std::array::from_fn(|axis| {
+                let l = half_run(mask, d, top.voxel, axis);
+                s[top.voxel] as f64 / (l * l)
+            })
         } else {
-            stack.extend(missing);
-        }
+            std::array::from_fn(|axis| top.up().iter().map(|k| memo[k][axis]).sum::<f64>() / top.up().len() as f64)
+        };
+        memo.insert(top.voxel as u32, kappa);
     }
     memo[&(j as u32)]
+}
+
+/// A solid voxel and the neighbours of its steepest rise per unit distance (face, edge or
+/// corner step) in the solid distance map, in [`neighbours`] order; none at a peak.
+struct Ascent {
+    voxel: usize,
+    up: [u32; 26],
+    count: usize,
+}
+
+impl Ascent {
+    fn of(mask: &Grid<bool>, sdt: &Grid<f32>, v: usize) -> Self {
+        let d = mask.dims();
+        let (m, s) = (mask.as_slice(), sdt.as_slice());
+        let (z, y, x) = d.coords(v);
+        let mut a = Ascent { voxel: v, up: [0; 26], count: 0 };
+        let mut best = f64::NEG_INFINITY;
+        for k in neighbours(d, [x, y, z]).filter(|&k| !m[k] && s[k] > s[v]) {
+            let (c, b, w) = d.coords(k);
+            let steps = (c != z) as usize + (b != y) as usize + (w != x) as usize;
+            let slope = (s[k] - s[v]) as f64 / [1.0, 1.0, std::f64::consts::SQRT_2, 3f64.sqrt()][steps];
+            if slope > best {
+                best = slope;
+                a.count = 0;
+            }
+            if slope == best {
+                a.up[a.count] = k as u32;
+                a.count += 1;
+            }
+        }
+        a
+    }
+
+    fn up(&self) -> &[u32] {
+        &self.up[..self.count]
+    }
 }
 
 /// Half the grain's extent along axis index `axis` through voxel `top` (voxels), mirrored at
