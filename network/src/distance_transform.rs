@@ -10,8 +10,8 @@
 //! lower envelope of parabolas, applied separably along x, then y, then z on squared distances
 //! (exact, O(N)). Each pass is parallel over lines with rayon; the result does not depend on
 //! the thread count. Squared distances are integers ≤ nx² + ny² + nz² < 2²⁴ up to 2300³, so
-//! they are stored exactly in f32 between passes (the envelope arithmetic runs in f64); the
-//! output is f32 too, 4 bytes per voxel.
+//! they are stored exactly in f32 between passes (the envelope arithmetic is exact in i64,
+//! without division); the output is f32 too, 4 bytes per voxel.
 
 use crate::grid::Grid;
 use crate::lines::for_each_line;
@@ -69,65 +69,61 @@ fn nearest_in_row(row: &mut [f32]) {
     }
 }
 
-/// Work arrays of the 1-D lower-envelope transform, reused across lines.
+/// Work arrays of the 1-D lower-envelope transform, reused across lines: per parabola of
+/// the envelope (left to right) its site p, f(p) + p², and the left end of its interval as
+/// a fraction (numerator, denominator > 0; the first one's is −∞ and never read).
 struct Scratch {
-    f: Vec<f64>,
-    v: Vec<usize>,
-    zb: Vec<f64>,
+    site: Vec<i64>,
+    lift: Vec<i64>,
+    zb: Vec<(i64, i64)>,
 }
 
 impl Scratch {
     fn new(n: usize) -> Self {
-        Scratch { f: vec![0.0; n], v: vec![0; n], zb: vec![0.0; n + 1] }
+        Scratch { site: vec![0; n], lift: vec![0; n], zb: vec![(0, 1); n] }
     }
 
     /// In-place 1-D squared-distance transform of `data[start + k*stride]`, k < n:
-    /// out[q] = min_p ((q − p)² + f[p]). Infinite f (no site) is skipped.
+    /// out[q] = min_p ((q − p)² + f[p]). Infinite f (no site) is skipped. The squared
+    /// distances are integers, and so is every intersection's numerator and denominator:
+    /// comparisons are made on exact integer cross products (< 2³⁷), with no division.
     fn transform_strided(&mut self, data: &mut [f32], start: usize, stride: usize, n: usize) {
-        for k in 0..n {
-            self.f[k] = data[start + k * stride] as f64;
-        }
-        let f = &self.f;
-        let (v, zb) = (&mut self.v, &mut self.zb);
-        let mut k: isize = -1;
+        let (site, lift, zb) = (&mut self.site, &mut self.lift, &mut self.zb);
+        let mut count = 0usize;
         for q in 0..n {
-            if !f[q].is_finite() {
+            let x = data[start + q * stride];
+            if !x.is_finite() {
                 continue;
             }
-            let qf = q as f64;
-            loop {
-                if k < 0 {
-                    k = 0;
-                    v[0] = q;
-                    zb[0] = f64::NEG_INFINITY;
-                    zb[1] = f64::INFINITY;
+            let qi = q as i64;
+            let g = x as i64 + qi * qi;
+            // Intersection with the last parabola, popping those it hides.
+            let mut s = (0, 1);
+            while count > 0 {
+                let k = count - 1;
+                s = (g - lift[k], 2 * (qi - site[k]));
+                if k == 0 || s.0 * zb[k].1 > zb[k].0 * s.1 {
                     break;
                 }
-                let p = v[k as usize];
-                let pf = p as f64;
-                let s = ((f[q] + qf * qf) - (f[p] + pf * pf)) / (2.0 * (qf - pf));
-                if s <= zb[k as usize] {
-                    k -= 1;
-                    continue;
-                }
-                k += 1;
-                v[k as usize] = q;
-                zb[k as usize] = s;
-                zb[k as usize + 1] = f64::INFINITY;
-                break;
+                count -= 1;
             }
+            site[count] = qi;
+            lift[count] = g;
+            zb[count] = s;
+            count += 1;
         }
-        if k < 0 {
+        if count == 0 {
             return; // no finite site on this line: leave it infinite
         }
         let mut j = 0usize;
         for q in 0..n {
-            let qf = q as f64;
-            while zb[j + 1] < qf {
+            let qi = q as i64;
+            while j + 1 < count && zb[j + 1].0 < qi * zb[j + 1].1 {
                 j += 1;
             }
-            let p = v[j] as f64;
-            data[start + q * stride] = ((qf - p) * (qf - p) + f[v[j]]) as f32;
+            let p = site[j];
+            // (q − p)² + f(p) = q² − 2qp + lift.
+            data[start + q * stride] = (qi * qi - 2 * qi * p + lift[j]) as f32;
         }
     }
 }
