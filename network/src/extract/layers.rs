@@ -164,11 +164,14 @@ pub(super) struct ConduitLayers {
 
 /// The layer resistances of every throat's conduit and every face contact's (pore centroid →
 /// image face), see module docs and [`ConduitLayers`]. `series` holds the uncapped
-/// conductances (voxel³) of the throats' and the contacts' conduits and `penalty` the factor
-/// ≥ 1 a cap is charged at ([`neck`](super::neck)), both in the conduits' order. A narrowing
-/// conduit whose R, summed with the solve-free upper bounds on each layer's 1/S and times its
-/// penalty, stays ≤ 1/g cannot be capped and gets 0 without a layer solve; the others get the
-/// exact sum. Only the layers of those and of the open conduits are solved.
+/// conductances (voxel³) of the throats' and the contacts' conduits, in the conduits' order.
+/// A cap is charged at a factor F ≥ 1 ([`neck`](super::neck)), of which `penalty_max` holds an
+/// upper bound per conduit and `penalty` gives the value for the conduits flagged in its
+/// argument (any value elsewhere; it is not read there). A narrowing conduit whose R,
+/// summed with the solve-free upper bounds on each layer's 1/S and times its bound on F,
+/// stays ≤ 1/g cannot be capped: it needs neither F nor a layer solve and gets 0. The
+/// others' F is asked for and decides the same way; those still above get the exact sum.
+/// Only the layers of those and of the open conduits are solved. Returns the layers and F.
 pub(super) fn conduit_resistances(
     mask: &Grid<bool>,
     regions: &Regions,
@@ -176,8 +179,9 @@ pub(super) fn conduit_resistances(
     throats: &Throats,
     contacts: &[FaceContact],
     series: (&[f64], &[f64]),
-    penalty: &[f64],
-) -> ConduitLayers {
+    penalty_max: &[f64],
+    penalty: impl FnOnce(&[bool]) -> Vec<f64>,
+) -> (ConduitLayers, Vec<f64>) {
     let d = mask.dims();
     let throat_sides = (0..throats.len()).map(|t| {
         let axis = throats.axis[t].xyz_index();
@@ -214,12 +218,12 @@ pub(super) fn conduit_resistances(
         let (s, a, b) = sd.in_stack(pores, stacks);
         s.resistance(a, b, widest(sd, false), inverse(s))
     };
-    // Narrowing conduits the floor may cap (decided by the bounds), and the open ones.
-    let solved: Vec<bool> = conduits
-        .iter()
-        .zip(penalty)
-        .map(|((sides, g, open), f)| *open || *g * f * sides.iter().flatten().map(|sd| side_layers(sd, &stacks, |s| &s.bound)).sum::<f64>() > 1.0)
-        .collect();
+    // Narrowing conduits the floor may cap (decided by the bounds), and the open ones: first
+    // with the bound on F, then with F itself, which only those need.
+    let bound: Vec<f64> = conduits.iter().map(|(sides, g, _)| *g * sides.iter().flatten().map(|sd| side_layers(sd, &stacks, |s| &s.bound)).sum::<f64>()).collect();
+    let may_cap = |f: &[f64]| -> Vec<bool> { conduits.iter().zip(&bound).zip(f).map(|(((_, _, open), b), f)| *open || b * f > 1.0).collect() };
+    let penalty = penalty(&may_cap(penalty_max));
+    let solved = may_cap(&penalty);
     let mut wanted: Vec<[Vec<u8>; 3]> = stacks.iter().map(|ax| ax.each_ref().map(|s| vec![0; s.as_ref().map_or(0, |s| s.area.len())])).collect();
     for ((sides, _, open), _) in conduits.iter().zip(&solved).filter(|(_, &u)| u) {
         for sd in sides.iter().flatten() {
@@ -249,7 +253,7 @@ pub(super) fn conduit_resistances(
             (false, false) => (0.0, 0.0),
         })
         .unzip();
-    ConduitLayers { floor, open }
+    (ConduitLayers { floor, open }, penalty)
 }
 
 /// A voxel of a layer: its coordinates `[x, y, z]` and which of its six neighbours are solid

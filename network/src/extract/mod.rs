@@ -123,7 +123,8 @@ pub struct Throats {
     /// radius and its walls' curvature along the flow ([`neck`], [`wall_curvature`]), that
     /// the layers' lubrication is charged at by
     /// [`ConductanceModel::VoxelStokesLayers`](crate::conductance::ConductanceModel::VoxelStokesLayers);
-    /// empty until [`add_layer_resistances`].
+    /// 1 on a conduit no cap can reach even at the largest F its section allows (it is not
+    /// computed there, and nothing reads it); empty until [`add_layer_resistances`].
     pub neck_penalty: Vec<f64>,
 }
 
@@ -205,10 +206,16 @@ pub fn add_layer_resistances(net: &mut Network, mask: &Grid<bool>, regions: &Reg
         .map(|t| WallSection::Interface { pores: net.throats.conns[t], axis: net.throats.axis[t].xyz_index() })
         .chain(net.contacts.iter().map(|c| WallSection::Face { pore: c.pore, axis: c.face.axis.xyz_index(), high: c.face.high }))
         .collect();
-    let stokes = net.throats.stokes.iter().chain(net.contacts.iter().map(|c| &c.stokes));
-    let mut penalty: Vec<f64> =
-        wall_curvature::wall_curvatures(mask, regions, &sections).iter().zip(stokes).map(|(&k, &s)| neck::penalty_at(s, k)).collect();
-    let layers = layers::conduit_resistances(mask, regions, &net.pores, &net.throats, &net.contacts, (&throat_g, &contact_g), &penalty);
+    let stokes: Vec<f64> = net.throats.stokes.iter().copied().chain(net.contacts.iter().map(|c| c.stokes)).collect();
+    let penalty_max: Vec<f64> = stokes.iter().map(|&s| neck::penalty_at(s, wall_curvature::KAPPA_MAX)).collect();
+    // κ only for the conduits a cap may reach (the rest keep F = 1, which nothing reads).
+    let penalty = |wanted: &[bool]| -> Vec<f64> {
+        let asked: Vec<WallSection> = sections.iter().zip(wanted).filter(|(_, &w)| w).map(|(s, _)| *s).collect();
+        let mut kappa = wall_curvature::wall_curvatures(mask, regions, &asked).into_iter();
+        stokes.iter().zip(wanted).map(|(&s, &w)| if w { neck::penalty_at(s, kappa.next().expect("one κ per section asked")) } else { 1.0 }).collect()
+    };
+    let (layers, mut penalty) =
+        layers::conduit_resistances(mask, regions, &net.pores, &net.throats, &net.contacts, (&throat_g, &contact_g), &penalty_max, penalty);
     let nt = net.throats.len();
     let (mut floor, mut open) = (layers.floor, layers.open);
     let (contact_floor, contact_open, contact_penalty) = (floor.split_off(nt), open.split_off(nt), penalty.split_off(nt));

@@ -23,6 +23,14 @@ use crate::watershed::Regions;
 use rayon::prelude::*;
 use std::collections::HashMap;
 
+/// Largest κ any wall voxel can get (1/voxel). At a peak of the solid distance map of value
+/// R ≥ 1 (a solid voxel's distance to the nearest pore voxel centre), every voxel closer than
+/// R is solid, so the run along either direction of the axis holds at least ⌈R⌉ − 1 solid
+/// voxels and ℓ ≥ ⌈R⌉ − ½ (mirrored or not; ℓ = ∞ when both runs reach the box): R/ℓ² ≤
+/// R/(R − ½)², largest at R = 1. A voxel's κ is a mean of peaks' values, so it is bounded
+/// too.
+pub(crate) const KAPPA_MAX: f64 = 4.0;
+
 /// A section whose wall curvature is wanted: the interface between two pores' regions, or a
 /// pore's voxels in an image face layer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -304,5 +312,27 @@ mod tests {
         let k = wall_curvatures(&mask, &regions_of(&mask), &sections);
         assert_eq!(k[0], 0.0);
         assert!((k[1] * r - 1.0).abs() < 1.0 / r, "κ R = {}", k[1] * r);
+    }
+
+    #[test]
+    fn no_wall_curves_beyond_the_bound_and_a_lone_voxel_reaches_it() {
+        // A lone solid voxel on the low x face: a peak of value 1 whose run along x is
+        // mirrored at the face, ℓ = ½, so κ = 4 = KAPPA_MAX exactly.
+        let dims = Dims::new(5, 5, 5).unwrap();
+        let lone = Grid::from_fn(dims, |z, y, x| (z, y, x) != (2, 2, 0));
+        let face = [WallSection::Face { pore: 0, axis: 0, high: false }];
+        assert_eq!(wall_curvatures(&lone, &regions_of(&lone), &face), [KAPPA_MAX]);
+        // Random grains (about half solid): every face section of every axis stays ≤ the bound.
+        let dims = Dims::new(14, 15, 16).unwrap();
+        let mut s = 0x9e37_79b9_u64;
+        let mask = Grid::from_fn(dims, |_, _, _| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s % 2 == 0
+        });
+        let sections: Vec<WallSection> = (0..3).flat_map(|axis| [false, true].map(|high| WallSection::Face { pore: 0, axis, high })).collect();
+        let k = wall_curvatures(&mask, &regions_of(&mask), &sections);
+        assert!(k.iter().all(|&k| (0.0..=KAPPA_MAX).contains(&k)) && k.iter().any(|&k| k > 0.0), "{k:?}");
     }
 }
