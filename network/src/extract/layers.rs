@@ -118,7 +118,8 @@ fn span(a: f64, b: f64) -> (usize, usize) {
 const NARROW: f64 = 0.75;
 
 /// What one pore needs along one axis: the layer range its conduits span and the widest
-/// layer any of them counts.
+/// layer a narrowing one counts for its floor (layers wider get no bound; open conduits read
+/// none).
 #[derive(Clone, Copy)]
 struct Need {
     first: usize,
@@ -207,7 +208,8 @@ pub(super) fn conduit_resistances(
     for (sides, _, open) in &conduits {
         for sd in sides.iter().flatten() {
             let (first, last) = span(pores.centroid[sd.pore][sd.axis], sd.end);
-            let widest = widest(sd, *open);
+            // Open sides read no bound: they leave `widest` to the narrowing ones.
+            let widest = if *open { 0.0 } else { widest(sd, false) };
             let n = &mut need[sd.pore][sd.axis];
             *n = Some(n.map_or(Need { first, last, widest }, |n| Need { first: n.first.min(first), last: n.last.max(last), widest: n.widest.max(widest) }));
         }
@@ -220,7 +222,10 @@ pub(super) fn conduit_resistances(
     };
     // Narrowing conduits the floor may cap (decided by the bounds), and the open ones: first
     // with the bound on F, then with F itself, which only those need.
-    let bound: Vec<f64> = conduits.iter().map(|(sides, g, _)| *g * sides.iter().flatten().map(|sd| side_layers(sd, &stacks, |s| &s.bound)).sum::<f64>()).collect();
+    let bound: Vec<f64> = conduits
+        .iter()
+        .map(|(sides, g, open)| if *open { 0.0 } else { *g * sides.iter().flatten().map(|sd| side_layers(sd, &stacks, |s| &s.bound)).sum::<f64>() })
+        .collect();
     let may_cap = |f: &[f64]| -> Vec<bool> { conduits.iter().zip(&bound).zip(f).map(|(((_, _, open), b), f)| *open || b * f > 1.0).collect() };
     let penalty = penalty(&may_cap(penalty_max));
     let solved = may_cap(&penalty);
