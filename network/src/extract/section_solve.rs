@@ -24,10 +24,10 @@
 //! these small systems (n ≈ 10²…10⁴).
 
 /// Largest number of cells a node eliminates without splitting further: a leaf's front is
-/// dense, so small leaves keep its zeros few, large ones its nodes few; 4, 8 and 16 were
-/// indistinguishable on the sections of blobs 256³ (in the shared machine's load noise), 32
-/// slower.
-const LEAF: usize = 8;
+/// dense, so small leaves keep its zeros few, large ones its nodes few. With the blocked
+/// kernel ([`partial_cholesky`]) 16 is 5–10 % faster than 8 on square grids of 16² … 64²
+/// cells, and 32 slower than both.
+const LEAF: usize = 16;
 
 /// Position marker of a cell that is not in the current front.
 const NONE: u32 = u32::MAX;
