@@ -28,6 +28,11 @@
 //! (A = 149, m = 1) +1.5 %, R = 6 (A = 113, m = 2) +0.5 %, R = 13 (A = 529, m = 1) +0.7 %.
 //! (With ⌈16/√A⌉, ≲ 1 % everywhere, the extraction of blobs 256³ took 1.5 s of its 4.1 s
 //! network run, mostly these solves; with ⌈12/√A⌉ 1.0 s, and its k rise by 0.3–0.4 %.)
+//! The layers of an open conduit ([`Section::layer_conductance_converged`]), thousands per
+//! image, take m = ⌈8/√A⌉: +1.6 % on discs of R = 5 and 6 (against +0.5 % at ⌈12/√A⌉), the
+//! same above A = 144; on blobs 256³ that saves 0.4 s of the layer stage's 2 s and moves k
+//! by +0.02 %, by at most +0.24 % on every sample measured (BENCHMARKS.md, "The layer
+//! stage's cost").
 //! The staircase outline is the geometry: this is the Stokes flow through the voxelised
 //! section, not through a smooth shape it approximates.
 
@@ -36,6 +41,12 @@ use super::section_solve::FineGrid;
 /// Fine cells a layer solve puts across the layer's narrowest width, see
 /// [`Section::layer_conductance`].
 const LAYER_CELLS_ACROSS: f64 = 8.0;
+
+/// Fine cells across a section (√A m) that the coarser of the two extrapolated levels
+/// spans for a throat ([`Section::stokes_conductance`]) and for a layer of an open conduit
+/// ([`Section::layer_conductance_converged`]); see the module docs.
+const THROAT_CELLS_ACROSS: f64 = 12.0;
+const CONVERGED_LAYER_CELLS_ACROSS: f64 = 8.0;
 
 /// A planar voxel section: cells `(u, v)` and, per cell, which of its four edges are walls.
 #[derive(Clone, Debug, Default)]
@@ -124,6 +135,12 @@ impl Section {
     }
 
     fn stokes_unbounded(&self) -> f64 {
+        self.stokes_unbounded_at(THROAT_CELLS_ACROSS)
+    }
+
+    /// ∫ w dA with open edges free-slip: two levels, the coarser m = ⌈`across`/√A⌉ (1 … 8),
+    /// Richardson-extrapolated; one voxel-resolution solve above 1024 voxel².
+    fn stokes_unbounded_at(&self, across: f64) -> f64 {
         if self.has_wall_free_piece() {
             // Pure-Neumann piece: w is unbounded, so is Q (the caller's circle bound applies).
             return f64::INFINITY;
@@ -133,7 +150,7 @@ impl Section {
             // ≥ 32 voxels across: the voxel-resolution solve is within ~0.5 % already.
             return self.solve_refined(1);
         }
-        let m = ((12.0 / (a as f64).sqrt()).ceil() as usize).clamp(1, 8);
+        let m = ((across / (a as f64).sqrt()).ceil() as usize).clamp(1, 8);
         let q1 = self.solve_refined(m);
         let q2 = self.solve_refined(2 * m);
         ((4.0 * q2 - q1) / 3.0).max(0.0)
@@ -142,13 +159,13 @@ impl Section {
     /// [`Section::layer_conductance`] converged instead of bounded: open edges free-slip and
     /// unbounded, +∞ when the section has no wall or a piece without one, otherwise the value
     /// Richardson-extrapolated over two refinement levels as for the throats
-    /// ([`Section::stokes_conductance`]). The value of an open conduit's layers
+    /// ([`Section::stokes_conductance`]), the coarser at ⌈8/√A⌉ (module docs). The value of an open conduit's layers
     /// ([`layers`](super::layers)), where it is the conduit's resistance, not a bound on it.
     pub fn layer_conductance_converged(&self) -> f64 {
         if self.steps_to_walls().is_none() {
             return f64::INFINITY;
         }
-        self.stokes_unbounded()
+        self.stokes_unbounded_at(CONVERGED_LAYER_CELLS_ACROSS)
     }
 
     /// ∫ w dA (voxel⁴) of the section as one slice of a lubrication bound
