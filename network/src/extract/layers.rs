@@ -364,17 +364,18 @@ fn solve_wanted(mask: &Grid<bool>, regions: &Regions, pores: &Pores, p: usize, s
                 let w = wanted[k][idx];
                 (w != 0).then(|| {
                     let sec = (!layer.is_empty()).then(|| layer_section(axis, layer));
-                    let inv = |want: u8, solve: fn(&Section) -> f64| match &sec {
-                        _ if w & want == 0 => f64::NAN,
+                    let inv = |wanted: bool, solve: fn(&Section) -> f64| match &sec {
+                        _ if !wanted => f64::NAN,
                         Some(sec) => 1.0 / solve(sec),
                         None => 0.0,
                     };
-                    let open = if w & FOR_OPEN_CONVERGED != 0 {
-                        inv(FOR_OPEN_CONVERGED, Section::layer_conductance_converged)
-                    } else {
-                        inv(FOR_OPEN, Section::layer_conductance)
-                    };
-                    (idx, inv(FOR_FLOOR, Section::layer_conductance), open)
+                    // An open conduit takes the converged value where any wants it; a layer a
+                    // floor and an open conduit both want at one level is solved once.
+                    let (floor, converged) = (w & FOR_FLOOR != 0, w & FOR_OPEN_CONVERGED != 0);
+                    let open_one_level = w & FOR_OPEN != 0 && !converged;
+                    let one_level = inv(floor || open_one_level, Section::layer_conductance);
+                    let open = if converged { inv(true, Section::layer_conductance_converged) } else if open_one_level { one_level } else { f64::NAN };
+                    (idx, if floor { one_level } else { f64::NAN }, open)
                 })
             })
             .collect();
