@@ -90,8 +90,17 @@ fn wall_voxels(mask: &Grid<bool>, regions: &Regions, index: &HashMap<WallSection
             let mut here = Vec::new();
             for y in 0..ny {
                 for x in 0..nx {
-                    let a = reg[d.index(z, y, x)];
+                    let i = d.index(z, y, x);
+                    let a = reg[i];
                     if a == 0 {
+                        continue;
+                    }
+                    // Most pore voxels lie inside their region, off the image faces: they are
+                    // in no section.
+                    let inner = x > 0 && x + 1 < nx && y > 0 && y + 1 < ny && z > 0 && z + 1 < nz;
+                    let (sy, sz) = (nx, nx * ny);
+                    let same = |j: usize| reg[j] == a || reg[j] == 0;
+                    if inner && same(i - 1) && same(i + 1) && same(i - sy) && same(i + sy) && same(i - sz) && same(i + sz) {
                         continue;
                     }
                     here.clear();
