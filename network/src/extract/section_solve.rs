@@ -210,7 +210,8 @@ impl Frontal<'_> {
     /// sides by depth orders the boundary.
     fn push_boundary(&mut self, r: Rect) {
         let g = self.grid;
-        // (first outside cell, step to the next, matching step inwards, count) per side.
+        // (first outside cell, step to the next, step to the cell inside, count) per side; the
+        // steps inwards from the high sides are −nv and −1, as wrapping adds.
         let (nv, nu) = (g.nv, g.nu);
         let mut sides: [Option<(usize, usize, usize, usize)>; 4] = [
             (r.u0 > 0).then(|| ((r.u0 - 1) * nv + r.v0, 1, nv, r.v1 - r.v0)),
