@@ -60,7 +60,6 @@ impl FineGrid {
             front: Vec::new(),
             rhs: Vec::new(),
             at: Vec::new(),
-            run_end: Vec::new(),
             pending: Vec::new(),
             pending_idx: Vec::new(),
             pending_schur: Vec::new(),
@@ -104,10 +103,8 @@ struct Frontal<'g> {
     /// right-hand side.
     front: Vec<f64>,
     rhs: Vec<f64>,
-    /// Front positions of a child's boundary cells during its extend-add, and where each
-    /// one's run of consecutive positions ends.
+    /// Front positions of a child's boundary cells during its extend-add.
     at: Vec<usize>,
-    run_end: Vec<usize>,
     /// Boundary sizes of the pending updates, and their cells, Schur complements and
     /// right-hand sides, stacked in that order.
     pending: Vec<usize>,
@@ -269,27 +266,12 @@ impl Frontal<'_> {
         at.extend(self.pending_idx[idx_base..].iter().map(|&c| self.pos[c as usize] as usize));
         debug_assert!(at.iter().all(|&q| q < n), "child boundary inside the parent's front");
         debug_assert!(at.windows(2).all(|w| w[0] < w[1]), "fronts share one order (see `node`)");
-        // Runs of consecutive front positions: `run_end[i]` ends the run holding child cell i,
-        // so each column's update is a few contiguous adds.
-        let run_end = &mut self.run_end;
-        run_end.clear();
-        run_end.resize(nb, nb);
-        for i in (0..nb.saturating_sub(1)).rev() {
-            run_end[i] = if at[i + 1] == at[i] + 1 { run_end[i + 1] } else { i + 1 };
-        }
-        let mut schur = &self.pending_schur[schur_base..];
+        let mut schur = self.pending_schur[schur_base..].iter();
         for (j, &pj) in at.iter().enumerate() {
             self.rhs[pj] += self.pending_rhs[idx_base + j];
             let col = &mut self.front[pj * n..(pj + 1) * n];
-            let (column, later) = schur.split_at(nb - j);
-            schur = later;
-            let mut i = j;
-            while i < nb {
-                let len = run_end[i] - i;
-                for (t, &s) in col[at[i]..at[i] + len].iter_mut().zip(&column[i - j..i - j + len]) {
-                    *t += s;
-                }
-                i += len;
+            for (&pi, &s) in at[j..].iter().zip(schur.by_ref()) {
+                col[pi] += s;
             }
         }
         self.pending_idx.truncate(idx_base);
