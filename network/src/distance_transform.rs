@@ -87,12 +87,22 @@ impl Scratch {
     /// out[q] = min_p ((q − p)² + f[p]). Infinite f (no site) is skipped. The squared
     /// distances are integers, and so is every intersection's numerator and denominator:
     /// comparisons are made on exact integer cross products (< 2³⁷), with no division.
+    ///
+    /// A zero of f (a voxel of the other phase) stays zero, and one inside a run of zeros is
+    /// no site: every q outside the run is strictly nearer to the run's end on its side. So
+    /// only the ends of zero runs enter the envelope, and zeros are not rewritten; the output
+    /// is the same, with most of the other phase's voxels passed over.
     fn transform_strided(&mut self, data: &mut [f32], start: usize, stride: usize, n: usize) {
         let (site, lift, zb) = (&mut self.site, &mut self.lift, &mut self.zb);
         let mut count = 0usize;
+        // f at q − 1 and q + 1; beyond the line counts as zero (no q lies there).
+        let mut before = 0.0;
         for q in 0..n {
             let x = data[start + q * stride];
-            if !x.is_finite() {
+            let after = if q + 1 < n { data[start + (q + 1) * stride] } else { 0.0 };
+            let inside_zero_run = x == 0.0 && before == 0.0 && after == 0.0;
+            before = x;
+            if !x.is_finite() || inside_zero_run {
                 continue;
             }
             let qi = q as i64;
@@ -117,6 +127,9 @@ impl Scratch {
         }
         let mut j = 0usize;
         for q in 0..n {
+            if data[start + q * stride] == 0.0 {
+                continue;
+            }
             let qi = q as i64;
             while j + 1 < count && zb[j + 1].0 < qi * zb[j + 1].1 {
                 j += 1;
@@ -173,12 +186,14 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(40))]
+        #![proptest_config(ProptestConfig::with_cases(120))]
         #[test]
-        fn matches_brute_force(nz in 1usize..7, ny in 1usize..7, nx in 1usize..7, seed in any::<u64>()) {
+        // Pore fractions 1/4 … 3/4, so lines hold long runs of either phase (the envelope
+        // passes over the insides of zero runs).
+        fn matches_brute_force(nz in 1usize..8, ny in 1usize..8, nx in 1usize..8, pore_quarters in 1u64..4, seed in any::<u64>()) {
             let d = Dims::new(nz, ny, nx).unwrap();
             let mut s = seed | 1;
-            let m = Grid::from_fn(d, |_, _, _| { s ^= s << 13; s ^= s >> 7; s ^= s << 17; s % 3 != 0 });
+            let m = Grid::from_fn(d, |_, _, _| { s ^= s << 13; s ^= s >> 7; s ^= s << 17; s % 4 < pore_quarters });
             let got = distance_transform(&m);
             let want = brute(&m);
             for (g, w) in got.as_slice().iter().zip(&want) {
