@@ -23,7 +23,7 @@
 
 use crate::grid::{Dims, Grid};
 use crate::labeling::{label_runs, Connectivity};
-use crate::lines::for_each_line;
+use crate::lines::{for_each_line, for_each_line_position};
 use rayon::prelude::*;
 use std::borrow::Cow;
 use std::collections::VecDeque;
@@ -94,31 +94,55 @@ fn gaussian(g: &mut Grid<f32>, sigma: f64) {
     let s: f32 = w.iter().sum();
     let w: Vec<f32> = w.iter().map(|v| v / s).collect();
     let d = g.dims();
-    for axis in 0..3 {
-        for_each_line(g.as_mut_slice(), d, axis, Vec::new, |padded: &mut Vec<f32>, line: &mut [f32]| {
-            // The line with r replicated end values on each side: the taps need no clamping.
-            let (first, last) = (line[0], line[line.len() - 1]);
-            padded.clear();
-            padded.resize(r as usize, first);
-            padded.extend_from_slice(line);
-            padded.resize(line.len() + 2 * r as usize, last);
-            for (o, window) in line.iter_mut().zip(padded.windows(w.len())) {
-                let mut acc = 0.0;
-                for (wk, v) in w.iter().zip(window) {
-                    acc += wk * v;
+    for_each_line(g.as_mut_slice(), d, 0, Vec::new, |padded: &mut Vec<f32>, line: &mut [f32]| {
+        // The line with r replicated end values on each side: the taps need no clamping.
+        let (first, last) = (line[0], line[line.len() - 1]);
+        padded.clear();
+        padded.resize(r as usize, first);
+        padded.extend_from_slice(line);
+        padded.resize(line.len() + 2 * r as usize, last);
+        for (o, window) in line.iter_mut().zip(padded.windows(w.len())) {
+            let mut acc = 0.0;
+            for (wk, v) in w.iter().zip(window) {
+                acc += wk * v;
+            }
+            *o = acc;
+        }
+    });
+    // Along y and z a row at a time: the same taps summed in the same order, so the same
+    // values as along x, with the clamped position standing in for the replicated end.
+    let mut before = Vec::new();
+    for axis in 1..3 {
+        for_each_line_position(g.as_mut_slice(), d, axis, &mut before, |rows, q, out| {
+            out.fill(0.0);
+            for (k, &wk) in w.iter().enumerate() {
+                let p = (q + k).saturating_sub(r as usize).min(rows.len() - 1);
+                for (o, &v) in out.iter_mut().zip(rows.row(p)) {
+                    *o += wk * v;
                 }
-                *o = acc;
             }
         });
     }
 }
 
-/// Cubic maximum filter of half-width r in place (separable 1-D maxima).
+/// Cubic maximum filter of half-width r in place (separable 1-D maxima): along x by the
+/// running maximum, along y and z a row at a time over the window's 2r + 1 rows (vector
+/// maxima along x; a maximum does not depend on its order).
 fn max_filter(g: &mut Grid<f32>, r: usize) {
     let d = g.dims();
-    for axis in 0..3 {
-        for_each_line(g.as_mut_slice(), d, axis, RunningMax::default, |scratch: &mut RunningMax, line: &mut [f32]| {
-            scratch.apply(line, r);
+    for_each_line(g.as_mut_slice(), d, 0, RunningMax::default, |scratch: &mut RunningMax, line: &mut [f32]| {
+        scratch.apply(line, r);
+    });
+    let mut before = Vec::new();
+    for axis in 1..3 {
+        for_each_line_position(g.as_mut_slice(), d, axis, &mut before, |rows, q, out| {
+            let (lo, hi) = (q.saturating_sub(r), (q + r).min(rows.len() - 1));
+            out.copy_from_slice(rows.row(lo));
+            for p in lo + 1..=hi {
+                for (o, &v) in out.iter_mut().zip(rows.row(p)) {
+                    *o = o.max(v);
+                }
+            }
         });
     }
 }
@@ -555,6 +579,70 @@ mod tests {
             }
         }
     }
+
+    /// A pseudo-random grid of values in [0, 10) on a non-cubic box.
+    fn random_grid() -> Grid<f32> {
+        let mut state = 987654321u64;
+        Grid::from_fn(Dims::new(7, 9, 11).unwrap(), |_, _, _| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 33) % 1000) as f32 / 100.0
+        })
+    }
+
+    #[test]
+    fn max_filter_equals_the_direct_cube_maximum() {
+        let g = random_grid();
+        let d = g.dims();
+        for r in [1usize, 2, 4] {
+            let mut fast = g.clone();
+            max_filter(&mut fast, r);
+            let reach = |c: usize, n: usize| c.saturating_sub(r)..(c + r + 1).min(n);
+            for i in 0..d.len() {
+                let (z, y, x) = d.coords(i);
+                let mut want = f32::NEG_INFINITY;
+                for zz in reach(z, d.nz) {
+                    for yy in reach(y, d.ny) {
+                        for xx in reach(x, d.nx) {
+                            want = want.max(*g.get(zz, yy, xx));
+                        }
+                    }
+                }
+                assert_eq!(fast.as_slice()[i], want, "r = {r}, voxel {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn gaussian_equals_the_direct_separable_sums() {
+        // The same taps in the same order along x, then y, then z, with clamped (edge-
+        // replicated) positions: equal to the last bit.
+        let sigma = 0.4;
+        let g = random_grid();
+        let d = g.dims();
+        let r = gaussian_radius(sigma) as isize;
+        let w: Vec<f32> = (-r..=r).map(|i| (-(i * i) as f64 / (2.0 * sigma * sigma)).exp() as f32).collect();
+        let s: f32 = w.iter().sum();
+        let w: Vec<f32> = w.iter().map(|v| v / s).collect();
+        let mut want = g.clone();
+        for axis in 0..3 {
+            let src = want.clone();
+            let n = [d.nx, d.ny, d.nz][axis] as isize;
+            for i in 0..d.len() {
+                let (z, y, x) = d.coords(i);
+                let mut acc = 0.0f32;
+                for (k, wk) in w.iter().enumerate() {
+                    let mut c = [x, y, z];
+                    c[axis] = (c[axis] as isize + k as isize - r).clamp(0, n - 1) as usize;
+                    acc += wk * src.get(c[2], c[1], c[0]);
+                }
+                want.as_mut_slice()[i] = acc;
+            }
+        }
+        let mut fast = g.clone();
+        gaussian(&mut fast, sigma);
+        assert_eq!(fast.as_slice(), want.as_slice());
+    }
+
     use crate::distance_transform::distance_transform;
 
     fn run(mask: &Grid<bool>) -> Regions {
