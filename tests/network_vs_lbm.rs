@@ -5,8 +5,7 @@ use poresph_lbm::LbmParams;
 use poresph_network::conductance::ConductanceModel;
 use poresph_network::grid::{Axis, Dims, Grid};
 use poresph_network::permeability::{permeability, FlowParams};
-use poresph_network::extract::add_layer_resistances;
-use poresph_network::pipeline::extract_network_and_regions;
+use poresph_network::pipeline::{extract_network, LayerResistances};
 use poresph_network::solve::SolveParams;
 use poresph_network::watershed::WatershedParams;
 
@@ -34,9 +33,8 @@ fn hourglass_channel_within_10_percent_of_the_direct_solve() {
     });
     let lbm = poresph_lbm::permeability(&mask, Axis::X, &LbmParams { tolerance: 1e-6, ..LbmParams::default() }, &mut |_| {}).unwrap();
     assert!(lbm.converged);
-    let (mut ex, regions) = extract_network_and_regions(&mask, &WatershedParams::default()).unwrap();
+    let ex = extract_network(&mask, &WatershedParams::default(), LayerResistances::Add).unwrap();
     assert_eq!((ex.network.pores.len(), ex.network.throats.len()), (2, 1), "the hourglass should be two pores and one throat");
-    add_layer_resistances(&mut ex.network, &mask, &regions);
     let p = FlowParams { voxel_size_m: 1.0, viscosity_pa_s: 1.0, model: ConductanceModel::default(), solve: SolveParams::default() };
     let net = permeability(&ex.network, Axis::X, &p).unwrap();
     let series = permeability(&ex.network, Axis::X, &FlowParams { model: ConductanceModel::VoxelStokes, ..p }).unwrap();

@@ -55,12 +55,19 @@ pub struct Regions {
 /// Watershed regions of `mask` seeded from distance-map peaks; `dt` from
 /// [`distance_transform`](crate::distance_transform::distance_transform).
 pub fn watershed(mask: &Grid<bool>, dt: &Grid<f32>, params: &WatershedParams) -> Regions {
+    watershed_beside(mask, dt, params, || ()).0
+}
+
+/// [`watershed`], running `beside` (work that does not need the regions, such as the solid
+/// phase's distance map) on the cores its one-thread flood leaves idle; returns its result
+/// too. The regions do not depend on it.
+pub fn watershed_beside<R: Send>(mask: &Grid<bool>, dt: &Grid<f32>, params: &WatershedParams, beside: impl FnOnce() -> R + Send) -> (Regions, R) {
     let finite_dt = clamp_infinite(dt);
     let peaks = find_peaks(mask, &finite_dt, params.sigma, params.r_max);
     let mut markers = trim_nearby_peaks(mask.dims(), &peaks, &finite_dt);
     markers.sort_unstable();
-    let flooded = flood(mask, &finite_dt, &markers);
-    fill_markerless_components(flooded, mask, &finite_dt, &markers)
+    let (flooded, result) = rayon::join(|| flood(mask, &finite_dt, &markers), beside);
+    (fill_markerless_components(flooded, mask, &finite_dt, &markers), result)
 }
 
 /// Replaces +∞ (no solid in the image) by a distance larger than any in the box; borrows `dt`

@@ -6,7 +6,7 @@ use poresph_network::conductance::ConductanceModel;
 use poresph_network::error::NetworkError;
 use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::{permeability, FlowParams};
-use poresph_network::pipeline::extract_network;
+use poresph_network::pipeline::{extract_network, LayerResistances};
 use poresph_network::solve::SolveParams;
 
 /// Overlapping pore spheres at pseudo-random centres in solid: an anisotropic, irregular sample.
@@ -44,13 +44,13 @@ fn rotation_by_90_degrees_swaps_x_and_y() {
 #[test]
 fn all_solid_image_is_an_error() {
     let m = Grid::filled(dims(4, 5, 6), false);
-    assert!(matches!(extract_network(&m, &Default::default()), Err(NetworkError::AllSolid)));
+    assert!(matches!(extract_network(&m, &Default::default(), LayerResistances::Skip), Err(NetworkError::AllSolid)));
 }
 
 #[test]
 fn missing_or_bad_voxel_size_and_viscosity_are_refused() {
     let m = Grid::from_fn(dims(6, 6, 10), |z, y, _| (2..4).contains(&z) && (2..4).contains(&y));
-    let net = extract_network(&m, &Default::default()).unwrap().network;
+    let net = extract_network(&m, &Default::default(), LayerResistances::Skip).unwrap().network;
     for h in [0.0, -1.0, f64::NAN] {
         let p = FlowParams { voxel_size_m: h, viscosity_pa_s: 1e-3, model: ConductanceModel::default(), solve: SolveParams::default() };
         assert!(matches!(permeability(&net, Axis::X, &p), Err(NetworkError::InvalidVoxelSize(_))));

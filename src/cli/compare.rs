@@ -14,10 +14,10 @@ use anyhow::Context;
 use poresph_lbm::LbmParams;
 use poresph_network::conductance::ConductanceModel;
 use poresph_network::direct_check::{check_face_contacts, check_throats, coarsened, summarise, ConduitCheck, Conduit, NetworkPressures, ResolvedFlow};
-use poresph_network::extract::{add_layer_resistances, Network};
+use poresph_network::extract::Network;
 use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::{permeability, FlowParams};
-use poresph_network::pipeline::extract_network_and_regions;
+use poresph_network::pipeline::{extract_network_and_regions, LayerResistances};
 use poresph_network::solve::SolveParams;
 use poresph_network::watershed::{Regions, WatershedParams};
 use std::collections::BTreeMap;
@@ -77,10 +77,8 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
 
     progress.stage("network: labels, distance transform, watershed, extraction");
     let t = Instant::now();
-    let (mut ex, regions) = extract_network_and_regions(&mask, &WatershedParams::default()).with_context(|| format!("{}", path.display()))?;
-    if model.needs_layer_resistances() {
-        add_layer_resistances(&mut ex.network, &mask, &regions);
-    }
+    let layers = if model.needs_layer_resistances() { LayerResistances::Add } else { LayerResistances::Skip };
+    let (ex, regions) = extract_network_and_regions(&mask, &WatershedParams::default(), layers).with_context(|| format!("{}", path.display()))?;
     let extraction_time_s = t.elapsed().as_secs_f64();
     let net = &ex.network;
 

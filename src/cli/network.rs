@@ -10,9 +10,8 @@ use crate::report::network::{ImageSummary, NetworkReport, NetworkSummary, BOUNDA
 use crate::report::plots::histogram_png;
 use anyhow::Context;
 use poresph_network::conductance::{floor_capped, open_conduits, ConductanceModel, SeedAlpha};
-use poresph_network::extract::add_layer_resistances;
 use poresph_network::permeability::{permeability, FlowParams};
-use poresph_network::pipeline::extract_network_and_regions;
+use poresph_network::pipeline::{extract_network_and_regions, LayerResistances};
 use poresph_network::solve::SolveParams;
 use poresph_network::validity::caveats;
 use poresph_network::watershed::WatershedParams;
@@ -72,18 +71,15 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let (mask, h) = args.flow.read()?;
     timing.insert("load".to_string(), t.elapsed().as_secs_f64());
 
-    progress.stage("labels, distance transform, watershed, extraction");
-    let (mut ex, regions) = extract_network_and_regions(&mask, &WatershedParams::default()).with_context(|| format!("{}", path.display()))?;
+    let layers = if model.needs_layer_resistances() { LayerResistances::Add } else { LayerResistances::Skip };
+    progress.stage(match layers {
+        LayerResistances::Add => "labels, distance transform, watershed, extraction, layer resistances",
+        LayerResistances::Skip => "labels, distance transform, watershed, extraction",
+    });
+    let ex = extract_network_and_regions(&mask, &WatershedParams::default(), layers).with_context(|| format!("{}", path.display()))?.0;
     for (k, v) in &ex.timing_s {
         timing.insert(k.to_string(), *v);
     }
-    if model.needs_layer_resistances() {
-        progress.stage("layer resistances");
-        let t = Instant::now();
-        add_layer_resistances(&mut ex.network, &mask, &regions);
-        timing.insert("layer_resistances".to_string(), t.elapsed().as_secs_f64());
-    }
-    drop(regions);
     let net = &ex.network;
     if let ConductanceModel::Seed { alpha: SeedAlpha::Table(table) } = &model {
         let xis = net.throats.xi.iter().copied().chain(net.contacts.iter().map(|c| c.xi));

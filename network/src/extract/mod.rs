@@ -23,6 +23,8 @@ mod section_solve;
 mod throats;
 pub mod wall_curvature;
 
+pub use wall_curvature::SolidDistance;
+
 use crate::grid::{Axis, Dims, Grid};
 use crate::watershed::Regions;
 use section::Section;
@@ -195,7 +197,9 @@ pub fn extract(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> Network 
 /// `regions` ([`layers`], [`neck`], [`wall_curvature`]): [`Throats::layer_resistance`],
 /// [`Throats::open_lubrication`] and [`Throats::neck_penalty`], and the same of each
 /// [`FaceContact`].
-pub fn add_layer_resistances(net: &mut Network, mask: &Grid<bool>, regions: &Regions) {
+/// `solid` is [`SolidDistance::of`] `mask` (the pipeline computes it beside the watershed's
+/// flood, [`extract_network_and_regions`](crate::pipeline::extract_network_and_regions)).
+pub fn add_layer_resistances(net: &mut Network, mask: &Grid<bool>, regions: &Regions, solid: &SolidDistance) {
     use crate::conductance::{contact_conductance, throat_conductances, ConductanceModel, Transport};
     use wall_curvature::WallSection;
     // The series model the floors cap: conduits it cannot cap need no layer solve.
@@ -211,7 +215,7 @@ pub fn add_layer_resistances(net: &mut Network, mask: &Grid<bool>, regions: &Reg
     // κ only for the conduits a cap may reach (the rest keep F = 1, which nothing reads).
     let penalty = |wanted: &[bool]| -> Vec<f64> {
         let asked: Vec<WallSection> = sections.iter().zip(wanted).filter(|(_, &w)| w).map(|(s, _)| *s).collect();
-        let mut kappa = wall_curvature::wall_curvatures(mask, regions, &asked).into_iter();
+        let mut kappa = wall_curvature::wall_curvatures(mask, solid, regions, &asked).into_iter();
         stokes.iter().zip(wanted).map(|(&s, &w)| if w { neck::penalty_at(s, kappa.next().expect("one κ per section asked")) } else { 1.0 }).collect()
     };
     let (layers, mut penalty) =

@@ -31,6 +31,17 @@ use std::collections::HashMap;
 /// too.
 pub(crate) const KAPPA_MAX: f64 = 4.0;
 
+/// The solid phase's distance map, which the grain climbs ascend: per solid voxel the
+/// distance (voxels) from its centre to the nearest pore voxel centre, 0 on pore voxels.
+pub struct SolidDistance(Grid<f32>);
+
+impl SolidDistance {
+    /// The map of `mask` (`true` = pore), by the exact distance transform of its complement.
+    pub fn of(mask: &Grid<bool>) -> Self {
+        SolidDistance(distance_transform(&mask.map(|&p| !p)))
+    }
+}
+
 /// A section whose wall curvature is wanted: the interface between two pores' regions, or a
 /// pore's voxels in an image face layer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -42,7 +53,8 @@ pub(crate) enum WallSection {
 }
 
 /// κ (1/voxel) of each of `sections`, in their order; 0 where no solid voxel touches one.
-pub(crate) fn wall_curvatures(mask: &Grid<bool>, regions: &Regions, sections: &[WallSection]) -> Vec<f64> {
+/// `solid` is [`SolidDistance::of`] `mask`.
+pub(crate) fn wall_curvatures(mask: &Grid<bool>, solid: &SolidDistance, regions: &Regions, sections: &[WallSection]) -> Vec<f64> {
     if sections.is_empty() {
         return Vec::new();
     }
@@ -50,7 +62,7 @@ pub(crate) fn wall_curvatures(mask: &Grid<bool>, regions: &Regions, sections: &[
     let mut pairs = wall_voxels(mask, regions, &index);
     pairs.par_sort_unstable();
     pairs.dedup();
-    let sdt = distance_transform(&mask.map(|&p| !p));
+    let sdt = &solid.0;
     let axis_of = |s: u32| match sections[s as usize] {
         WallSection::Interface { axis, .. } | WallSection::Face { axis, .. } => axis,
     };
@@ -65,7 +77,7 @@ pub(crate) fn wall_curvatures(mask: &Grid<bool>, regions: &Regions, sections: &[
         .par_chunks(slab)
         .flat_map_iter(|slab| {
             let mut memo = Memo::default();
-            slab.iter().map(|&j| grain_curvature(mask, &sdt, j as usize, &mut memo)).collect::<Vec<_>>()
+            slab.iter().map(|&j| grain_curvature(mask, sdt, j as usize, &mut memo)).collect::<Vec<_>>()
         })
         .collect();
     let mut sum = vec![(0.0, 0usize); sections.len()];
@@ -302,7 +314,7 @@ mod tests {
             let (dz, dy, dx) = (z as f64 - 9.5, y as f64 - 9.5, x as f64);
             dz * dz + dy * dy + dx * dx > r * r
         });
-        let k = wall_curvatures(&mask, &regions_of(&mask), &[WallSection::Face { pore: 0, axis: 0, high: false }]);
+        let k = wall_curvatures(&mask, &SolidDistance::of(&mask), &regions_of(&mask), &[WallSection::Face { pore: 0, axis: 0, high: false }]);
         assert!((k[0] * r - 1.0).abs() < 1.0 / r, "κ R = {}", k[0] * r);
     }
 
@@ -318,7 +330,7 @@ mod tests {
             dy * dy + dx * dx > r * r
         });
         let sections = [WallSection::Face { pore: 0, axis: 2, high: false }, WallSection::Face { pore: 0, axis: 0, high: false }];
-        let k = wall_curvatures(&mask, &regions_of(&mask), &sections);
+        let k = wall_curvatures(&mask, &SolidDistance::of(&mask), &regions_of(&mask), &sections);
         assert_eq!(k[0], 0.0);
         assert!((k[1] * r - 1.0).abs() < 1.0 / r, "κ R = {}", k[1] * r);
     }
@@ -330,7 +342,7 @@ mod tests {
         let dims = Dims::new(5, 5, 5).unwrap();
         let lone = Grid::from_fn(dims, |z, y, x| (z, y, x) != (2, 2, 0));
         let face = [WallSection::Face { pore: 0, axis: 0, high: false }];
-        assert_eq!(wall_curvatures(&lone, &regions_of(&lone), &face), [KAPPA_MAX]);
+        assert_eq!(wall_curvatures(&lone, &SolidDistance::of(&lone), &regions_of(&lone), &face), [KAPPA_MAX]);
         // Random grains (about half solid): every face section of every axis stays ≤ the bound.
         let dims = Dims::new(14, 15, 16).unwrap();
         let mut s = 0x9e37_79b9_u64;
@@ -341,7 +353,7 @@ mod tests {
             s % 2 == 0
         });
         let sections: Vec<WallSection> = (0..3).flat_map(|axis| [false, true].map(|high| WallSection::Face { pore: 0, axis, high })).collect();
-        let k = wall_curvatures(&mask, &regions_of(&mask), &sections);
+        let k = wall_curvatures(&mask, &SolidDistance::of(&mask), &regions_of(&mask), &sections);
         assert!(k.iter().all(|&k| (0.0..=KAPPA_MAX).contains(&k)) && k.iter().any(|&k| k > 0.0), "{k:?}");
     }
 }

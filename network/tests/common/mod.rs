@@ -5,18 +5,15 @@
 use poresph_network::conductance::ConductanceModel;
 use poresph_network::grid::{Axis, Dims, Grid};
 use poresph_network::permeability::{permeability, AxisResult, FlowParams};
-use poresph_network::extract::add_layer_resistances;
-use poresph_network::pipeline::extract_network_and_regions;
+use poresph_network::pipeline::{extract_network, LayerResistances};
 use poresph_network::solve::SolveParams;
 use poresph_network::watershed::WatershedParams;
 
 /// k along `axis` (in voxel² units: voxel size 1 m) with `model`.
-/// The layer-floor model gets its floors ([`add_layer_resistances`]) as `poresph network` does.
+/// The layer models get their layer resistances as `poresph network` does.
 pub fn k_voxel(mask: &Grid<bool>, axis: Axis, model: ConductanceModel) -> AxisResult {
-    let (mut ex, regions) = extract_network_and_regions(mask, &WatershedParams::default()).expect("pore space present");
-    if model.needs_layer_resistances() {
-        add_layer_resistances(&mut ex.network, mask, &regions);
-    }
+    let layers = if model.needs_layer_resistances() { LayerResistances::Add } else { LayerResistances::Skip };
+    let ex = extract_network(mask, &WatershedParams::default(), layers).expect("pore space present");
     let p = FlowParams { voxel_size_m: 1.0, viscosity_pa_s: 1.0, model, solve: SolveParams::default() };
     permeability(&ex.network, axis, &p).expect("solve succeeds")
 }
