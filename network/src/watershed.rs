@@ -356,13 +356,17 @@ fn fill_markerless_components(mut regions: Regions, mask: &Grid<bool>, dt: &Grid
 ///
 /// The flood is serial (the order is the result) and bound by memory latency: the front runs
 /// through every pore at once, so each pop's 3 × 3 × 3 neighbourhood is a fresh set of cache
-/// lines. Three things keep that cheap. One `u32` per voxel holds all the flood needs (see
-/// [`padded_state`]): its region once labelled, else its bucket (so the distance map is not read in
-/// the loop), or [`SOLID`]; a neighbour costs one load. The state grid is padded by one solid
-/// layer, so every image voxel has all 26 neighbours at fixed offsets (no border branches,
-/// no index divisions). And the neighbourhoods of the entries [`LOOKAHEAD`] places behind the
-/// front of the current bucket are prefetched (they are popped next unless an uphill push
-/// intervenes, which costs only a useless prefetch).
+/// lines. Four things keep that cheap. One `u32` per voxel holds all the flood needs (see
+/// [`padded_state`]): its region once labelled, else its bucket (so the distance map is not
+/// read in the loop), or [`SOLID`]. Which neighbours are still to label is read from a bitset
+/// of the unlabelled pore voxels instead (one bit per voxel, 2 MB at 256³, so it mostly stays
+/// in cache): three bits per row of the neighbourhood, nine loads per pop where the state grid
+/// took 26; only a neighbour that gets labelled touches the state grid. Both are padded by
+/// one solid layer, so every image voxel has all 26 neighbours at fixed offsets (no border
+/// branches, no index divisions). And the neighbourhoods of the entries [`LOOKAHEAD`] places
+/// behind the front of the current bucket are prefetched (they are popped next unless an
+/// uphill push intervenes, which costs only a useless prefetch). The neighbours are visited
+/// in (z, y, x) order either way, so the regions are those of the plain 26-neighbour loop.
 ///
 /// The queues hold `u32` indices when the padded grid has at most 2³² voxels (about 1600³),
 /// `usize` beyond: the front is most of the flood's memory after its state grid.
@@ -422,11 +426,15 @@ fn flood_with<I: QueueIndex>(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize
         buckets[q].push_back(I::from_index(p));
         cur = cur.max(q);
     }
-    // Neighbour offsets in the padded grid, in (z, y, x) order.
-    let offsets: Vec<isize> = (-1..=1isize)
-        .flat_map(|dz| (-1..=1isize).flat_map(move |dy| (-1..=1isize).map(move |dx| dz * sz as isize + dy * sy as isize + dx)))
-        .filter(|&o| o != 0)
+    // One bit per padded voxel: set while it is an unlabelled pore voxel (one spare word
+    // at the end, so three bits can always be read from two words).
+    let mut open: Vec<u64> = state
+        .par_chunks(64)
+        .map(|c| c.iter().enumerate().fold(0u64, |w, (b, &s)| w | ((unlabelled_key(s).is_some() as u64) << b)))
         .collect();
+    open.push(0);
+    // Offsets of the first voxel of the neighbourhood's 9 rows (x − 1), in (z, y) order.
+    let rows: Vec<isize> = (-1..=1isize).flat_map(|dz| (-1..=1isize).map(move |dy| dz * sz as isize + dy * sy as isize - 1)).collect();
     loop {
         let i = loop {
             match buckets[cur].pop_front() {
@@ -441,12 +449,18 @@ fn flood_with<I: QueueIndex>(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize
             prefetch_neighbourhood(&state, ahead.index(), sy, sz);
         }
         let l = state[i];
-        for &o in &offsets {
-            let j = i.wrapping_add_signed(o);
-            if let Some(q) = unlabelled_key(state[j]) {
+        for &o in &rows {
+            let j0 = i.wrapping_add_signed(o);
+            let (w, b) = (j0 >> 6, j0 & 63);
+            let mut bits = ((((open[w] as u128) | ((open[w + 1] as u128) << 64)) >> b) as u64) & 7;
+            while bits != 0 {
+                let j = j0 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                open[j >> 6] &= !(1u64 << (j & 63));
+                let q = (state[j] & !UNLABELLED) as usize;
                 state[j] = l;
-                buckets[q as usize].push_back(I::from_index(j));
-                cur = cur.max(q as usize);
+                buckets[q].push_back(I::from_index(j));
+                cur = cur.max(q);
             }
         }
     }
