@@ -108,12 +108,13 @@ fn gaussian(g: &mut Grid<f32>, sigma: f64) {
         padded.resize(r as usize, first);
         padded.extend_from_slice(line);
         padded.resize(line.len() + 2 * r as usize, last);
-        for (o, window) in line.iter_mut().zip(padded.windows(w.len())) {
-            let mut acc = 0.0;
-            for (wk, v) in w.iter().zip(window) {
-                acc += wk * v;
+        // Tap by tap over the whole line (vector operations along x): each value still sums
+        // its taps in order from 0.
+        line.fill(0.0);
+        for (k, &wk) in w.iter().enumerate() {
+            for (o, &v) in line.iter_mut().zip(&padded[k..]) {
+                *o += wk * v;
             }
-            *o = acc;
         }
     });
     // Along y and z a row at a time: the same taps summed in the same order, so the same
@@ -132,13 +133,23 @@ fn gaussian(g: &mut Grid<f32>, sigma: f64) {
     }
 }
 
-/// Cubic maximum filter of half-width r in place (separable 1-D maxima): along x by the
-/// running maximum, along y and z a row at a time over the window's 2r + 1 rows (vector
-/// maxima along x; a maximum does not depend on its order).
+/// Cubic maximum filter of half-width r in place (separable 1-D maxima), window by window:
+/// each of the 2r + 1 positions of the window is one vector maximum along x (on the line
+/// padded with −∞ along x, over whole rows along y and z). A maximum does not depend on its
+/// order, so this is the cube maximum exactly.
 fn max_filter(g: &mut Grid<f32>, r: usize) {
     let d = g.dims();
-    for_each_line(g.as_mut_slice(), d, 0, RunningMax::default, |scratch: &mut RunningMax, line: &mut [f32]| {
-        scratch.apply(line, r);
+    for_each_line(g.as_mut_slice(), d, 0, Vec::new, |padded: &mut Vec<f32>, line: &mut [f32]| {
+        padded.clear();
+        padded.resize(r, f32::NEG_INFINITY);
+        padded.extend_from_slice(line);
+        padded.resize(line.len() + 2 * r, f32::NEG_INFINITY);
+        line.copy_from_slice(&padded[..line.len()]);
+        for k in 1..=2 * r {
+            for (o, &v) in line.iter_mut().zip(&padded[k..]) {
+                *o = o.max(v);
+            }
+        }
     });
     let mut before = Vec::new();
     for axis in 1..3 {
@@ -151,50 +162,6 @@ fn max_filter(g: &mut Grid<f32>, r: usize) {
                 }
             }
         });
-    }
-}
-
-/// Scratch of the van Herk / Gil–Werman running maximum: out[q] = max(line[q−r ..= q+r])
-/// (clamped to the line) in three comparisons per value whatever r, instead of 2r.
-#[derive(Default)]
-struct RunningMax {
-    /// The line padded with r values of −∞ on each side.
-    padded: Vec<f32>,
-    /// Maximum from the start of each block of 2r+1 padded values up to each position.
-    prefix: Vec<f32>,
-    /// Maximum from each position to the end of its block.
-    suffix: Vec<f32>,
-}
-
-impl RunningMax {
-    fn apply(&mut self, line: &mut [f32], r: usize) {
-        let w = 2 * r + 1;
-        let (padded, prefix, suffix) = (&mut self.padded, &mut self.prefix, &mut self.suffix);
-        padded.clear();
-        padded.resize(r, f32::NEG_INFINITY);
-        padded.extend_from_slice(line);
-        padded.resize(line.len() + 2 * r, f32::NEG_INFINITY);
-        let m = padded.len();
-        prefix.resize(m, 0.0);
-        suffix.resize(m, 0.0);
-        // Block by block (blocks of w values, the last one shorter), no index arithmetic.
-        for ((src, pre), suf) in padded.chunks(w).zip(prefix.chunks_mut(w)).zip(suffix.chunks_mut(w)) {
-            let mut acc = src[0];
-            for (o, &v) in pre.iter_mut().zip(src) {
-                acc = acc.max(v);
-                *o = acc;
-            }
-            let mut acc = src[src.len() - 1];
-            for (o, &v) in suf.iter_mut().zip(src).rev() {
-                acc = acc.max(v);
-                *o = acc;
-            }
-        }
-        // The window of q is padded[q ..= q + 2r]: it spans at most two blocks, the suffix of
-        // the first and the prefix of the second (the same block when q starts one).
-        for (q, o) in line.iter_mut().enumerate() {
-            *o = suffix[q].max(prefix[q + w - 1]);
-        }
     }
 }
 
@@ -579,28 +546,6 @@ mod tests {
     use super::*;
     use crate::labeling::label;
 
-    #[test]
-    fn running_max_equals_the_direct_window_maximum() {
-        // Pseudo-random lines of many lengths (shorter and longer than the window), r = 0..6.
-        let mut state = 12345u64;
-        let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((state >> 33) % 1000) as f32 - 500.0
-        };
-        let mut scratch = RunningMax::default();
-        for n in [1usize, 2, 5, 9, 10, 17, 64] {
-            for r in 0..7 {
-                let line: Vec<f32> = (0..n).map(|i| if i % 7 == 3 { f32::NEG_INFINITY } else { next() }).collect();
-                let direct: Vec<f32> = (0..n)
-                    .map(|q| line[q.saturating_sub(r)..(q + r + 1).min(n)].iter().copied().fold(f32::NEG_INFINITY, f32::max))
-                    .collect();
-                let mut fast = line.clone();
-                scratch.apply(&mut fast, r);
-                assert_eq!(fast, direct, "n = {n}, r = {r}");
-            }
-        }
-    }
-
     /// A pseudo-random grid of values in [0, 10) on a non-cubic box.
     fn random_grid() -> Grid<f32> {
         let mut state = 987654321u64;
@@ -612,9 +557,11 @@ mod tests {
 
     #[test]
     fn max_filter_equals_the_direct_cube_maximum() {
-        let g = random_grid();
+        // A tenth of the values −∞ (solid, as the peak search sets them); windows narrower
+        // and wider than the box.
+        let g = random_grid().map(|&v| if v < 1.0 { f32::NEG_INFINITY } else { v });
         let d = g.dims();
-        for r in [1usize, 2, 4] {
+        for r in [0usize, 1, 2, 4, 6, 12] {
             let mut fast = g.clone();
             max_filter(&mut fast, r);
             let reach = |c: usize, n: usize| c.saturating_sub(r)..(c + r + 1).min(n);
