@@ -14,7 +14,7 @@
 //! without division); the output is f32 too, 4 bytes per voxel.
 
 use crate::grid::Grid;
-use crate::lines::for_each_line;
+use crate::lines::for_each_zx_block;
 use rayon::prelude::*;
 
 /// Exact Euclidean distance (voxels) from each pore voxel to the nearest solid voxel centre.
@@ -26,24 +26,24 @@ pub fn distance_transform(mask: &Grid<bool>) -> Grid<f32> {
     // x pass: contiguous rows. On the binary input the lower envelope reduces to the squared
     // distance to the nearest solid voxel of the row, two sweeps.
     d2.par_chunks_mut(nx).for_each(nearest_in_row);
-    // y pass: for each slice, columns of stride nx.
-    d2.par_chunks_mut(nx * ny).for_each_init(
-        || Scratch::new(ny),
-        |s, slice| {
-            for x in 0..nx {
-                s.transform_strided(slice, x, nx, ny);
-            }
-        },
-    );
-    // z pass, in place (one y-row block of z lines per worker), then the square root.
-    for_each_line(&mut d2, dims, 2, || Scratch::new(nz), |s, line| {
-        s.transform_strided(line, 0, 1, nz);
-        for v in line.iter_mut() {
+    // y pass: each slice is ny rows of nx, its columns the y lines.
+    d2.par_chunks_mut(nx * ny).for_each_init(|| Scratch::new(ny, nx), |s, slice| s.transform_columns(slice, ny, nx));
+    // z pass: the z lines of one y row of every slice, gathered as nz rows of nx; then the
+    // square root.
+    for_each_zx_block(&mut d2, dims, || Scratch::new(nz, nx), |s, block| {
+        s.transform_columns(block, nz, nx);
+        for v in block.iter_mut() {
             *v = v.sqrt();
         }
     });
     Grid::from_vec(dims, d2).expect("length matches dims")
 }
+
+/// Offsets a column's values look along it by vector minima before [`Scratch::transform_columns`]
+/// falls back to the lower envelope: a column whose squared distances all stay within
+/// (`WINDOW` + 1)² after them is exact, so images whose distances stay below 17 voxels need
+/// no envelope at all.
+const WINDOW: usize = 16;
 
 /// First pass of the transform on a row of 0 (solid) and +∞ (pore): the squared distance to
 /// the nearest 0 of the row, +∞ where the row has none (the envelope's result on such input).
@@ -69,18 +69,71 @@ fn nearest_in_row(row: &mut [f32]) {
     }
 }
 
-/// Work arrays of the 1-D lower-envelope transform, reused across lines: per parabola of
-/// the envelope (left to right) its site p, f(p) + p², and the left end of its interval as
-/// a fraction (numerator, denominator > 0; the first one's is −∞ and never read).
+/// Work arrays of the 1-D transforms, reused across lines: per parabola of the envelope
+/// (left to right) its site p, f(p) + p², and the left end of its interval as a fraction
+/// (numerator, denominator > 0; the first one's is −∞ and never read); the input of a block
+/// of columns and which of its columns need the envelope.
 struct Scratch {
     site: Vec<i64>,
     lift: Vec<i64>,
     zb: Vec<(i64, i64)>,
+    before: Vec<f32>,
+    unsettled: Vec<bool>,
 }
 
 impl Scratch {
-    fn new(n: usize) -> Self {
-        Scratch { site: vec![0; n], lift: vec![0; n], zb: vec![(0, 1); n] }
+    /// Scratch for lines of `n` values, blocks of `width` columns.
+    fn new(n: usize, width: usize) -> Self {
+        Scratch { site: vec![0; n], lift: vec![0; n], zb: vec![(0, 1); n], before: Vec::with_capacity(n * width), unsettled: vec![false; width] }
+    }
+
+    /// The 1-D squared-distance transform of each of the `width` columns of `block` (`n` rows
+    /// of `width`, row-major): out[q] = min_p ((q − p)² + f[p]) down every column.
+    ///
+    /// First out[q] = min over |q − p| ≤ [`WINDOW`] by whole-row vector minima (the values are
+    /// integers < 2²⁴, exact in f32, so is every sum and minimum). A column whose results all
+    /// stay ≤ (`WINDOW` + 1)² is then exact: any site farther off adds more. The others are
+    /// restored and transformed by the exact lower envelope ([`Scratch::transform_strided`]).
+    fn transform_columns(&mut self, block: &mut [f32], n: usize, width: usize) {
+        debug_assert_eq!(block.len(), n * width);
+        self.before.clear();
+        self.before.extend_from_slice(block);
+        let before = &self.before;
+        for k in 1..=WINDOW.min(n.saturating_sub(1)) {
+            let k2 = (k * k) as f32;
+            for q in 0..n - k {
+                let (out, ahead) = (&mut block[q * width..(q + 1) * width], &before[(q + k) * width..(q + k + 1) * width]);
+                for (o, &v) in out.iter_mut().zip(ahead) {
+                    *o = o.min(v + k2);
+                }
+            }
+            for q in k..n {
+                let (out, behind) = (&mut block[q * width..(q + 1) * width], &before[(q - k) * width..(q - k + 1) * width]);
+                for (o, &v) in out.iter_mut().zip(behind) {
+                    *o = o.min(v + k2);
+                }
+            }
+        }
+        if n <= WINDOW + 1 {
+            return; // every site was in reach
+        }
+        let settled = ((WINDOW + 1) * (WINDOW + 1)) as f32;
+        self.unsettled.clear();
+        self.unsettled.resize(width, false);
+        for row in block.chunks(width) {
+            for (u, &v) in self.unsettled.iter_mut().zip(row) {
+                *u |= v > settled;
+            }
+        }
+        for c in 0..width {
+            if !self.unsettled[c] {
+                continue;
+            }
+            for q in 0..n {
+                block[q * width + c] = self.before[q * width + c];
+            }
+            self.transform_strided(block, c, width, n);
+        }
     }
 
     /// In-place 1-D squared-distance transform of `data[start + k*stride]`, k < n:
@@ -179,10 +232,42 @@ mod tests {
     }
 
     #[test]
+    fn a_site_beyond_the_vector_window_beats_a_nearer_one() {
+        // Along y from (y, x) = (17, 0), the last row: the solid voxel (0, 0), 17 away (289),
+        // is nearer than (1, 7), whose row gives f = 49 sixteen rows off (305, within the
+        // window's reach). Every other value of the column is within reach too, so only the
+        // settling test (305 > (WINDOW + 1)²) sends it to the envelope, which finds 17.
+        let d = Dims::new(1, 18, 8).unwrap();
+        let m = Grid::from_fn(d, |_, y, x| !((y, x) == (0, 0) || (y, x) == (1, 7)));
+        let dt = distance_transform(&m);
+        assert_eq!(*dt.get(0, 17, 0), 17.0);
+        assert_eq!(dt.as_slice(), brute(&m).as_slice());
+    }
+
+    #[test]
     fn all_pore_is_infinite() {
         let d = Dims::new(2, 3, 4).unwrap();
         let dt = distance_transform(&Grid::filled(d, true));
         assert!(dt.as_slice().iter().all(|v| v.is_infinite()));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(40))]
+        // Long lines with few solid voxels: distances beyond the vector minima's reach
+        // ([`WINDOW`]), which the lower envelope then settles, beside columns it need not.
+        #[test]
+        fn long_lines_match_brute_force(axis in 0usize..3, n in 18usize..60, solid_per_mille in 2u64..60, seed in any::<u64>()) {
+            let mut shape = [3usize, 4, 5];
+            shape[axis] = n;
+            let d = Dims::new(shape[0], shape[1], shape[2]).unwrap();
+            let mut s = seed | 1;
+            let m = Grid::from_fn(d, |_, _, _| { s ^= s << 13; s ^= s >> 7; s ^= s << 17; s % 1000 >= solid_per_mille });
+            let got = distance_transform(&m);
+            let want = brute(&m);
+            for (g, w) in got.as_slice().iter().zip(&want) {
+                prop_assert!((g == w) || (g - w).abs() < 1e-5, "{g} vs {w}");
+            }
+        }
     }
 
     proptest! {

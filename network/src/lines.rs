@@ -1,73 +1,47 @@
-//! In-place, parallel passes over the 1-D lines of a voxel grid along one axis.
+//! In-place passes over the 1-D lines of a voxel grid along y or z, a whole row of lines at a
+//! time.
 //!
 //! A separable filter (Gaussian, maximum, distance transform) is a 1-D operation applied to
-//! every line along x, then y, then z. [`for_each_line`] hands each line, copied into a
-//! contiguous buffer, to a closure that rewrites it, and writes it back in place: no second
-//! full-size grid is needed, only one line (or one y-row block of z lines) per worker. Lines
-//! are independent, so the result does not depend on the thread count.
+//! every line along x, then y, then z. Along x the lines are the grid's rows. Along y and z
+//! they are strided; rather than gathering each line, these passes hand over rows of lines
+//! (position q of many lines side by side, contiguous along x), so the filter's arithmetic
+//! runs as vector operations along x: [`for_each_zx_block`] in parallel over y rows (the z
+//! lines of one y row as the columns of an nz × nx block), [`for_each_line_position`] serially
+//! over a block's positions. No second full-size grid is needed, only one block per worker.
 
 use crate::grid::Dims;
 use rayon::prelude::*;
 
-/// Calls `f(state, line)` on every line of `data` (C order `[nz, ny, nx]`) along `axis`
-/// (0 = x, 1 = y, 2 = z); `line` holds the line's values in order and `f` overwrites them with
-/// the result. `init` makes one scratch state per worker.
-pub(crate) fn for_each_line<S, T>(
-    data: &mut [T],
-    dims: Dims,
-    axis: usize,
-    init: impl Fn() -> S + Sync + Send,
-    f: impl Fn(&mut S, &mut [T]) + Sync + Send,
-) where
+/// Calls `f(state, block)` once per y row of the grid `data` (C order `[nz, ny, nx]`), in
+/// parallel, with `block` holding that row of every slice, `nz` rows of `nx` (row z is slice
+/// z's), and writes it back: the z lines as the columns of a contiguous block, so a pass
+/// along z can run along contiguous x. `init` makes one scratch state per worker. The rows
+/// are independent, so the result does not depend on the thread count.
+pub(crate) fn for_each_zx_block<S, T>(data: &mut [T], dims: Dims, init: impl Fn() -> S + Sync + Send, f: impl Fn(&mut S, &mut [T]) + Sync + Send)
+where
     T: Copy + Default + Send + Sync,
 {
     let [nz, ny, nx] = dims.zyx();
     assert_eq!(data.len(), dims.len(), "data length matches dims");
-    match axis {
-        0 => data.par_chunks_mut(nx).for_each_init(&init, |s, row| f(s, row)),
-        1 => data.par_chunks_mut(nx * ny).for_each_init(
-            || (init(), vec![T::default(); ny]),
-            |(s, line), slab| {
-                for x in 0..nx {
-                    for (y, v) in line.iter_mut().enumerate() {
-                        *v = slab[y * nx + x];
-                    }
-                    f(s, line);
-                    for (y, v) in line.iter().enumerate() {
-                        slab[y * nx + x] = *v;
-                    }
-                }
-            },
-        ),
-        _ => {
-            // Row y of every slice belongs to one task: split the borrows by (y, z).
-            let mut rows: Vec<Vec<&mut [T]>> = (0..ny).map(|_| Vec::with_capacity(nz)).collect();
-            for slab in data.chunks_mut(nx * ny) {
-                for (y, row) in slab.chunks_mut(nx).enumerate() {
-                    rows[y].push(row);
-                }
-            }
-            rows.into_par_iter().for_each_init(
-                || (init(), vec![T::default(); nz * nx]),
-                |(s, block), mut zrows| {
-                    // Transpose the y-row block so each z line is contiguous.
-                    for (z, row) in zrows.iter().enumerate() {
-                        for (x, &v) in row.iter().enumerate() {
-                            block[x * nz + z] = v;
-                        }
-                    }
-                    for line in block.chunks_mut(nz) {
-                        f(s, line);
-                    }
-                    for (z, row) in zrows.iter_mut().enumerate() {
-                        for (x, v) in row.iter_mut().enumerate() {
-                            *v = block[x * nz + z];
-                        }
-                    }
-                },
-            );
+    // Row y of every slice belongs to one task: split the borrows by (y, z).
+    let mut rows: Vec<Vec<&mut [T]>> = (0..ny).map(|_| Vec::with_capacity(nz)).collect();
+    for slab in data.chunks_mut(nx * ny) {
+        for (y, row) in slab.chunks_mut(nx).enumerate() {
+            rows[y].push(row);
         }
     }
+    rows.into_par_iter().for_each_init(
+        || (init(), vec![T::default(); nz * nx]),
+        |(s, block), mut zrows| {
+            for (dst, row) in block.chunks_mut(nx).zip(&zrows) {
+                dst.copy_from_slice(row);
+            }
+            f(s, block);
+            for (row, src) in zrows.iter_mut().zip(block.chunks(nx)) {
+                row.copy_from_slice(src);
+            }
+        },
+    );
 }
 
 /// The values of one block of lines before a pass of [`for_each_line_position`]: row `p`
@@ -124,25 +98,22 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_line_is_visited_once_in_order() {
-        // Prefix sums along each axis against a direct computation.
+    fn zx_blocks_hold_the_z_lines_as_columns() {
+        // Prefix sums down each block's columns are prefix sums along z.
         let d = Dims::new(3, 4, 5).unwrap();
-        for axis in 0..3 {
-            let mut g: Vec<f64> = (0..d.len()).map(|i| (i % 7) as f64).collect();
-            let orig = g.clone();
-            for_each_line(&mut g, d, axis, || (), |_, line| {
-                for k in 1..line.len() {
-                    line[k] += line[k - 1];
+        let orig: Vec<f64> = (0..d.len()).map(|i| (i % 7) as f64).collect();
+        let mut g = orig.clone();
+        for_each_zx_block(&mut g, d, || (), |_, block| {
+            for q in 1..d.nz {
+                for x in 0..d.nx {
+                    block[q * d.nx + x] += block[(q - 1) * d.nx + x];
                 }
-            });
-            let stride = [1, d.nx, d.nx * d.ny][axis];
-            let n = [d.nx, d.ny, d.nz][axis];
-            for i in 0..d.len() {
-                let (z, y, x) = d.coords(i);
-                let k = [x, y, z][axis];
-                let want: f64 = (0..=k).map(|j| orig[i - (k - j) * stride]).sum();
-                assert_eq!(g[i], want, "axis {axis}, voxel {i}, line length {n}");
             }
+        });
+        for i in 0..d.len() {
+            let (z, _, _) = d.coords(i);
+            let want: f64 = (0..=z).map(|k| orig[i - (z - k) * d.nx * d.ny]).sum();
+            assert_eq!(g[i], want, "voxel {i}");
         }
     }
 

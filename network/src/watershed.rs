@@ -23,7 +23,7 @@
 
 use crate::grid::{Dims, Grid};
 use crate::labeling::{label_runs, Connectivity};
-use crate::lines::{for_each_line, for_each_line_position};
+use crate::lines::for_each_line_position;
 use rayon::prelude::*;
 use std::borrow::Cow;
 use std::collections::VecDeque;
@@ -101,7 +101,7 @@ fn gaussian(g: &mut Grid<f32>, sigma: f64) {
     let s: f32 = w.iter().sum();
     let w: Vec<f32> = w.iter().map(|v| v / s).collect();
     let d = g.dims();
-    for_each_line(g.as_mut_slice(), d, 0, Vec::new, |padded: &mut Vec<f32>, line: &mut [f32]| {
+    g.as_mut_slice().par_chunks_mut(d.nx).for_each_init(Vec::new, |padded: &mut Vec<f32>, line: &mut [f32]| {
         // The line with r replicated end values on each side: the taps need no clamping.
         let (first, last) = (line[0], line[line.len() - 1]);
         padded.clear();
@@ -139,7 +139,7 @@ fn gaussian(g: &mut Grid<f32>, sigma: f64) {
 /// order, so this is the cube maximum exactly.
 fn max_filter(g: &mut Grid<f32>, r: usize) {
     let d = g.dims();
-    for_each_line(g.as_mut_slice(), d, 0, Vec::new, |padded: &mut Vec<f32>, line: &mut [f32]| {
+    g.as_mut_slice().par_chunks_mut(d.nx).for_each_init(Vec::new, |padded: &mut Vec<f32>, line: &mut [f32]| {
         padded.clear();
         padded.resize(r, f32::NEG_INFINITY);
         padded.extend_from_slice(line);
