@@ -8,10 +8,14 @@
 //!
 //! Method: Felzenszwalb & Huttenlocher (2012), "Distance transforms of sampled functions",
 //! lower envelope of parabolas, applied separably along x, then y, then z on squared distances
-//! (exact, O(N)). Each pass is parallel over lines with rayon; the result does not depend on
-//! the thread count. Squared distances are integers ≤ nx² + ny² + nz² < 2²⁴ up to 2300³, so
-//! they are stored exactly in f32 between passes (the envelope arithmetic is exact in i64,
-//! without division); the output is f32 too, 4 bytes per voxel.
+//! (exact, O(N)). Along y and z most lines never meet the envelope: whole rows of lines are
+//! first swept by vector minima over the 16 nearest positions each way, and only a line
+//! whose distances are not settled by that goes through the envelope (the same exact result,
+//! a few vector operations per voxel instead of a branchy scalar loop). Each pass is parallel
+//! over lines with rayon; the result does not depend on the thread count. Squared distances
+//! are integers ≤ nx² + ny² + nz² < 2²⁴ up to 2300³, so they are stored exactly in f32 between
+//! passes (the envelope arithmetic is exact in i64, without division); the output is f32 too,
+//! 4 bytes per voxel.
 
 use crate::grid::Grid;
 use crate::lines::for_each_zx_block;
