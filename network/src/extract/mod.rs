@@ -15,6 +15,7 @@
 //! [`face_split`](crate::face_split), before it becomes a pore.)
 
 pub mod layers;
+mod leaf_memo;
 pub mod neck;
 mod pores;
 pub mod section;

@@ -23,6 +23,8 @@
 //! analysis, sorting or sparse-matrix assembly, which dominated a general sparse Cholesky on
 //! these small systems (n ≈ 10²…10⁴).
 
+use super::leaf_memo::{LeafMemo, LeafUpdate, LEAF_MEMO};
+
 /// Largest number of cells a node eliminates without splitting further: a leaf's front is
 /// dense, so small leaves keep its zeros few, large ones its nodes few. With the blocked
 /// kernel ([`partial_cholesky`]) 16 is 5–10 % faster than 8 on square grids of 16² … 64²
@@ -52,8 +54,13 @@ impl FineGrid {
     /// holds when every 4-connected piece of the section has a Dirichlet (wall) edge.
     pub fn quadratic_form_of_ones(&self) -> f64 {
         debug_assert_eq!(self.diag.len(), self.nu * self.nv);
+        LEAF_MEMO.with_borrow_mut(|memo| self.eliminate(memo))
+    }
+
+    fn eliminate(&self, memo: &mut LeafMemo) -> f64 {
         let mut f = Frontal {
             grid: self,
+            memo,
             pos: vec![NONE; self.diag.len()],
             depth: vec![0; self.diag.len()],
             idx: Vec::new(),
@@ -92,6 +99,8 @@ struct Rect {
 /// scratch of the node being eliminated, reused from node to node.
 struct Frontal<'g> {
     grid: &'g FineGrid,
+    /// Leaf updates remembered from earlier leaves ([`super::leaf_memo`]).
+    memo: &'g mut LeafMemo,
     /// Position of each grid cell in the current front; [`NONE`] for cells outside it.
     pos: Vec<u32>,
     /// Depth in the dissection tree of the node that eliminates each separator cell (set
@@ -150,6 +159,20 @@ impl Frontal<'_> {
         let own = self.idx.len();
         self.push_boundary(r);
         let n = self.idx.len();
+        let keyed = children == 0 && {
+            let (u0, v0, nv) = (r.u0 as isize, r.v0 as isize, g.nv);
+            let diag = (r.u0..r.u1).flat_map(|u| g.diag[u * nv + r.v0..u * nv + r.v1].iter().copied());
+            let boundary = self.idx[own..].iter().map(|&c| ((c as usize / nv) as isize - u0, (c as usize % nv) as isize - v0));
+            self.memo.set_key(r.u1 - r.u0, r.v1 - r.v0, diag, boundary)
+        };
+        if let Some(hit) = self.memo.get().filter(|_| keyed) {
+            self.sum += hit.sum;
+            self.pending.push(n - own);
+            self.pending_idx.extend_from_slice(&self.idx[own..]);
+            self.pending_schur.extend_from_slice(&hit.schur);
+            self.pending_rhs.extend_from_slice(&hit.rhs);
+            return true;
+        }
         for (k, &c) in self.idx.iter().enumerate() {
             self.pos[c as usize] = k as u32;
         }
@@ -164,7 +187,8 @@ impl Frontal<'_> {
         for _ in 0..children {
             self.extend_add_pending();
         }
-        self.sum += partial_cholesky(&mut self.front, &mut self.rhs, n, own);
+        let sum = partial_cholesky(&mut self.front, &mut self.rhs, n, own);
+        self.sum += sum;
         for &c in &self.idx {
             self.pos[c as usize] = NONE;
         }
@@ -176,6 +200,10 @@ impl Frontal<'_> {
             self.pending_schur.extend_from_slice(&self.front[j * n + j..(j + 1) * n]);
         }
         self.pending_rhs.extend_from_slice(&self.rhs[own..]);
+        if keyed {
+            let schur = &self.pending_schur[self.pending_schur.len() - nb * (nb + 1) / 2..];
+            self.memo.insert(LeafUpdate { schur: schur.into(), rhs: self.rhs[own..].into(), sum });
+        }
         true
     }
 

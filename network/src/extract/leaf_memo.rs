@@ -1,0 +1,76 @@
+//! Leaf eliminations of the section solve ([`super::section_solve`]), remembered across the
+//! solves of one thread.
+//!
+//! A leaf of the dissection tree eliminates its own cells from a front that holds only them
+//! and its boundary: what it hands its parent (the Schur complement on the boundary, the
+//! boundary's right-hand side and Σ y² of its own cells) is a function of the leaf's local
+//! problem alone: its rectangle, the diagonal of A on each of its cells (0 = absent) and its
+//! boundary cells' positions in front order. The couplings are all −1 between present
+//! neighbours and the right-hand side is 1 on every own cell, so these determine the front.
+//! Most leaves of a section repeat a few such problems (the fully interior 4 × 4 block above
+//! all: on blobs 256³, 518 052 leaves hold 43 179 distinct problems, the 1000 most frequent of
+//! them 76 % of the leaves), so the update is computed once and copied after. The values are
+//! those the elimination computes, bit for bit, whichever solve computed them first.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+
+/// Most leaf problems a thread remembers (a few MB: an entry of a 4 × 4 leaf holds 136 + 16
+/// values). The frequent problems come early in any solve, so they are the ones kept.
+const CAPACITY: usize = 4096;
+
+/// What a leaf hands its parent: the Schur complement on its boundary (lower triangle packed
+/// by columns), the boundary's right-hand side, and Σ y² over its own cells.
+pub(super) struct LeafUpdate {
+    pub schur: Box<[f64]>,
+    pub rhs: Box<[f64]>,
+    pub sum: f64,
+}
+
+/// The remembered updates, by leaf problem, and the key of the leaf at hand.
+#[derive(Default)]
+pub(super) struct LeafMemo {
+    updates: HashMap<Box<[u8]>, LeafUpdate>,
+    key: Vec<u8>,
+}
+
+thread_local! {
+    /// This thread's memo, shared by all its section solves.
+    pub(super) static LEAF_MEMO: RefCell<LeafMemo> = RefCell::new(LeafMemo::default());
+}
+
+impl LeafMemo {
+    /// Makes the key of a leaf: its rectangle's `rows` × `cols`, the diagonal of each of its
+    /// cells row by row (`diag`), and its boundary cells' positions relative to the
+    /// rectangle's first cell, in front order. False (no key) when a diagonal is not an
+    /// integer in 0…255, as the sections' always are (1 per neighbour, 2 per wall edge).
+    pub(super) fn set_key(&mut self, rows: usize, cols: usize, diag: impl Iterator<Item = f64>, boundary: impl Iterator<Item = (isize, isize)>) -> bool {
+        let key = &mut self.key;
+        key.clear();
+        key.extend_from_slice(&(rows as u32).to_le_bytes());
+        key.extend_from_slice(&(cols as u32).to_le_bytes());
+        for d in diag {
+            if !(d.fract() == 0.0 && (0.0..=255.0).contains(&d)) {
+                return false;
+            }
+            key.push(d as u8);
+        }
+        for (du, dv) in boundary {
+            key.extend_from_slice(&(du as i32).to_le_bytes());
+            key.extend_from_slice(&(dv as i32).to_le_bytes());
+        }
+        true
+    }
+
+    /// The update remembered for the key last set.
+    pub(super) fn get(&self) -> Option<&LeafUpdate> {
+        self.updates.get(self.key.as_slice())
+    }
+
+    /// Remembers `update` for the key last set, while there is room.
+    pub(super) fn insert(&mut self, update: LeafUpdate) {
+        if self.updates.len() < CAPACITY {
+            self.updates.insert(self.key.as_slice().into(), update);
+        }
+    }
+}
