@@ -15,9 +15,11 @@
 use std::cell::RefCell;
 use std::collections::HashMap;
 
-/// Most leaf problems a thread remembers (a few MB: an entry of a 4 × 4 leaf holds 136 + 16
-/// values). The frequent problems come early in any solve, so they are the ones kept.
-const CAPACITY: usize = 4096;
+/// Bytes of updates (values and keys) a thread remembers, at most: 8 MiB holds about 5000
+/// leaf problems (an interior 4 × 4 leaf's update is 136 + 16 values). The frequent problems
+/// come early in any solve, so they are the ones kept. On blobs 256³ (one thread) the memo
+/// serves 86 % of the leaves at 4 MiB, 94 % at 16 MiB and 96 % (every repeat) at 64 MiB.
+const BUDGET_BYTES: usize = 8 << 20;
 
 /// What a leaf hands its parent: the Schur complement on its boundary (lower triangle packed
 /// by columns), the boundary's right-hand side, and Σ y² over its own cells.
@@ -31,6 +33,7 @@ pub(super) struct LeafUpdate {
 #[derive(Default)]
 pub(super) struct LeafMemo {
     updates: HashMap<Box<[u8]>, LeafUpdate>,
+    bytes: usize,
     key: Vec<u8>,
 }
 
@@ -67,9 +70,17 @@ impl LeafMemo {
         self.updates.get(self.key.as_slice())
     }
 
+    /// Leaf problems remembered.
+    #[cfg(test)]
+    pub(super) fn len(&self) -> usize {
+        self.updates.len()
+    }
+
     /// Remembers `update` for the key last set, while there is room.
     pub(super) fn insert(&mut self, update: LeafUpdate) {
-        if self.updates.len() < CAPACITY {
+        let bytes = self.key.len() + 8 * (update.schur.len() + update.rhs.len() + 1);
+        if self.bytes + bytes <= BUDGET_BYTES {
+            self.bytes += bytes;
             self.updates.insert(self.key.as_slice().into(), update);
         }
     }

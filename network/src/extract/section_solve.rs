@@ -416,7 +416,11 @@ mod tests {
     /// diagonal = present neighbours + 2 per missing one (every missing neighbour a wall).
     fn random_grid(nu: usize, nv: usize, seed: u64) -> FineGrid {
         let mut s = seed | 1;
-        let present: Vec<bool> = (0..nu * nv).map(|_| { s ^= s << 13; s ^= s >> 7; s ^= s << 17; s % 3 != 0 }).collect();
+        walled(nu, nv, (0..nu * nv).map(|_| { s ^= s << 13; s ^= s >> 7; s ^= s << 17; s % 3 != 0 }).collect())
+    }
+
+    /// The section of the `present` cells of an nu × nv rectangle, walled all round.
+    fn walled(nu: usize, nv: usize, present: Vec<bool>) -> FineGrid {
         let diag = (0..nu * nv)
             .map(|c| {
                 if !present[c] {
@@ -440,6 +444,23 @@ mod tests {
             // Round-off only: both are backward-stable Choleskys of a well-conditioned matrix.
             prop_assert!((got - want).abs() <= 1e-12 * want.abs().max(1e-300), "{got} vs {want}");
         }
+    }
+
+    #[test]
+    fn remembered_leaves_give_the_values_of_fresh_eliminations_to_the_bit() {
+        // Full rectangles (their interior leaves repeat) and random sections, through one
+        // memo, each against an elimination with an empty memo.
+        let grids: Vec<FineGrid> =
+            (0..30).map(|k| if k % 2 == 0 { walled(8 + k, 12 + k / 2, vec![true; (8 + k) * (12 + k / 2)]) } else { random_grid(10 + k, 9 + k, k as u64) }).collect();
+        let mut warm = LeafMemo::default();
+        for g in &grids {
+            let cold = g.eliminate(&mut LeafMemo::default());
+            assert_eq!(g.eliminate(&mut warm).to_bits(), cold.to_bits());
+        }
+        // The memo does serve repeats: a 32 × 32 square has 64 leaves of 4 × 4, far fewer problems.
+        let mut memo = LeafMemo::default();
+        walled(32, 32, vec![true; 32 * 32]).eliminate(&mut memo);
+        assert!(memo.len() < 32, "{} leaf problems remembered", memo.len());
     }
 
     #[test]
