@@ -1,4 +1,5 @@
-//! Exact Euclidean distance transform of the pore phase.
+//! Exact Euclidean distance transform of the pore phase (or of the solid phase,
+//! [`phase_distance_transform`]).
 //!
 //! Input: a pore mask (`true` = pore). Output: for every pore voxel the Euclidean distance, in
 //! voxels, from its centre to the centre of the nearest solid voxel (0 on solid). Voxels
@@ -23,9 +24,16 @@ use rayon::prelude::*;
 
 /// Exact Euclidean distance (voxels) from each pore voxel to the nearest solid voxel centre.
 pub fn distance_transform(mask: &Grid<bool>) -> Grid<f32> {
+    phase_distance_transform(mask, true)
+}
+
+/// Exact Euclidean distance (voxels) from each voxel of the phase `phase` of `mask` (`true` =
+/// pore) to the nearest voxel centre of the other phase, 0 on the other phase: the solid
+/// phase's map is `phase = false`, with no complemented copy of the mask.
+pub fn phase_distance_transform(mask: &Grid<bool>, phase: bool) -> Grid<f32> {
     let dims = mask.dims();
     let big = f32::INFINITY;
-    let mut d2: Vec<f32> = mask.as_slice().par_iter().map(|&p| if p { big } else { 0.0 }).collect();
+    let mut d2: Vec<f32> = mask.as_slice().par_iter().map(|&p| if p == phase { big } else { 0.0 }).collect();
     let [nz, ny, nx] = dims.zyx();
     // x pass: contiguous rows. On the binary input the lower envelope reduces to the squared
     // distance to the nearest solid voxel of the row, two sweeps.
@@ -246,6 +254,13 @@ mod tests {
         let dt = distance_transform(&m);
         assert_eq!(*dt.get(0, 17, 0), 17.0);
         assert_eq!(dt.as_slice(), brute(&m).as_slice());
+    }
+
+    #[test]
+    fn the_solid_phase_map_is_the_map_of_the_complement() {
+        let d = Dims::new(6, 7, 9).unwrap();
+        let m = Grid::from_fn(d, |z, y, x| (z * 7 + y * 3 + x) % 5 < 2);
+        assert_eq!(phase_distance_transform(&m, false).as_slice(), distance_transform(&m.map(|&p| !p)).as_slice());
     }
 
     #[test]

@@ -17,7 +17,7 @@
 //!
 //! Units: voxels (κ in 1/voxel).
 
-use crate::distance_transform::distance_transform;
+use crate::distance_transform::phase_distance_transform;
 use crate::grid::{Dims, Grid};
 use crate::watershed::Regions;
 use rayon::prelude::*;
@@ -38,7 +38,7 @@ pub struct SolidDistance(Grid<f32>);
 impl SolidDistance {
     /// The map of `mask` (`true` = pore), by the exact distance transform of its complement.
     pub fn of(mask: &Grid<bool>) -> Self {
-        SolidDistance(distance_transform(&mask.map(|&p| !p)))
+        SolidDistance(phase_distance_transform(mask, false))
     }
 }
 
