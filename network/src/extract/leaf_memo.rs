@@ -70,10 +70,10 @@ impl LeafMemo {
         self.updates.get(self.key.as_slice())
     }
 
-    /// Leaf problems remembered.
+    /// The remembered updates, to tamper with in tests.
     #[cfg(test)]
-    pub(super) fn len(&self) -> usize {
-        self.updates.len()
+    pub(super) fn updates_mut(&mut self) -> impl Iterator<Item = &mut LeafUpdate> {
+        self.updates.values_mut()
     }
 
     /// Remembers `update` for the key last set, while there is room.

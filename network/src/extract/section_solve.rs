@@ -457,10 +457,14 @@ mod tests {
             let cold = g.eliminate(&mut LeafMemo::default());
             assert_eq!(g.eliminate(&mut warm).to_bits(), cold.to_bits());
         }
-        // The memo does serve repeats: a 32 × 32 square has 64 leaves of 4 × 4, far fewer problems.
-        let mut memo = LeafMemo::default();
-        walled(32, 32, vec![true; 32 * 32]).eliminate(&mut memo);
-        assert!(memo.len() < 32, "{} leaf problems remembered", memo.len());
+        // The solve does read the memo: with every remembered Σ y² raised by 1, a second
+        // solve of the same square comes out higher by its number of leaves (each leaf's
+        // problem is remembered by then).
+        let (square, mut memo) = (walled(32, 32, vec![true; 32 * 32]), LeafMemo::default());
+        let first = square.eliminate(&mut memo);
+        memo.updates_mut().for_each(|u| u.sum += 1.0);
+        let raised = square.eliminate(&mut memo) - first;
+        assert!(raised >= 32.0 && raised.fract() < 1e-9, "raised by {raised}");
     }
 
     #[test]
