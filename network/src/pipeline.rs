@@ -4,6 +4,7 @@
 //! asked (the solid phase's distance map they need is computed beside the watershed's
 //! one-thread flood).
 
+use crate::conductance::ConductanceModel;
 use crate::distance_transform::distance_transform;
 use crate::error::NetworkError;
 use crate::extract::{add_layer_resistances, extract, Network, SolidDistance};
@@ -14,14 +15,24 @@ use crate::watershed::{watershed_beside, Regions, WatershedParams};
 use std::time::Instant;
 
 /// Whether the pipeline fills the network's layer resistances ([`add_layer_resistances`]),
-/// which the layer conductance models need
-/// ([`ConductanceModel::needs_layer_resistances`](crate::conductance::ConductanceModel::needs_layer_resistances)).
+/// which the layer conductance models need ([`ConductanceModel::needs_layer_resistances`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LayerResistances {
     /// Leave them empty.
     Skip,
     /// Fill them (the stage `layer_resistances`).
     Add,
+}
+
+impl LayerResistances {
+    /// What `model` needs: [`LayerResistances::Add`] for the layer models.
+    pub fn needed_by(model: &ConductanceModel) -> Self {
+        if model.needs_layer_resistances() {
+            LayerResistances::Add
+        } else {
+            LayerResistances::Skip
+        }
+    }
 }
 
 /// The network of a pore mask with what the stages saw.

@@ -77,8 +77,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
 
     progress.stage("network: labels, distance transform, watershed, extraction");
     let t = Instant::now();
-    let layers = if model.needs_layer_resistances() { LayerResistances::Add } else { LayerResistances::Skip };
-    let (ex, regions) = extract_network_and_regions(&mask, &WatershedParams::default(), layers).with_context(|| format!("{}", path.display()))?;
+    let (ex, regions) = extract_network_and_regions(&mask, &WatershedParams::default(), LayerResistances::needed_by(&model)).with_context(|| format!("{}", path.display()))?;
     let extraction_time_s = t.elapsed().as_secs_f64();
     let net = &ex.network;
 

@@ -11,7 +11,7 @@ use crate::report::plots::histogram_png;
 use anyhow::Context;
 use poresph_network::conductance::{floor_capped, open_conduits, ConductanceModel, SeedAlpha};
 use poresph_network::permeability::{permeability, FlowParams};
-use poresph_network::pipeline::{extract_network_and_regions, LayerResistances};
+use poresph_network::pipeline::{extract_network, LayerResistances};
 use poresph_network::solve::SolveParams;
 use poresph_network::validity::caveats;
 use poresph_network::watershed::WatershedParams;
@@ -71,12 +71,12 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let (mask, h) = args.flow.read()?;
     timing.insert("load".to_string(), t.elapsed().as_secs_f64());
 
-    let layers = if model.needs_layer_resistances() { LayerResistances::Add } else { LayerResistances::Skip };
+    let layers = LayerResistances::needed_by(&model);
     progress.stage(match layers {
         LayerResistances::Add => "labels, distance transform, watershed, extraction, layer resistances",
         LayerResistances::Skip => "labels, distance transform, watershed, extraction",
     });
-    let ex = extract_network_and_regions(&mask, &WatershedParams::default(), layers).with_context(|| format!("{}", path.display()))?.0;
+    let ex = extract_network(&mask, &WatershedParams::default(), layers).with_context(|| format!("{}", path.display()))?;
     for (k, v) in &ex.timing_s {
         timing.insert(k.to_string(), *v);
     }

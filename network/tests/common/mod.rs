@@ -12,8 +12,7 @@ use poresph_network::watershed::WatershedParams;
 /// k along `axis` (in voxel² units: voxel size 1 m) with `model`.
 /// The layer models get their layer resistances as `poresph network` does.
 pub fn k_voxel(mask: &Grid<bool>, axis: Axis, model: ConductanceModel) -> AxisResult {
-    let layers = if model.needs_layer_resistances() { LayerResistances::Add } else { LayerResistances::Skip };
-    let ex = extract_network(mask, &WatershedParams::default(), layers).expect("pore space present");
+    let ex = extract_network(mask, &WatershedParams::default(), LayerResistances::needed_by(&model)).expect("pore space present");
     let p = FlowParams { voxel_size_m: 1.0, viscosity_pa_s: 1.0, model, solve: SolveParams::default() };
     permeability(&ex.network, axis, &p).expect("solve succeeds")
 }
