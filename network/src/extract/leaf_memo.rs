@@ -7,7 +7,7 @@
 //! problem alone: its rectangle, the diagonal of A on each of its cells (0 = absent) and its
 //! boundary cells' positions in front order. The couplings are all −1 between present
 //! neighbours and the right-hand side is 1 on every own cell, so these determine the front.
-//! Most leaves of a section repeat a few such problems (the fully interior 4 × 4 block above
+//! Most leaves of a section repeat a few such problems (the fully interior blocks above
 //! all: on blobs 256³, 518 052 leaves hold 43 179 distinct problems, the 1000 most frequent of
 //! them 76 % of the leaves), so the update is computed once and copied after. The values are
 //! those the elimination computes, bit for bit, whichever solve computed them first.
@@ -16,7 +16,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 
 /// Bytes of updates (values and keys) a thread remembers, at most: 8 MiB holds about 5000
-/// leaf problems (an interior 4 × 4 leaf's update is 136 + 16 values). The frequent problems
+/// leaf problems (a leaf with 16 boundary cells hands over 136 + 16 values). The frequent problems
 /// come early in any solve, so they are the ones kept. On blobs 256³ (one thread) the memo
 /// serves 86 % of the leaves at 4 MiB, 94 % at 16 MiB and 96 % (every repeat) at 64 MiB.
 const BUDGET_BYTES: usize = 8 << 20;

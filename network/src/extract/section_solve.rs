@@ -165,7 +165,7 @@ impl Frontal<'_> {
             let boundary = self.idx[own..].iter().map(|&c| ((c as usize / nv) as isize - u0, (c as usize % nv) as isize - v0));
             self.memo.set_key(r.u1 - r.u0, r.v1 - r.v0, diag, boundary)
         };
-        if let Some(hit) = self.memo.get().filter(|_| keyed) {
+        if let Some(hit) = if keyed { self.memo.get() } else { None } {
             self.sum += hit.sum;
             self.pending.push(n - own);
             self.pending_idx.extend_from_slice(&self.idx[own..]);
