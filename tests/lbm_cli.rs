@@ -11,8 +11,9 @@ fn duct(z: usize, y: usize, _x: usize) -> bool {
     (1..9).contains(&z) && (1..9).contains(&y)
 }
 
+/// `poresph lbm ARGS`, not `--quiet`: the tests read its text summary, which `--quiet` silences.
 fn lbm(args: &[&str]) -> std::process::Output {
-    Command::cargo_bin("poresph").unwrap().arg("lbm").args(args).arg("--quiet").output().unwrap()
+    Command::cargo_bin("poresph").unwrap().arg("lbm").args(args).output().unwrap()
 }
 
 /// Periodic (`--buffer 0`) duct: k = 0.0351443 s⁴ h² / A_box. The lattice's second-order

@@ -87,7 +87,7 @@ fn very_open_pore_space_carries_the_open_pore_space_caveat() {
     assert!(c.contains("0.963") && c.contains("error grows") && c.contains("poresph compare"), "{c}");
     let text = Command::cargo_bin("poresph")
         .unwrap()
-        .args(["network", raw.to_str().unwrap(), "--axis", "x", "-q"])
+        .args(["network", raw.to_str().unwrap(), "--axis", "x"])
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&text.stdout).contains("caveat: porosity 0.963"));
@@ -119,7 +119,7 @@ fn non_percolating_axis_reports_why() {
     let raw = write_sample(dir.path(), "duct", [12, 10, 16], Some(1e-6), duct);
     let out = Command::cargo_bin("poresph")
         .unwrap()
-        .args(["network", raw.to_str().unwrap(), "--axis", "z", "-q"])
+        .args(["network", raw.to_str().unwrap(), "--axis", "z"])
         .output()
         .unwrap();
     assert!(out.status.success());

@@ -1,6 +1,7 @@
 //! Classification of labeled components by the image faces they touch.
 //!
-//! Input: [`Labels`] of one phase. Output: per component its voxel count, bounding box and the
+//! Input: [`Labels`] of one phase, or the same as x-runs ([`RunLabels`], no voxel grid).
+//! Output: per component its voxel count, bounding box and the
 //! faces touched, and per phase the totals of each class:
 //! - **percolating along an axis**: touches both faces normal to that axis (a component may
 //!   percolate along several axes);
@@ -12,7 +13,7 @@
 //! parallel over z-slabs and merged in slab order, so they do not depend on the thread count.
 
 use crate::grid::{Axis, Dims};
-use crate::labeling::{Connectivity, Labels};
+use crate::labeling::{Connectivity, Labels, RunLabels};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -145,8 +146,37 @@ impl Classification {
 
 /// Measures and classifies every component of `labels`.
 pub fn classify(labels: &Labels, connectivity: Connectivity) -> Classification {
-    let dims = labels.grid.dims();
-    let components = measure(labels);
+    let grid = &labels.grid;
+    let nx = grid.dims().nx;
+    let data = grid.as_slice();
+    let components = measure(grid.dims(), labels.count, |r, add| {
+        let row = &data[r * nx..(r + 1) * nx];
+        let mut x0 = 0usize;
+        while x0 < row.len() {
+            let id = row[x0];
+            let x1 = x0 + run_length(&row[x0..], id) - 1;
+            if id != 0 {
+                add(x0 as u32, x1 as u32, id);
+            }
+            x0 = x1 + 1;
+        }
+    });
+    summarize(grid.dims(), connectivity, components)
+}
+
+/// [`classify`] of labels kept as x-runs ([`label_runs`](crate::labeling::label_runs)): the
+/// same result, read from the runs instead of a label volume.
+pub fn classify_runs(labels: &RunLabels, connectivity: Connectivity) -> Classification {
+    let components = measure(labels.dims(), labels.count, |r, add| {
+        for (x0, x1, id) in labels.row(r) {
+            add(x0 as u32, x1 as u32, id);
+        }
+    });
+    summarize(labels.dims(), connectivity, components)
+}
+
+/// The per-phase totals of `components`.
+fn summarize(dims: Dims, connectivity: Connectivity, components: Vec<Component>) -> Classification {
     let mut phase = ClassTotals::default();
     let mut percolating = [ClassTotals::default(); 3];
     let (mut any, mut blind, mut isolated) = (ClassTotals::default(), ClassTotals::default(), ClassTotals::default());
@@ -204,26 +234,27 @@ impl Acc {
     }
 }
 
-/// Voxel count and bounding box of every component, in id order.
+/// Voxel count and bounding box of every component of `count`, in id order, from
+/// `row_runs(r, add)`, which calls `add(x0, x1, id)` for each run `x0..=x1` of component `id`
+/// in row `r = z · ny + y`, in increasing x.
 ///
 /// Parallel over z-slabs. Because ids follow the C order of first voxels, the ids that first
 /// appear in slab `s` form the range `(M_{s−1}, M_s]` (`M_s` = largest id in slabs `0..=s`) and
 /// go into a dense array; ids from earlier slabs must cross the slab's first plane, so there are
 /// at most `ny · nx` of them, kept in a small map. Memory ≈ 28 bytes per component.
-fn measure(labels: &Labels) -> Vec<Component> {
-    let dims = labels.grid.dims();
-    let plane = dims.slice_len();
-    let data = labels.grid.as_slice();
+fn measure(dims: Dims, count: u32, row_runs: impl Fn(usize, &mut dyn FnMut(u32, u32, u32)) + Sync) -> Vec<Component> {
     let nslabs = (2 * rayon::current_num_threads()).min(dims.nz).max(1);
     let bounds: Vec<(usize, usize)> = (0..nslabs).map(|s| (s * dims.nz / nslabs, (s + 1) * dims.nz / nslabs)).collect();
+    let rows =
+        |z0: usize, z1: usize| (z0 * dims.ny..z1 * dims.ny).map(|r| (r, (r / dims.ny) as u32, (r % dims.ny) as u32));
     let slab_max: Vec<u32> = bounds
         .par_iter()
         .map(|&(z0, z1)| {
-            data[z0 * plane..z1 * plane]
-                .chunks(1 << 16)
-                .map(|c| c.iter().copied().max().unwrap_or(0))
-                .max()
-                .unwrap_or(0)
+            let mut max = 0u32;
+            for (r, _, _) in rows(z0, z1) {
+                row_runs(r, &mut |_, _, id| max = max.max(id));
+            }
+            max
         })
         .collect();
     let mut first_new = Vec::with_capacity(nslabs);
@@ -239,33 +270,24 @@ fn measure(labels: &Labels) -> Vec<Component> {
             let old_max = first_new[s];
             let mut dense = vec![Acc::EMPTY; (slab_max[s].max(old_max) - old_max) as usize];
             let mut old: HashMap<u32, Acc> = HashMap::new();
-            for z in z0..z1 {
-                for y in 0..dims.ny {
-                    let row = &data[(z * dims.ny + y) * dims.nx..][..dims.nx];
-                    let mut x0 = 0usize;
-                    while x0 < row.len() {
-                        let id = row[x0];
-                        let x1 = x0 + run_length(&row[x0..], id) - 1;
-                        if id != 0 {
-                            let acc = if id > old_max {
-                                &mut dense[(id - old_max - 1) as usize]
-                            } else {
-                                old.entry(id).or_insert(Acc::EMPTY)
-                            };
-                            acc.add_run(z as u32, y as u32, x0 as u32, x1 as u32);
-                        }
-                        x0 = x1 + 1;
-                    }
-                }
+            for (r, z, y) in rows(z0, z1) {
+                row_runs(r, &mut |x0, x1, id| {
+                    let acc = if id > old_max {
+                        &mut dense[(id - old_max - 1) as usize]
+                    } else {
+                        old.entry(id).or_insert(Acc::EMPTY)
+                    };
+                    acc.add_run(z, y, x0, x1);
+                });
             }
             (dense, old)
         })
         .collect();
-    let mut all: Vec<Acc> = Vec::with_capacity(labels.count as usize);
+    let mut all: Vec<Acc> = Vec::with_capacity(count as usize);
     for (dense, _) in &parts {
         all.extend_from_slice(dense);
     }
-    all.resize(labels.count as usize, Acc::EMPTY);
+    all.resize(count as usize, Acc::EMPTY);
     for (_, old) in &parts {
         for (&id, acc) in old {
             all[id as usize - 1].merge(acc);

@@ -124,6 +124,11 @@ pub struct RunLabels {
 }
 
 impl RunLabels {
+    /// Shape of the labeled image.
+    pub fn dims(&self) -> Dims {
+        self.dims
+    }
+
     /// The runs of row `r = z · ny + y` as `(x0, x1, id)`, `x0..=x1` inclusive, in increasing x.
     pub fn row(&self, r: usize) -> impl Iterator<Item = (usize, usize, u32)> + '_ {
         self.runs[self.row_start[r]..self.row_start[r + 1]]
@@ -285,6 +290,12 @@ pub fn label(mask: &Grid<bool>, connectivity: Connectivity) -> Labels {
 
 /// [`label`] without the voxel grid: the same ids on the image's x-runs.
 pub fn label_runs(mask: &Grid<bool>, connectivity: Connectivity) -> RunLabels {
+    label_phase_runs(mask, true, connectivity)
+}
+
+/// [`label_runs`] of the voxels of `mask` equal to `phase`: `false` labels the other phase
+/// (the solid of a pore mask) without a complemented copy of the mask.
+pub fn label_phase_runs(mask: &Grid<bool>, phase: bool, connectivity: Connectivity) -> RunLabels {
     let dims = mask.dims();
     let (ny, plane) = (dims.ny, dims.slice_len());
     let slabs = slab_bounds(dims.nz, rayon::current_num_threads());
@@ -292,7 +303,7 @@ pub fn label_runs(mask: &Grid<bool>, connectivity: Connectivity) -> RunLabels {
 
     // Pass 1: each slab on its own.
     let scans: Vec<SlabScan> =
-        slabs.par_iter().map(|&(z0, z1)| scan_slab(&m[z0 * plane..z1 * plane], dims, z1 - z0, connectivity)).collect();
+        slabs.par_iter().map(|&(z0, z1)| scan_slab(&m[z0 * plane..z1 * plane], phase, dims, connectivity)).collect();
 
     // Pass 2: stitch slab boundaries in a global union-find over slab-local components: runs of
     // a slab's first plane against the runs of the previous slab's last plane.
@@ -348,9 +359,10 @@ fn slab_bounds(nz: usize, threads: usize) -> Vec<(usize, usize)> {
     (0..n).map(|s| (s * nz / n, (s + 1) * nz / n)).collect()
 }
 
-/// Scans slab `mask` (`nzs` planes of `dims`) into runs with provisional labels.
-fn scan_slab(mask: &[bool], dims: Dims, nzs: usize, connectivity: Connectivity) -> SlabScan {
+/// Scans slab `mask` (whole planes of `dims`) into the runs of `phase` with provisional labels.
+fn scan_slab(mask: &[bool], phase: bool, dims: Dims, connectivity: Connectivity) -> SlabScan {
     let (ny, nx) = (dims.ny, dims.nx);
+    let nzs = mask.len() / dims.slice_len();
     let mut uf = UnionFind::new(1);
     let mut runs = SlabRuns { runs: Vec::new(), row_start: Vec::with_capacity(nzs * ny + 1) };
     let mut row_labels: Vec<u32> = Vec::new();
@@ -361,7 +373,7 @@ fn scan_slab(mask: &[bool], dims: Dims, nzs: usize, connectivity: Connectivity) 
             runs.row_start.push(start);
             let row = &mask[r * nx..(r + 1) * nx];
             let mut x = 0usize;
-            while let Some((x0, x1)) = next_run(row, x) {
+            while let Some((x0, x1)) = next_run(row, x, phase) {
                 x = x1 + 1;
                 runs.runs.push(Run { x0: x0 as u32, x1: x1 as u32, label: 0 });
             }
@@ -401,11 +413,11 @@ fn scan_slab(mask: &[bool], dims: Dims, nzs: usize, connectivity: Connectivity) 
     SlabScan { runs, local, components }
 }
 
-/// The first run of `true` at or after `start`: `(x0, x1)` inclusive.
+/// The first run of `phase` at or after `start`: `(x0, x1)` inclusive.
 #[inline]
-fn next_run(row: &[bool], start: usize) -> Option<(usize, usize)> {
-    let x0 = start + first_where(&row[start.min(row.len())..], true)?;
-    let len = first_where(&row[x0..], false).unwrap_or(row.len() - x0);
+fn next_run(row: &[bool], start: usize, phase: bool) -> Option<(usize, usize)> {
+    let x0 = start + first_where(&row[start.min(row.len())..], phase)?;
+    let len = first_where(&row[x0..], !phase).unwrap_or(row.len() - x0);
     Some((x0, x0 + len - 1))
 }
 

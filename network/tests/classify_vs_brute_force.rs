@@ -1,9 +1,9 @@
 //! Per-component voxel counts, bounding boxes and faces against a direct per-voxel tally, on
 //! random volumes with many components crossing the parallel slab boundaries.
 
-use poresph_network::classify::{classify, Faces};
+use poresph_network::classify::{classify, classify_runs, Faces};
 use poresph_network::grid::{Axis, Dims, Grid};
-use poresph_network::labeling::{label, Connectivity};
+use poresph_network::labeling::{label, label_runs, Connectivity};
 
 #[test]
 fn component_statistics_match_a_direct_tally() {
@@ -50,5 +50,12 @@ fn component_statistics_match_a_direct_tally() {
         assert_eq!(got.phase.voxels, total);
         assert_eq!(got.phase.voxels, mask.count_true() as u64);
         assert_eq!(got.percolating_any.voxels + got.blind.voxels + got.isolated.voxels, total);
+        // From the runs, without a label volume: the same classification.
+        let runs = classify_runs(&label_runs(&mask, Connectivity::TwentySix), Connectivity::TwentySix);
+        assert_eq!(runs.components, got.components, "{dims}: run classification");
+        assert_eq!(
+            (runs.phase, runs.percolating, runs.blind, runs.isolated),
+            (got.phase, got.percolating, got.blind, got.isolated)
+        );
     }
 }

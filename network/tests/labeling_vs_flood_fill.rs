@@ -7,7 +7,7 @@
 //! tangled, plus a dense and a sparse case. Shapes include thin slabs and 1-voxel extents.
 
 use poresph_network::grid::{Dims, Grid};
-use poresph_network::labeling::{label, label_runs, Connectivity, Labels};
+use poresph_network::labeling::{label, label_phase_runs, label_runs, Connectivity, Labels};
 
 /// Deterministic xorshift64* stream in [0, 1): the test needs no RNG crate.
 struct Rng(u64);
@@ -87,6 +87,14 @@ fn check(dims: Dims, density: f64, seed: u64, connectivity: Connectivity) {
             (r * dims.nx..(r + 1) * dims.nx).filter(|&i| want[i] != 0).map(|i| (i, want[i])).collect();
         assert_eq!(seen, row, "{dims} ρ={density} seed={seed} {connectivity:?}: row {r}");
     }
+    // The other phase, labeled in place: the flood fill of the complemented mask.
+    let other = flood_fill(&mask.map(|&p| !p), connectivity);
+    let runs = label_phase_runs(&mask, false, connectivity);
+    assert_eq!(runs.count, other.count, "{dims} ρ={density} seed={seed} {connectivity:?}: other phase");
+    assert!(
+        (0..dims.len()).all(|i| runs.id_at(i) == other.grid.as_slice()[i]),
+        "{dims} ρ={density} seed={seed} {connectivity:?}: other phase id_at"
+    );
 }
 
 const ALL: [Connectivity; 3] = [Connectivity::Six, Connectivity::Eighteen, Connectivity::TwentySix];

@@ -17,7 +17,8 @@ pub const MAX_THREADS: usize = 1024;
 /// Global flags.
 #[derive(ClapArgs, Debug, Clone)]
 pub struct Global {
-    /// No progress bars or informational messages.
+    /// Print nothing but errors: no progress, summaries, tables or warnings (data asked for
+    /// on stdout with `--json -` is still written).
     #[arg(long, short, global = true)]
     pub quiet: bool,
     /// Worker threads, 1 to 1024 (default: all cores). Results are deterministic for a given count.
@@ -38,6 +39,20 @@ impl Global {
     /// Whether progress bars should be drawn: not quiet and stderr is a terminal.
     pub fn show_progress(&self) -> bool {
         !self.quiet && std::io::stderr().is_terminal()
+    }
+
+    /// Prints `text` (a summary, table or "wrote" line) to stdout unless `--quiet`.
+    pub fn print(&self, text: &str) {
+        if !self.quiet {
+            print!("{text}");
+        }
+    }
+
+    /// Prints a warning line to stderr unless `--quiet`.
+    pub fn warn(&self, text: &str) {
+        if !self.quiet {
+            eprintln!("warning: {text}");
+        }
     }
 }
 
@@ -108,8 +123,14 @@ impl InputArgs {
         // Read errors name the file themselves; flag errors are about the flag.
         let volume = self.read(path)?;
         let Some(h) = volume.voxel_size_m else {
+            let missing = match crate::io::Format::of(path) {
+                Ok(crate::io::Format::TiffStack | crate::io::Format::TiffSlices) => {
+                    "the TIFF has no XResolution with a ResolutionUnit of inch or cm, nor an ImageJ unit"
+                }
+                _ => "the sidecar's voxel_size_m is missing or null",
+            };
             anyhow::bail!(
-                "{}: no voxel size (the sidecar's voxel_size_m is missing or null); pass --voxel-size in metres, e.g. --voxel-size 2.25e-6. \
+                "{}: no voxel size ({missing}); pass --voxel-size in metres, e.g. --voxel-size 2.25e-6. \
                  poresph does not assume 1 m: permeability scales with its square",
                 path.display()
             );

@@ -240,22 +240,21 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     write_raw_u8(out, &sample.to_u8())?;
     write_sidecar(out, &sample.sidecar(args.voxel_size))?;
     drop(spinner);
-    if !global.quiet {
-        let dims = sample.pore.dims();
-        println!("{}: {} {dims}, porosity {:.6}", out.display(), sample.kind, sample.pore.fraction_true());
-        if let Some(a) = &sample.analytic {
-            let h2 = args.voxel_size * args.voxel_size;
-            let md = poresph_network::permeability::millidarcy(a.permeability_voxel2 * h2);
-            println!(
-                "  analytic k along {} = {:.6e} voxel² = {:.6e} m² = {md:.4e} mD ({})",
-                a.axis,
-                a.permeability_voxel2,
-                a.permeability_voxel2 * h2,
-                a.formula
-            );
-        } else {
-            println!("  no analytic permeability for this geometry");
-        }
+    let dims = sample.pore.dims();
+    let mut text = format!("{}: {} {dims}, porosity {:.6}\n", out.display(), sample.kind, sample.pore.fraction_true());
+    if let Some(a) = &sample.analytic {
+        let h2 = args.voxel_size * args.voxel_size;
+        let md = poresph_network::permeability::millidarcy(a.permeability_voxel2 * h2);
+        text += &format!(
+            "  analytic k along {} = {:.6e} voxel² = {:.6e} m² = {md:.4e} mD ({})\n",
+            a.axis,
+            a.permeability_voxel2,
+            a.permeability_voxel2 * h2,
+            a.formula
+        );
+    } else {
+        text += "  no analytic permeability for this geometry\n";
     }
+    global.print(&text);
     Ok(())
 }

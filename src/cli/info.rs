@@ -30,7 +30,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     drop(spinner);
     let to_stdout = args.json.as_ref().is_some_and(|p| p.as_os_str() == "-");
     if !to_stdout {
-        print!("{}", text(&info));
+        global.print(&text(&info));
     }
     if let Some(path) = &args.json {
         write_json(path, &info).with_context(|| format!("{}", args.image.display()))?;

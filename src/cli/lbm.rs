@@ -105,8 +105,13 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
             .with_context(|| format!("{}: flow along {axis}{on}", path.display()))?;
             let secs = t.elapsed().as_secs_f64();
             *timing.entry(format!("solve_{axis}")).or_insert(0.0) += secs;
-            if !run.converged && !global.quiet {
-                eprintln!("warning: {}: flow along {axis}{on} not converged after {} steps (last change {:.1e}); raise --max-steps", path.display(), run.steps, run.change);
+            if !run.converged {
+                global.warn(&format!(
+                    "{}: flow along {axis}{on} not converged after {} steps (last change {:.1e}); raise --max-steps",
+                    path.display(),
+                    run.steps,
+                    run.change
+                ));
             }
             if let (Some(prefix), Some(field)) = (&args.vtk, run.field.take()) {
                 let path = PathBuf::from(format!("{}_{axis}.vti", prefix.display()));
@@ -144,7 +149,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         write_json(Path::new(p), &report)?;
     }
     if args.json.as_deref() != Some("-") {
-        print!("{}", report.summary_text());
+        global.print(&report.summary_text());
     }
     Ok(())
 }

@@ -85,11 +85,11 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     if let ConductanceModel::Seed { alpha: SeedAlpha::Table(table) } = &model {
         let xis = net.throats.xi.iter().copied().chain(net.contacts.iter().map(|c| c.xi));
         let outside = table.outside(xis);
-        if outside > 0 && !global.quiet {
-            eprintln!(
-                "warning: {outside} sections have ξ outside the range of {}; α is held at the end value there",
+        if outside > 0 {
+            global.warn(&format!(
+                "{outside} sections have ξ outside the range of {}; α is held at the end value there",
                 table.source
-            );
+            ));
         }
     }
 
@@ -145,7 +145,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         write_json(Path::new(p), &report)?;
     }
     if args.json.as_deref() != Some("-") {
-        print!("{}", report.summary_text());
+        global.print(&report.summary_text());
     }
     Ok(())
 }

@@ -133,22 +133,28 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         PoreIs::Dark => format!("pore = value <= {t}"),
         PoreIs::Bright => format!("pore = value > {t}"),
     };
-    println!("threshold    {t} (file intensity units; {rule})");
-    println!("porosity     {:.6} ({} pore voxels of {})", summary.porosity, summary.pore_voxels, volume.dims().len());
+    let mut text = format!("threshold    {t} (file intensity units; {rule})\n");
+    text += &format!(
+        "porosity     {:.6} ({} pore voxels of {})\n",
+        summary.porosity,
+        summary.pore_voxels,
+        volume.dims().len()
+    );
     if let (Some(w), Some(a)) = (&summary.walls, &summary.agreement) {
-        println!(
-            "walls        {} wall voxels from {} Deriche edge voxels (alpha {} /voxel, hysteresis {:.3} / {:.3} intensity/voxel)",
+        text += &format!(
+            "walls        {} wall voxels from {} Deriche edge voxels (alpha {} /voxel, hysteresis {:.3} / {:.3} intensity/voxel)\n",
             w.wall_voxels, w.edge_voxels, w.alpha, w.high, w.low
         );
-        println!(
-            "agreement    within {} voxel of the {} threshold-interface voxels: precision {:.3}, recall {:.3}, F1 {:.3}",
+        text += &format!(
+            "agreement    within {} voxel of the {} threshold-interface voxels: precision {:.3}, recall {:.3}, F1 {:.3}\n",
             a.tolerance_voxels, a.reference_voxels, a.precision, a.recall, a.f1
         );
     }
-    println!("wrote        {}", args.output.display());
+    text += &format!("wrote        {}\n", args.output.display());
     if let Some(p) = &args.edges_out {
-        println!("wrote        {}", p.display());
+        text += &format!("wrote        {}\n", p.display());
     }
+    global.print(&text);
     if let Some(p) = &args.json {
         write_json(p, &summary)?;
     }

@@ -5,4 +5,5 @@ pub mod compare;
 pub mod lbm;
 pub mod network;
 pub mod plots;
+pub mod pores;
 pub mod transport;

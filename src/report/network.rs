@@ -90,8 +90,15 @@ impl NetworkReport {
         let im = &self.image;
         let _ = writeln!(
             s,
-            "{}: {}x{}x{} voxels (z,y,x), voxel {:.4e} m, porosity {:.4}, {} pore components",
-            im.path, im.dims[0], im.dims[1], im.dims[2], im.voxel_size_m, im.porosity, im.pore_components
+            "{}: {}x{}x{} voxels (z,y,x), voxel {:.4e} m, porosity {:.4}, {} pore component{}",
+            im.path,
+            im.dims[0],
+            im.dims[1],
+            im.dims[2],
+            im.voxel_size_m,
+            im.porosity,
+            im.pore_components,
+            if im.pore_components == 1 { "" } else { "s" }
         );
         let _ = writeln!(
             s,
