@@ -13,11 +13,11 @@ use poresph_network::watershed::WatershedParams;
 /// 8 voxels at the faces to 3 at the middle. The watershed makes it two pores and one throat.
 ///
 /// Lattice Boltzmann (reservoir buffers on the faces, mirror lateral faces like the network):
-/// 365.0 mD at 1 µm voxels (366.8 with the no-slip-faced buffers before 2026-12-15; its scheme
+/// 365.0 mD at 1 µm voxels (366.8 with no-slip-faced buffers; its scheme
 /// is within ~1–3 % of exact on resolved staircase geometry, see `lbm/tests/exact_flows.rs`).
 /// The series model alone (`voxel-stokes`: each pore's body within its inscribed radius at
 /// the pore's mean section and a conical neck beyond) gives +29.9 % (+173 % with the whole
-/// pore side at the mean section, main before 2026-12-15). The default caps each conduit at
+/// pore side at the mean section). The default caps each conduit at
 /// the lubrication sum of its pores' voxel layers, which for one channel is the lubrication
 /// approximation itself: above the exact k by O(ε²), ε = 5/24 the wall's slope, a few per
 /// cent. Measured −1.5 %: below, not above, within the direct solve's own 1–3 %, so this test

@@ -10,7 +10,8 @@
 //!
 //!     cargo run --release -p poresph-lbm --example orifice_access -- N R PERIOD wall|mirror
 //!
-//! BENCHMARKS.md ("The access loss, measured once more") has the table this makes.
+//! bench/archive/2026-12-15-quiet-sitting-reservoirs.md ("The access loss, measured once more")
+//! has the table this makes.
 
 use poresph_lbm::{permeability, Lateral, LbmParams};
 use poresph_network::extract::section::Section;

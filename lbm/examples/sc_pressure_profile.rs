@@ -14,7 +14,7 @@
 //!
 //!     cargo run --release -p poresph-lbm --example sc_pressure_profile -- C L
 //!
-//! BENCHMARKS.md ("Where the pressure falls in a sphere-lattice cell") has the tables this makes.
+//! bench/archive/2026-12-17-sc-cell-pressure.md has the tables this makes.
 
 use poresph_lbm::{permeability, Lateral, LbmParams};
 use poresph_network::extract::section::Section;

@@ -20,13 +20,9 @@
 //!   samples such as sphere lattices of whole cells);
 //! - the solid parts of the two end faces are free-slip for the buffer fluid (specular
 //!   reflection on oblique links, [`Layout::face_mirror_source`]), so the buffers are
-//!   reservoirs of nearly uniform pressure, the face condition of `poresph network`. With
-//!   no-slip end faces (before 2026-12-15) the wrapped buffer was a slab 2 × `buffer` voxels
-//!   thick between two walls, and whatever flow had to move sideways from where it leaves
-//!   the outlet face to where it enters the inlet face crossed that slab: a tube at 45° in the
-//!   x–y plane (R = 12, 96 voxels along x) came out at 0.11 × Hagen–Poiseuille with 3 buffer
-//!   layers and 0.96 × with 30, and the Leopard 100³ sandstone's k rose by 14 / 9 / 29 %
-//!   along x / y / z from 3 layers to 12.
+//!   reservoirs of nearly uniform pressure, the face condition of `poresph network`. (No-slip
+//!   end faces would make the wrapped buffer a slab between two walls that every sideways
+//!   move from outlet to inlet must cross, and k would depend on the buffer's length.)
 //!
 //! Pore voxels not reachable from the first lattice layer through D3Q19 links (isolated pores)
 //! carry no flow and are dropped: they are treated as solid.

@@ -251,8 +251,8 @@ fn oblique_tube(r: f64, deg: f64, nx: usize) -> Grid<bool> {
 /// rest being the staircase wall (a straight staircase tube of this radius is 5–10 % below,
 /// issue 3) and the losses where the tube meets the reservoirs. With the default buffer k
 /// must lie within 10 % below; measured 0.943. Regression: with no-slip end faces and 3
-/// layers (the defaults before 2026-12-15) the wrapped buffer was a slab 6 voxels thick
-/// between walls that all the flow crossed sideways: 0.51 ×.
+/// layers the wrapped buffer is a slab 6 voxels thick between walls that all the flow crosses
+/// sideways: 0.51 ×.
 #[test]
 fn buffers_are_reservoirs_for_flow_that_moves_sideways() {
     let (r, nx) = (6.0, 48);

@@ -2,7 +2,7 @@
 //! image where it does.
 //!
 //! In very open pore space a pore network's conduits are short passages between wide pores,
-//! and its error grows. With the default model (BENCHMARKS.md, "Wide-open conduits") the
+//! and its error grows. With the default model (bench/archive/2026-12-18-wide-open-conduits.md) the
 //! sphere arrays stay within 7 % down to porosity 0.97 where the image faces cut the spheres
 //! but fall to −18 / −31 % at porosity 0.94 / 0.97 where they cut the pores, and flow across
 //! cylinder arrays is −28 / −40 % at porosity 0.80 / 0.89 (along them within 3 %). Below

@@ -1,6 +1,6 @@
 //! Square arrays of parallel cylinders: flow along them against Sparrow & Loeffler
 //! (ground-truth.md §2.3) and, across them, the rigorous lubrication bound of the same voxels
-//! (BENCHMARKS.md, "Cylinder arrays").
+//! (bench/archive/2026-12-17-cylinder-arrays.md).
 //!
 //! Geometry: 2 × 2 square cells of L = 32 voxels, one cylinder of radius a = L √(c/π) at each
 //! cell centre, along z, 16 voxels long. The image faces are mirror planes of the periodic
@@ -63,7 +63,7 @@ fn flow_along_dense_arrays_within_10_percent_of_sparrow_loeffler() {
     // spanning the image and their exact sections carry the flow, less the open-edge cap of
     // section.rs. Measured −5.9 / −5.8 / −3.3 % at c = 0.4 / 0.5 / 0.6 (voxelised 0.391 / 0.512
     // / 0.602); in sparser arrays (porosity 0.70 … 0.89) the cap takes it to −13 … −58 %
-    // (BENCHMARKS.md), the open-pore-space limit validity.rs warns about.
+    // (bench/archive/2026-12-18-wide-open-conduits.md), the open-pore-space limit validity.rs warns about.
     for c in [0.4, 0.5, 0.6] {
         let mask = cylinders(c);
         let cv = 1.0 - mask.fraction_true();

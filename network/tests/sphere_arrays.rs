@@ -66,8 +66,8 @@ fn sc_array_c0125_within_10_percent_of_zick_homsy() {
     // Every window conduit is open (its sides do not narrow, ρ = 0.89), so the default charges
     // it by its pores' own layers (each capped at the pore's mean section) times the exact
     // penalty of a hyperboloidal neck matched to the window's radius and the spheres'
-    // curvature (conductance.rs, `VoxelStokesLayers`). Measured +0.01 % (BENCHMARKS.md,
-    // "Wide-open conduits"); the series model of sections charged the pores as ducts with
+    // curvature (conductance.rs, `VoxelStokesLayers`). Measured +0.01 %
+    // (bench/archive/2026-12-18-wide-open-conduits.md); the series model of sections charged the pores as ducts with
     // walls where they have none: −18.0 % (`voxel-stokes-floor`, printed below).
     check(0.125, 24, 0.10);
 }

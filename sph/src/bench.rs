@@ -1,7 +1,9 @@
 //! Throughput scene for benchmarks (never used by tests): a fully periodic 3-D box of fluid on
-//! a cubic lattice, Wendland C2 at h = 1.3 Δx (74 neighbours), with a small body force and a
-//! deterministic velocity perturbation so every stage of the step does real work.
-//! `examples/throughput.rs` and the CLI's `poresph sph bench` call it.
+//! a cubic lattice with the caller's kernel (the benchmark runs Wendland C2 at h = 1.3 Δx, 74
+//! neighbours), a small body force and a deterministic velocity perturbation so every stage
+//! of the step does real work. Only `examples/throughput.rs` calls it
+//! (`cargo run --release -p poresph-sph --example throughput -- N STEPS`); the CLI's
+//! `poresph sph bench` runs the accuracy cases of [`crate::scene::bench`] instead.
 
 use std::time::Instant;
 

@@ -14,7 +14,7 @@
 //! dissipation of a slice at flux Q is Q²/S: so Q² R is a lower bound on the dissipation and
 //! R on the channel's resistance. Uniform channels lie on it; a pore side charged less than
 //! its own layers allow is over-conductive (the series model's cone neck is too short for a
-//! gap that opens parabolically, BENCHMARKS.md, "Cylinder arrays").
+//! gap that opens parabolically, bench/archive/2026-12-17-cylinder-arrays.md).
 //! [`ConductanceModel::VoxelStokesFloor`](crate::conductance::ConductanceModel::VoxelStokesFloor)
 //! caps the conduits at 1/R, `VoxelStokesLayers` at 1/(R F) with F the neck penalty of the
 //! conduit's walls ([`neck`](super::neck)), which may cap more of them: the bounds below are
@@ -79,7 +79,7 @@ const FOR_OPEN_CONVERGED: u8 = 4;
 /// carry most of the resistance (1/S ∝ 1/A² at a shape), and the converged solve costs
 /// about 9× the one-level one. On blobs 256³ this solves 2660 layers converged instead of
 /// 8788 (1.2 s instead of 3.4 s) for k within 1 % of converging every layer up to 2 × the end
-/// section, and SC c = 0.125 by 3.3 points (BENCHMARKS.md, "Wide-open conduits").
+/// section, and SC c = 0.125 by 3.3 points (bench/archive/2026-12-18-wide-open-conduits.md).
 const CONVERGED: f64 = 1.0;
 
 impl LayerStack {
@@ -112,10 +112,10 @@ fn span(a: f64, b: f64) -> (usize, usize) {
 /// ρ = √(A_end / A_pore) ≥ 0.75) get no floor: they have no neck to overcharge; a conduit with
 /// no other sides is open (module docs). Against the
 /// direct solve the series model's conduits at ρ ≥ 0.7 are at or below their resolved
-/// conductance on every sample measured (0.61…0.99, BENCHMARKS.md, "Throat by throat"); the
+/// conductance on every sample measured (0.61…0.99, bench/archive/2026-12-17-layer-floor.md); the
 /// overcharged ones (×1.14…2.05) lie below ρ = 0.7. Leaving the wide sides out (again only lowering R)
 /// halves the layer solves on blobs 256³ and Ketton 256³ and changes k by < 0.4 % there
-/// (BENCHMARKS.md, "The layer floor").
+/// (bench/archive/2026-12-17-layer-floor.md).
 const NARROW: f64 = 0.75;
 
 /// What one pore needs along one axis: the layer range its conduits span and the widest

@@ -23,8 +23,8 @@
 //! (4/3) r′² of a slowly varying tube, integrated over the hyperboloid.
 //!
 //! A wall of curvature κ along the flow at a gap of radius a matches the hyperboloid with
-//! r ≈ a + κ z²/2, i.e. tan²α = a κ. (BENCHMARKS.md, "The exact resistance of a
-//! hyperboloidal neck" and "Wide-open conduits".)
+//! r ≈ a + κ z²/2, i.e. tan²α = a κ (measured in bench/archive/2026-12-18-wide-open-conduits.md;
+//! the derivation in bench/archive/2026-12-17-neck-model-branch-experiment.md).
 
 /// F(α) of the module docs for tan α = `tan_alpha` ≥ 0 (1 for a wall that does not turn).
 pub(crate) fn penalty(tan_alpha: f64) -> f64 {

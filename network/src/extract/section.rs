@@ -26,13 +26,13 @@
 //! error is ≲ 0.5 %. The staircase's re-entrant corners leave an error from above that falls
 //! like m^−1.7 after the extrapolation; measured on staircase discs against m = 8: R = 7
 //! (A = 149, m = 1) +1.5 %, R = 6 (A = 113, m = 2) +0.5 %, R = 13 (A = 529, m = 1) +0.7 %.
-//! (With ⌈16/√A⌉, ≲ 1 % everywhere, the extraction of blobs 256³ took 1.5 s of its 4.1 s
-//! network run, mostly these solves; with ⌈12/√A⌉ 1.0 s, and its k rise by 0.3–0.4 %.)
+//! (⌈16/√A⌉ is ≲ 1 % everywhere, but costs the extraction of blobs 256³ 1.5 s instead of
+//! 1.0 s, and moves its k by 0.3–0.4 %.)
 //! The layers of an open conduit ([`Section::layer_conductance_converged`]), thousands per
 //! image, take m = ⌈8/√A⌉: +1.6 % on discs of R = 5 and 6 (against +0.5 % at ⌈12/√A⌉), the
 //! same above A = 144; on blobs 256³ that saves 0.4 s of the layer stage's 2 s and moves k
-//! by +0.02 %, by at most +0.24 % on every sample measured (BENCHMARKS.md, "The layer
-//! stage's cost").
+//! by +0.02 %, by at most +0.24 % on every sample measured
+//! (bench/archive/2026-12-18-layer-stage-cost.md).
 //! The staircase outline is the geometry: this is the Stokes flow through the voxelised
 //! section, not through a smooth shape it approximates.
 
