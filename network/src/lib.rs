@@ -22,6 +22,7 @@ pub mod distance_transform;
 pub mod error;
 pub mod extract;
 pub mod face_split;
+pub mod gaussian;
 pub mod grid;
 pub mod labeling;
 mod lines;

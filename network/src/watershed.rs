@@ -5,7 +5,7 @@
 //! 1..=count = pore body).
 //!
 //! Steps, each a small function below:
-//! 1. smooth the distance map with a Gaussian (σ = [`WatershedParams::sigma`], SNOW's 0.4);
+//! 1. smooth the distance map with the Gaussian of [`crate::gaussian`] (σ = [`WatershedParams::sigma`], SNOW's 0.4);
 //! 2. markers = plateaus of the smoothed map that equal its maximum over a cube of half-width
 //!    [`WatershedParams::r_max`] (SNOW's 4); one marker per 26-connected plateau;
 //! 3. nearby-peak trimming: a marker closer to a higher marker than that marker's distance to
@@ -21,6 +21,7 @@
 //! Step 5 needs no component labels: a flood from markers covers exactly the components that
 //! hold one, so the pipeline's labels are freed before the distance transform.
 
+use crate::gaussian::{gaussian_filter, gaussian_radius};
 use crate::grid::{Dims, Grid};
 use crate::labeling::{label_runs, Connectivity};
 use crate::lines::for_each_line_position;
@@ -86,58 +87,6 @@ fn clamp_infinite(dt: &Grid<f32>) -> Cow<'_, Grid<f32>> {
     Cow::Owned(dt.map(|&v| if v.is_finite() { v } else { cap }))
 }
 
-/// Half-width (voxels) of the truncated Gaussian of [`gaussian`]: 4σ, at least one voxel; 0
-/// when there is no smoothing.
-fn gaussian_radius(sigma: f64) -> usize {
-    if sigma <= 0.0 {
-        0
-    } else {
-        (4.0 * sigma).ceil().max(1.0) as usize
-    }
-}
-
-/// Separable Gaussian smoothing in place (truncated at [`gaussian_radius`]); edges replicate.
-fn gaussian(g: &mut Grid<f32>, sigma: f64) {
-    if sigma <= 0.0 {
-        return;
-    }
-    let r = gaussian_radius(sigma) as isize;
-    let w: Vec<f32> = (-r..=r).map(|i| (-(i * i) as f64 / (2.0 * sigma * sigma)).exp()).map(|v| v as f32).collect();
-    let s: f32 = w.iter().sum();
-    let w: Vec<f32> = w.iter().map(|v| v / s).collect();
-    let d = g.dims();
-    g.as_mut_slice().par_chunks_mut(d.nx).for_each_init(Vec::new, |padded: &mut Vec<f32>, line: &mut [f32]| {
-        // The line with r replicated end values on each side: the taps need no clamping.
-        let (first, last) = (line[0], line[line.len() - 1]);
-        padded.clear();
-        padded.resize(r as usize, first);
-        padded.extend_from_slice(line);
-        padded.resize(line.len() + 2 * r as usize, last);
-        // Tap by tap over the whole line (vector operations along x): each value still sums
-        // its taps in order from 0.
-        line.fill(0.0);
-        for (k, &wk) in w.iter().enumerate() {
-            for (o, &v) in line.iter_mut().zip(&padded[k..]) {
-                *o += wk * v;
-            }
-        }
-    });
-    // Along y and z a row at a time: the same taps summed in the same order, so the same
-    // values as along x, with the clamped position standing in for the replicated end.
-    let mut before = Vec::new();
-    for axis in 1..3 {
-        for_each_line_position(g.as_mut_slice(), d, axis, &mut before, |rows, q, out| {
-            out.fill(0.0);
-            for (k, &wk) in w.iter().enumerate() {
-                let p = (q + k).saturating_sub(r as usize).min(rows.len() - 1);
-                for (o, &v) in out.iter_mut().zip(rows.row(p)) {
-                    *o += wk * v;
-                }
-            }
-        });
-    }
-}
-
 /// Cubic maximum filter of half-width r in place (separable 1-D maxima), window by window:
 /// each of the 2r + 1 positions of the window is one vector maximum along x (on the line
 /// padded with −∞ along x, over whole rows along y and z). A maximum does not depend on its
@@ -194,7 +143,7 @@ fn find_peaks(mask: &Grid<bool>, dt: &Grid<f32>, sigma: f64, r_max: usize) -> Ve
         let sub = Dims::new(b - a, d.ny, d.nx).expect("a slab of a valid image");
         let sub_mask = &m[a * plane..b * plane];
         let mut smooth = Grid::from_vec(sub, dtv[a * plane..b * plane].to_vec()).expect("length matches dims");
-        gaussian(&mut smooth, sigma);
+        gaussian_filter(&mut smooth, sigma);
         smooth.as_mut_slice().iter_mut().zip(sub_mask).filter(|(_, &p)| !p).for_each(|(v, _)| *v = f32::NEG_INFINITY);
         let mut mx = smooth.clone();
         max_filter(&mut mx, r_max);
@@ -522,7 +471,8 @@ const UNLABELLED: u32 = 1 << 31;
 
 /// How many entries behind the front of the current bucket the flood prefetches: a few pops'
 /// worth of memory latency is what needs hiding. 4, 8 and 16 were indistinguishable on blobs
-/// 256³ in the load noise of the shared machine (BENCHMARKS.md); 8 is the one A/B-measured.
+/// 256³ in the load noise of the shared machine (bench/archive/2026-12-15-network-stage-speed.md);
+/// 8 is the one A/B-measured.
 const LOOKAHEAD: usize = 8;
 
 /// Prefetches the state lines of padded voxel `i`'s 3 × 3 × 3 neighbourhood (9 rows of 3
@@ -586,37 +536,6 @@ mod tests {
                 assert_eq!(fast.as_slice()[i], want, "r = {r}, voxel {i}");
             }
         }
-    }
-
-    #[test]
-    fn gaussian_equals_the_direct_separable_sums() {
-        // The same taps in the same order along x, then y, then z, with clamped (edge-
-        // replicated) positions: equal to the last bit.
-        let sigma = 0.4;
-        let g = random_grid();
-        let d = g.dims();
-        let r = gaussian_radius(sigma) as isize;
-        let w: Vec<f32> = (-r..=r).map(|i| (-(i * i) as f64 / (2.0 * sigma * sigma)).exp() as f32).collect();
-        let s: f32 = w.iter().sum();
-        let w: Vec<f32> = w.iter().map(|v| v / s).collect();
-        let mut want = g.clone();
-        for axis in 0..3 {
-            let src = want.clone();
-            let n = [d.nx, d.ny, d.nz][axis] as isize;
-            for i in 0..d.len() {
-                let (z, y, x) = d.coords(i);
-                let mut acc = 0.0f32;
-                for (k, wk) in w.iter().enumerate() {
-                    let mut c = [x, y, z];
-                    c[axis] = (c[axis] as isize + k as isize - r).clamp(0, n - 1) as usize;
-                    acc += wk * src.get(c[2], c[1], c[0]);
-                }
-                want.as_mut_slice()[i] = acc;
-            }
-        }
-        let mut fast = g.clone();
-        gaussian(&mut fast, sigma);
-        assert_eq!(fast.as_slice(), want.as_slice());
     }
 
     use crate::distance_transform::distance_transform;
@@ -733,7 +652,7 @@ mod tests {
         let dt = distance_transform(&mask);
         for (sigma, r_max) in [(0.4, 4), (0.0, 2), (1.3, 1), (0.8, 2)] {
             let mut smooth = dt.clone();
-            gaussian(&mut smooth, sigma);
+            gaussian_filter(&mut smooth, sigma);
             let masked =
                 Grid::from_fn(d, |z, y, x| if *mask.get(z, y, x) { *smooth.get(z, y, x) } else { f32::NEG_INFINITY });
             let mut mx = masked.clone();

@@ -1,8 +1,8 @@
 //! Gaussian blobs (porespy `generators.blobs`): uniform white noise, Gaussian-filtered, then
 //! thresholded at the quantile that gives the target porosity. Seeded (xoshiro256++).
 
-use super::gaussian::gaussian_filter;
 use super::{dims_of, invalid, try_grid, GenerateError, Sample};
+use poresph_network::gaussian::gaussian_filter;
 use poresph_network::grid::Grid;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
@@ -45,9 +45,10 @@ pub fn blobs(p: &Blobs) -> Result<Sample, GenerateError> {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(p.seed);
     // Centred noise: the filtered field then clusters around 0, where f32 is fine-grained, not
     // around 0.5 (ulp 6e-8), where a 512³ field has so many ties that the threshold misses φ.
-    let mut field = try_grid(dims, 0f32)?.into_vec();
-    field.iter_mut().for_each(|v| *v = rng.random::<f32>() - 0.5);
-    gaussian_filter(&mut field, dims, sigma);
+    let mut field = try_grid(dims, 0f32)?;
+    field.as_mut_slice().iter_mut().for_each(|v| *v = rng.random::<f32>() - 0.5);
+    gaussian_filter(&mut field, sigma);
+    let field = field.into_vec();
     // The k smallest values become pore: k = round(φ N) voxels exactly (ties have probability 0).
     let k = (p.porosity * dims.len() as f64).round() as usize;
     let threshold = if k >= field.len() {
@@ -63,7 +64,7 @@ pub fn blobs(p: &Blobs) -> Result<Sample, GenerateError> {
         parameters: json!({
             "dims": p.dims, "target_porosity": p.porosity, "blobiness": p.blobiness, "sigma_voxels": sigma,
             "seed": p.seed, "rng": "xoshiro256++ (rand 0.10), uniform noise on [-0.5, 0.5)",
-            "filter": "gaussian, truncate 4 sigma, reflect boundaries (scipy.ndimage conventions)",
+            "filter": "gaussian, taps to ceil(4 sigma), edges replicated (poresph_network::gaussian)",
         }),
         analytic: None,
     })

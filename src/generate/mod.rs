@@ -9,7 +9,6 @@
 
 pub mod blobs;
 pub mod ducts;
-mod gaussian;
 pub mod lattices;
 pub mod measured;
 pub mod packs;

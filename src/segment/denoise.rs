@@ -3,20 +3,26 @@
 //! Both keep the element type (Gaussian results are rounded and clamped for integer data) and
 //! replicate the border. Parallel over z slices / line blocks; deterministic.
 
-use super::lines::{along, LineFilter};
 use super::{as_f32, SegmentError};
 use crate::volume::Samples;
-use poresph_network::grid::{Axis, Grid};
+use poresph_network::gaussian::gaussian_filter;
+use poresph_network::grid::Grid;
 use rayon::prelude::*;
 
+/// Standard deviation (voxels) of the Gaussian when none is given: smooths single-voxel noise,
+/// well below the 8–10 voxel grains of the shipped soil scan.
+pub const DEFAULT_SIGMA: f64 = 1.0;
+
 /// A denoising filter.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Denoise {
-    /// No filtering.
+    /// No filtering (the default).
+    #[default]
     None,
     /// Median of the 3×3×3 neighbourhood (edge-preserving; removes salt-and-pepper noise).
     Median,
-    /// Gaussian of standard deviation `sigma` voxels, truncated at 3σ.
+    /// Gaussian of standard deviation `sigma` voxels ([`poresph_network::gaussian`]: taps to
+    /// ⌈4σ⌉, edges replicated).
     Gaussian {
         /// Standard deviation in voxels (> 0).
         sigma: f64,
@@ -68,36 +74,14 @@ fn median_grid<T: Copy + PartialOrd + Send + Sync + Default>(g: &Grid<T>) -> Gri
     out
 }
 
-/// Normalised Gaussian FIR taps for offsets −R..=R, R = ⌈3σ⌉.
-struct GaussianTaps(Vec<f32>);
-
-impl LineFilter for GaussianTaps {
-    fn filter(&self, x: &[&[f32]], y: &mut [&mut [f32]]) {
-        let n = x.len() as i64;
-        let r = (self.0.len() / 2) as i64;
-        for (i, out) in y.iter_mut().enumerate() {
-            out.iter_mut().for_each(|v| *v = 0.0);
-            for (k, &w) in self.0.iter().enumerate() {
-                let src = x[(i as i64 + k as i64 - r).clamp(0, n - 1) as usize];
-                out.iter_mut().zip(src.iter()).for_each(|(o, &s)| *o += w * s);
-            }
-        }
-    }
-}
-
-/// Separable Gaussian filter of standard deviation `sigma` voxels.
+/// Separable Gaussian filter of standard deviation `sigma` voxels, the rule of
+/// [`poresph_network::gaussian`].
 pub fn gaussian(samples: &Samples, sigma: f64) -> Result<Samples, SegmentError> {
     if !(sigma.is_finite() && sigma > 0.0 && sigma <= 20.0) {
         return Err(SegmentError::Parameter(format!("Gaussian σ must be in (0, 20] voxels, got {sigma}")));
     }
-    let r = (3.0 * sigma).ceil() as i64;
-    let raw: Vec<f64> = (-r..=r).map(|k| (-(k * k) as f64 / (2.0 * sigma * sigma)).exp()).collect();
-    let sum: f64 = raw.iter().sum();
-    let taps = GaussianTaps(raw.iter().map(|w| (w / sum) as f32).collect());
     let mut f = as_f32(samples);
-    for axis in [Axis::X, Axis::Y, Axis::Z] {
-        f = along(&f, axis, &taps);
-    }
+    gaussian_filter(&mut f, sigma);
     Ok(match samples {
         Samples::U8(_) => Samples::U8(f.map(|&v| v.round().clamp(0.0, u8::MAX as f32) as u8)),
         Samples::U16(_) => Samples::U16(f.map(|&v| v.round().clamp(0.0, u16::MAX as f32) as u16)),
