@@ -12,9 +12,8 @@
 //!   section magnified to the pore's mean cross-section A_p = max(V / extent along the throat
 //!   axis, A_t) (the pore is at least as open as its throat, a constriction by construction);
 //!   for a face contact A_p = V / extent itself, smaller than the face section where the box
-//!   cuts a pore at a wide place (before 2026-12-15 it was at least the face section, and
-//!   `poresph compare` found the face contacts of Leopard 100³ ×3.7 / ×1.6 / ×8.4 too
-//!   conductive along x / y / z against the direct solve; now ×0.88 / ×0.66 / ×2.9);
+//!   cuts a pore at a wide place: the box cuts a pore wherever it lies, and the flow inside
+//!   sees the pore's own section, not the cut's;
 //! - the neck, the remaining l − r_p outside the inscribed sphere, where the pore narrows from
 //!   A_p down to A_t: taken as a cone, the section's linear size s(x) = √(A(x)/A_t) going
 //!   linearly from √(A_p/A_t) to 1, so ∫ dx/g′(x) = (l − r_p) · ρ (1 + ρ + ρ²) / 3 / g′_t with
@@ -22,13 +21,11 @@
 //!
 //! Magnifying by s scales A by s², P by s and ∫w dA by s⁴, for every model, so a uniform
 //! channel cut into several regions gets A_p = A_t and ρ = 1 in every segment and its
-//! resistances add up to exactly L / g′_section whatever the cut. Without the neck (the whole
-//! pore side at A_p, as before 2026-12-15) the network was 2.0× above a direct lattice
-//! Boltzmann Stokes solve (`poresph lbm`) on a 128³ blob sample along x and 1.1 / 3.0 / 1.9×
-//! on the Leopard sandstone 100³ sample: the narrowing towards a throat, most of a rock
-//! conduit's resistance, was charged at the pore's mean section. With it: +26 % and
-//! −2 / +44 / +29 %. In a sphere lattice the window lies inside the pores' inscribed spheres
-//! (l ≤ r_p), so there both give the same k.
+//! resistances add up to exactly L / g′_section whatever the cut. The neck carries the
+//! narrowing towards a throat, most of a rock conduit's resistance; charging it at the pore's
+//! mean section instead puts a network at 2× the direct solve on blobs (CHANGELOG.md,
+//! 2026-12-15). In a sphere lattice the window lies inside the pores' inscribed spheres
+//! (l ≤ r_p), so there the neck has length 0.
 //!
 //! Electrical (formation factor) conductance per unit length is the segment area A
 //! (unit fluid conductivity).
@@ -55,9 +52,9 @@ pub enum ConductanceModel {
     /// `VoxelStokes` with every conduit's hydraulic conductance capped at its layer
     /// floor, 1 / Σ Δx/S over the exact sections of its pores' voxel layers
     /// ([`layers`](crate::extract::layers), a lower bound on a channel's resistance): the
-    /// cure for conduits whose throat opens slowly (dense cylinder arrays across: +29 / +44
-    /// / +66 % → +2 / +9 / +6 % of the direct solve; Leopard y +32 → +4.5 %; BENCHMARKS.md,
-    /// "The layer floor"). Straight channels and the SC sphere lattices are left as they are.
+    /// cure for conduits whose throat opens slowly (dense cylinder arrays across: +2 / +9 / +6 %
+    /// of the direct solve where `VoxelStokes` is +29 / +44 / +66 %; Leopard y +4.5 % where it is
+    /// +32 %; bench/archive/2026-12-17-layer-floor.md). Straight channels and the SC sphere lattices are left as they are.
     /// It costs 0.3 s on blobs 256³ (a solve-free bound settles most conduits). Needs
     /// [`add_layer_resistances`](crate::extract::add_layer_resistances) after extraction
     /// ([`ConductanceModel::needs_layer_resistances`]); without it no conduit is capped.
@@ -72,8 +69,8 @@ pub enum ConductanceModel {
     /// capped at the pore's mean section) times the same penalty. The series
     /// model charges such a conduit as a duct with walls where the pore has none (SC sphere
     /// arrays −19 … −25 % at c = 0.125, Leopard x −18 %); the layers see the open pore space,
-    /// and the penalty the flow turning around the grains (BENCHMARKS.md, "Wide-open
-    /// conduits"). Needs [`add_layer_resistances`](crate::extract::add_layer_resistances);
+    /// and the penalty the flow turning around the grains
+    /// (bench/archive/2026-12-18-wide-open-conduits.md). Needs [`add_layer_resistances`](crate::extract::add_layer_resistances);
     /// without it this is `VoxelStokes`.
     #[default]
     VoxelStokesLayers,
@@ -185,6 +182,13 @@ impl std::str::FromStr for ConductanceModel {
                 )),
             },
         }
+    }
+}
+
+impl std::fmt::Display for ConductanceModel {
+    /// The model's name as `--conductance` takes it ([`ConductanceModel::name`]).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.name())
     }
 }
 

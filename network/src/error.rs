@@ -1,6 +1,7 @@
 //! Errors of the network crate.
 
 use crate::grid::Axis;
+use crate::solve::SolveFailure;
 
 /// Why extraction or a solve could not produce a result.
 #[derive(Debug, thiserror::Error)]
@@ -20,7 +21,7 @@ pub enum NetworkError {
         /// Flow axis.
         axis: Axis,
         /// What went wrong.
-        reason: String,
+        reason: SolveFailure,
     },
     /// The flow axis has no spanning pore cluster.
     #[error("the {axis} axis does not percolate: {reason}")]

@@ -16,7 +16,7 @@ use crate::conductance::{contact_conductance, throat_conductances, ConductanceMo
 use crate::error::NetworkError;
 use crate::extract::Network;
 use crate::grid::Axis;
-use crate::solve::{solve_flow, SolveParams};
+use crate::solve::{solve_flow, SolveFailure, SolveMethod, SolveParams};
 use crate::trim::{trim, TrimReport};
 use serde::Serialize;
 
@@ -72,7 +72,7 @@ pub struct AxisResult {
     /// See `inlet_pores`.
     pub outlet_pores: usize,
     /// Linear solver used.
-    pub solver: String,
+    pub solver: SolveMethod,
     /// What trimming removed.
     pub trimmed: TrimReport,
     /// Pressure of every pore in Pa for the applied `dp_pa` (`None` for trimmed pores and on
@@ -110,7 +110,7 @@ pub fn permeability(net: &Network, axis: Axis, params: &FlowParams) -> Result<Ax
         q_m3_s: 0.0,
         inlet_pores: 0,
         outlet_pores: 0,
-        solver: "none".into(),
+        solver: SolveMethod::None,
         trimmed,
         pore_pressure_pa: Vec::new(),
     };
@@ -159,7 +159,7 @@ pub fn permeability(net: &Network, axis: Axis, params: &FlowParams) -> Result<Ax
     if flow.flux_balance > 1e-3 {
         return Err(NetworkError::Solve {
             axis,
-            reason: format!("flux balance {:.3e} exceeds 1e-3", flow.flux_balance),
+            reason: SolveFailure::FluxBalance { balance: flow.flux_balance, limit: 1e-3 },
         });
     }
     let elec = solve(Transport::Electrical, 1.0)?;

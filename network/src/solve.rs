@@ -36,6 +36,79 @@ impl Default for SolveParams {
     }
 }
 
+/// Which linear solver produced a [`FlowSolution`]. Serialised as its text,
+/// `cholesky` or `jacobi-pcg (N iterations)`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolveMethod {
+    /// No solve was needed (no percolating pore).
+    None,
+    /// Sparse Cholesky of the scaled system (faer).
+    Cholesky,
+    /// Jacobi-preconditioned CG.
+    JacobiPcg {
+        /// Iterations to the tolerance.
+        iterations: usize,
+        /// Why the Cholesky, tried first, failed (faer's message), if it was tried.
+        cholesky_failed: Option<String>,
+    },
+}
+
+impl std::fmt::Display for SolveMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SolveMethod::None => f.write_str("none"),
+            SolveMethod::Cholesky => f.write_str("cholesky"),
+            SolveMethod::JacobiPcg { iterations, cholesky_failed: None } => {
+                write!(f, "jacobi-pcg ({iterations} iterations)")
+            }
+            SolveMethod::JacobiPcg { iterations, cholesky_failed: Some(e) } => {
+                write!(f, "jacobi-pcg ({iterations} iterations; cholesky failed: {e})")
+            }
+        }
+    }
+}
+
+impl serde::Serialize for SolveMethod {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+/// Why a flow solve failed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SolveFailure {
+    /// A pore with no conductance to any pore or reservoir (a zero row).
+    #[error("pore {pore} has no conductance to anything (diagonal {diagonal})")]
+    Unconnected {
+        /// Pore index in the solved system.
+        pore: usize,
+        /// Its diagonal entry (≤ 0 or NaN).
+        diagonal: f64,
+    },
+    /// The pressures came out NaN or infinite.
+    #[error("non-finite pressures")]
+    NonFinite,
+    /// CG met a direction of non-positive curvature.
+    #[error("matrix not positive definite (CG breakdown)")]
+    Breakdown,
+    /// CG ran out of iterations.
+    #[error("CG did not reach relative residual {tolerance} in {iterations} iterations")]
+    NotConverged {
+        /// Relative residual asked for.
+        tolerance: f64,
+        /// Iterations run.
+        iterations: usize,
+    },
+    /// Inflow and outflow disagree beyond round-off: the solve is wrong.
+    #[error("flux balance {balance:.3e} exceeds {limit:e}")]
+    FluxBalance {
+        /// |Q_in − Q_out| / Q.
+        balance: f64,
+        /// The largest accepted.
+        limit: f64,
+    },
+}
+
 /// A solved flow problem.
 #[derive(Clone, Debug)]
 pub struct FlowSolution {
@@ -52,12 +125,12 @@ pub struct FlowSolution {
     pub q_out: f64,
     /// |Q_in − Q_out| / Q.
     pub flux_balance: f64,
-    /// `"cholesky"` or `"jacobi-pcg (N iterations)"`.
-    pub method: String,
+    /// The solver that produced it.
+    pub method: SolveMethod,
 }
 
 /// Solves the system for `n` pores; `edges` are `(i, j, g_ij)`, `g_in`/`g_out` per pore (0 if
-/// not a boundary pore), inlet pressure `dp`. Err(text) on a failed solve.
+/// not a boundary pore), inlet pressure `dp`.
 pub fn solve_flow(
     n: usize,
     edges: &[(u32, u32, f64)],
@@ -65,14 +138,14 @@ pub fn solve_flow(
     g_out: &[f64],
     dp: f64,
     params: &SolveParams,
-) -> Result<FlowSolution, String> {
+) -> Result<FlowSolution, SolveFailure> {
     let mut diag: Vec<f64> = (0..n).map(|i| g_in[i] + g_out[i]).collect();
     for &(i, j, g) in edges {
         diag[i as usize] += g;
         diag[j as usize] += g;
     }
     if let Some(i) = diag.iter().position(|&d| d.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)) {
-        return Err(format!("pore {i} has no conductance to anything (diagonal {})", diag[i]));
+        return Err(SolveFailure::Unconnected { pore: i, diagonal: diag[i] });
     }
     let s: Vec<f64> = diag.iter().map(|d| 1.0 / d.sqrt()).collect();
     let rhs: Vec<f64> = (0..n).map(|i| s[i] * g_in[i] * dp).collect();
@@ -80,21 +153,21 @@ pub fn solve_flow(
         edges.iter().map(|&(i, j, g)| (i as usize, j as usize, -g * s[i as usize] * s[j as usize])).collect();
     let (y, method) = if n <= params.direct_max {
         match cholesky(n, &off, &rhs) {
-            Ok(y) => (y, "cholesky".to_string()),
+            Ok(y) => (y, SolveMethod::Cholesky),
             Err(e) => {
-                let (y, it) = pcg(n, &off, &rhs, params)?;
-                (y, format!("jacobi-pcg ({it} iterations; cholesky failed: {e})"))
+                let (y, iterations) = pcg(n, &off, &rhs, params)?;
+                (y, SolveMethod::JacobiPcg { iterations, cholesky_failed: Some(e) })
             }
         }
     } else {
-        let (y, it) = pcg(n, &off, &rhs, params)?;
-        (y, format!("jacobi-pcg ({it} iterations)"))
+        let (y, iterations) = pcg(n, &off, &rhs, params)?;
+        (y, SolveMethod::JacobiPcg { iterations, cholesky_failed: None })
     };
     let pressure: Vec<f64> = y.iter().zip(&s).map(|(y, s)| y * s).collect();
     let q_in: f64 = (0..n).map(|i| g_in[i] * (dp - pressure[i])).sum();
     let q_out: f64 = (0..n).map(|i| g_out[i] * pressure[i]).sum();
     if !(q_in.is_finite() && q_out.is_finite()) || pressure.iter().any(|p| !p.is_finite()) {
-        return Err("non-finite pressures".into());
+        return Err(SolveFailure::NonFinite);
     }
     let mut work: f64 = edges.iter().map(|&(i, j, g)| g * (pressure[i as usize] - pressure[j as usize]).powi(2)).sum();
     work += (0..n).map(|i| g_in[i] * (dp - pressure[i]).powi(2) + g_out[i] * pressure[i].powi(2)).sum::<f64>();
@@ -118,7 +191,12 @@ fn cholesky(n: usize, off: &[(usize, usize, f64)], rhs: &[f64]) -> Result<Vec<f6
 
 /// Jacobi-PCG on the scaled system (the scaling is the Jacobi preconditioner). Returns the
 /// solution and the iteration count.
-fn pcg(n: usize, off: &[(usize, usize, f64)], rhs: &[f64], params: &SolveParams) -> Result<(Vec<f64>, usize), String> {
+fn pcg(
+    n: usize,
+    off: &[(usize, usize, f64)],
+    rhs: &[f64],
+    params: &SolveParams,
+) -> Result<(Vec<f64>, usize), SolveFailure> {
     // CSR of the symmetric off-diagonal part.
     let mut deg = vec![0usize; n + 1];
     for &(i, j, _) in off {
@@ -162,7 +240,7 @@ fn pcg(n: usize, off: &[(usize, usize, f64)], rhs: &[f64], params: &SolveParams)
         spmv(&p, &mut ap);
         let pap = dot(&p, &ap);
         if pap <= 0.0 {
-            return Err("matrix not positive definite (CG breakdown)".into());
+            return Err(SolveFailure::Breakdown);
         }
         let alpha = rr / pap;
         x.par_iter_mut().zip(&p).for_each(|(x, p)| *x += alpha * p);
@@ -175,7 +253,7 @@ fn pcg(n: usize, off: &[(usize, usize, f64)], rhs: &[f64], params: &SolveParams)
         rr = rr_new;
         p.par_iter_mut().zip(&r).for_each(|(p, r)| *p = r + beta * *p);
     }
-    Err(format!("CG did not reach relative residual {} in {} iterations", params.cg_tol, params.cg_max_iter))
+    Err(SolveFailure::NotConverged { tolerance: params.cg_tol, iterations: params.cg_max_iter })
 }
 
 #[cfg(test)]
@@ -208,7 +286,7 @@ mod tests {
         // scaled matrix has κ ~ 10^decades and a residual of 1e-12 bounds the error by ~κ·1e-12
         // (12 decades measured: 1.6 % off). Six decades must be exact to 1e-5.
         let (sol, exact) = chain(50, 6.0, &SolveParams { direct_max: 0, ..Default::default() });
-        assert!(sol.method.starts_with("jacobi-pcg"));
+        assert!(matches!(sol.method, SolveMethod::JacobiPcg { .. }), "{}", sol.method);
         assert!((sol.q / exact - 1.0).abs() < 1e-5, "{} vs {exact}", sol.q);
     }
 

@@ -217,11 +217,70 @@ pub fn refined_lattice(mask: &Grid<bool>, n: usize, path: &Path) -> anyhow::Resu
     })
 }
 
+/// The named conduit models of `--conductance` (with `seed:ALPHA` and `seed-table:FILE`
+/// besides, which carry a parameter).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum ModelName {
+    /// The default: series model, narrowing conduits capped at their layers' floor times the
+    /// neck penalty, open conduits charged by their own layers.
+    VoxelStokesLayers,
+    /// The same with open conduits in series too.
+    VoxelStokesFloor,
+    /// The series model of exact voxel-section Stokes conductances, uncapped.
+    VoxelStokes,
+    /// Hagen–Poiseuille on the circle of equal area.
+    HagenPoiseuille,
+    /// Patzek / Valvatne–Blunt shape factor.
+    ShapeFactor,
+    /// The seed's Γ = 4απ r_eff² r_h² with α = 1.
+    Seed,
+}
+
+/// The typed value of `--conductance`: a [`ModelName`], `seed:ALPHA`, or `seed-table:FILE`
+/// (whose α(ξ) table is read here). Its default is [`ConductanceModel::default`], written once.
+#[derive(Clone, Copy, Debug)]
+pub struct ConductanceParser;
+
+impl clap::builder::TypedValueParser for ConductanceParser {
+    type Value = ConductanceModel;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<ConductanceModel, clap::Error> {
+        let s = value.to_string_lossy();
+        parse_model(&s).map_err(|e| {
+            let flag = arg.map_or("--conductance".to_string(), |a| a.to_string());
+            clap::Error::raw(clap::error::ErrorKind::InvalidValue, format!("{flag}: {e:#}\n")).with_cmd(cmd)
+        })
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        use clap::ValueEnum;
+        let named = ModelName::value_variants().iter().filter_map(|m| m.to_possible_value());
+        let parametric = ["seed:ALPHA", "seed-table:FILE"].into_iter().map(clap::builder::PossibleValue::new);
+        Some(Box::new(named.chain(parametric)))
+    }
+}
+
 /// `--conductance`: a model name, or `seed-table:FILE` whose α(ξ) table is read here.
 pub fn parse_model(s: &str) -> anyhow::Result<ConductanceModel> {
     if let Some(file) = s.strip_prefix("seed-table:") {
         let table = read_alpha_table(Path::new(file)).map_err(anyhow::Error::msg)?;
         return Ok(ConductanceModel::Seed { alpha: SeedAlpha::Table(Arc::new(table)) });
+    }
+    use clap::ValueEnum;
+    if let Ok(name) = ModelName::from_str(s, false) {
+        return Ok(match name {
+            ModelName::VoxelStokesLayers => ConductanceModel::VoxelStokesLayers,
+            ModelName::VoxelStokesFloor => ConductanceModel::VoxelStokesFloor,
+            ModelName::VoxelStokes => ConductanceModel::VoxelStokes,
+            ModelName::HagenPoiseuille => ConductanceModel::HagenPoiseuille,
+            ModelName::ShapeFactor => ConductanceModel::ShapeFactor,
+            ModelName::Seed => ConductanceModel::Seed { alpha: SeedAlpha::Constant(1.0) },
+        });
     }
     s.parse().map_err(anyhow::Error::msg)
 }

@@ -1,12 +1,12 @@
 //! `poresph network`: extract a pore network from a segmented image and solve for
 //! permeability along the requested axes; print a summary, write JSON / Markdown / exports.
 
-use super::common::{parse_model, FlowImageArgs};
+use super::common::{ConductanceParser, FlowImageArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
 use crate::export::{csv, network_vtk, statoil};
-use crate::report::network::{ImageSummary, NetworkReport, NetworkSummary, BOUNDARY};
+use crate::report::network::{ImageSummary, NetworkReport, NetworkSummary, NetworkTiming, BOUNDARY};
 use crate::report::plots::histogram_png;
 use anyhow::Context;
 use poresph_network::conductance::{floor_capped, open_conduits, ConductanceModel, SeedAlpha};
@@ -27,15 +27,12 @@ pub struct Args {
     /// Dynamic viscosity in Pa·s (k does not depend on it; Q does). Default: water, 1.0e-3.
     #[arg(allow_hyphen_values = true, long, default_value_t = 1.0e-3)]
     pub viscosity: f64,
-    /// Conduit model: voxel-stokes-layers (default: the exact Stokes flow of each voxel
-    /// section in series, each narrowing conduit capped at the lubrication floor of its pores'
-    /// voxel layers, each open conduit charged by those layers with the 3-D penalty of its
-    /// walls' curvature), voxel-stokes-floor (the same with open conduits in series too),
-    /// voxel-stokes (the series model uncapped), hagen-poiseuille, shape-factor, seed, seed:ALPHA, or seed-table:FILE (α(ξ) from a CSV of 'xi,alpha' lines; ξ = θ^(1/3)/γ^(1/2) with θ the
-    /// section's convexity and γ its elongation, see the docs of
+    /// Conduit model (the formulas: docs of poresph_network::conductance). seed:ALPHA sets the
+    /// seed model's α; seed-table:FILE reads α(ξ) from a CSV of 'xi,alpha' lines (ξ =
+    /// θ^(1/3)/γ^(1/2), θ the section's convexity and γ its elongation, see
     /// poresph_network::extract::section_shape).
-    #[arg(long, default_value = "voxel-stokes-layers")]
-    pub conductance: String,
+    #[arg(long, value_parser = ConductanceParser, default_value_t = ConductanceModel::default())]
+    pub conductance: ConductanceModel,
     /// Write the JSON report here ('-' = stdout instead of the text summary).
     #[arg(long)]
     pub json: Option<String>,
@@ -56,7 +53,7 @@ pub struct Args {
 /// Runs `poresph network`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
-    let model = parse_model(&args.conductance).context("--conductance")?;
+    let model = args.conductance.clone();
     anyhow::ensure!(
         args.viscosity.is_finite() && args.viscosity > 0.0,
         "--viscosity must be a positive value in Pa·s, got {}",
@@ -64,12 +61,9 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     );
     let path = &args.flow.image;
     let progress = Spinner::start(global, "reading image");
-    let mut timing = BTreeMap::new();
     let t0 = Instant::now();
-
-    let t = Instant::now();
     let (mask, h) = args.flow.read()?;
-    timing.insert("load".to_string(), t.elapsed().as_secs_f64());
+    let mut timing = NetworkTiming { load: t0.elapsed().as_secs_f64(), ..Default::default() };
 
     let layers = LayerResistances::needed_by(&model);
     progress.stage(match layers {
@@ -78,9 +72,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     });
     let ex =
         extract_network(&mask, &WatershedParams::default(), layers).with_context(|| format!("{}", path.display()))?;
-    for (k, v) in &ex.timing_s {
-        timing.insert(k.to_string(), *v);
-    }
+    timing.stages = ex.timing_s;
     let net = &ex.network;
     if let ConductanceModel::Seed { alpha: SeedAlpha::Table(table) } = &model {
         let xis = net.throats.xi.iter().copied().chain(net.contacts.iter().map(|c| c.xi));
@@ -105,7 +97,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         progress.stage(format!("solving flow along {axis}"));
         let t = Instant::now();
         let r = permeability(net, axis, &params).with_context(|| format!("{}", path.display()))?;
-        timing.insert(format!("solve_{axis}"), t.elapsed().as_secs_f64());
+        timing.solve.insert(axis, t.elapsed().as_secs_f64());
         trimmed.insert(axis, r.trimmed.clone());
         perm.insert(axis, r);
     }
@@ -138,7 +130,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     progress.stage("writing outputs");
     write_outputs(&args, &report, net, h)?;
     let mut report = report;
-    report.timing_s.insert("total".to_string(), t0.elapsed().as_secs_f64());
+    report.timing_s.total = t0.elapsed().as_secs_f64();
     drop(progress);
 
     if let Some(p) = args.json.as_deref() {
@@ -175,6 +167,7 @@ fn write_outputs(
             &dir.join(&pore_png),
             "Pore inscribed radius",
             "radius (µm)",
+            "number of pores",
             &um(&net.pores.inscribed_radius),
             30,
         )?;
@@ -182,6 +175,7 @@ fn write_outputs(
             &dir.join(&throat_png),
             "Throat inscribed radius",
             "radius (µm)",
+            "number of throats",
             &um(&net.throats.inscribed_radius),
             30,
         )?;

@@ -4,6 +4,7 @@
 
 use poresph_network::grid::Axis;
 use poresph_network::permeability::AxisResult;
+use poresph_network::pipeline::StageTimings;
 use poresph_network::trim::TrimReport;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -45,6 +46,42 @@ pub struct NetworkSummary {
     pub boundary: String,
 }
 
+/// Wall time of a `poresph network` run (s): reading, each pipeline stage, each axis' solve
+/// and the whole run. Serialised flat (`load`, `labels`, …, `solve_x`, `total`).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct NetworkTiming {
+    /// Reading the image.
+    pub load: f64,
+    /// The pipeline's stages.
+    #[serde(flatten)]
+    pub stages: StageTimings,
+    /// Each axis' two solves (hydraulic and electrical), keyed `solve_x` … in the JSON.
+    #[serde(flatten, serialize_with = "solve_keys")]
+    pub solve: BTreeMap<Axis, f64>,
+    /// The whole run, outputs included.
+    pub total: f64,
+}
+
+fn solve_keys<S: serde::Serializer>(solve: &BTreeMap<Axis, f64>, s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeMap;
+    let mut m = s.serialize_map(Some(solve.len()))?;
+    for (axis, t) in solve {
+        m.serialize_entry(&format!("solve_{axis}"), t)?;
+    }
+    m.end()
+}
+
+impl NetworkTiming {
+    /// `(name, seconds)` in run order, as the Markdown table lists them.
+    pub fn rows(&self) -> Vec<(String, f64)> {
+        let mut rows = vec![("load".to_string(), self.load)];
+        rows.extend(self.stages.into_iter().map(|(k, &t)| (k.to_string(), t)));
+        rows.extend(self.solve.iter().map(|(axis, &t)| (format!("solve_{axis}"), t)));
+        rows.push(("total".to_string(), self.total));
+        rows
+    }
+}
+
 /// The whole report.
 #[derive(Clone, Debug, Serialize)]
 pub struct NetworkReport {
@@ -64,7 +101,7 @@ pub struct NetworkReport {
     /// ([`poresph_network::validity::caveats`]); empty when nothing.
     pub caveats: Vec<String>,
     /// Wall time per stage (s).
-    pub timing_s: BTreeMap<String, f64>,
+    pub timing_s: NetworkTiming,
 }
 
 /// Boundary convention, as echoed in every report.
@@ -186,7 +223,7 @@ impl NetworkReport {
             }
         }
         let _ = writeln!(s, "\n## Timing\n\n| stage | wall time (s) |\n|---|---|");
-        for (k, v) in &self.timing_s {
+        for (k, v) in self.timing_s.rows() {
             let _ = writeln!(s, "| {k} | {v:.3} |");
         }
         s
