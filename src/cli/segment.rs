@@ -6,7 +6,7 @@ use super::progress::Spinner;
 use super::Global;
 use crate::io::sidecar::{write_sidecar, Sidecar};
 use crate::io::tiff::{write_stack, Compression, WriteOptions};
-use crate::segment::denoise::Denoise;
+use crate::segment::denoise::{Denoise, DEFAULT_SIGMA};
 use crate::segment::edges::EdgeParams;
 use crate::segment::pipeline::{segment, Method, Params};
 use crate::segment::PoreIs;
@@ -53,20 +53,20 @@ pub struct Args {
     #[arg(allow_hyphen_values = true, long, value_name = "T")]
     pub threshold: Option<f64>,
     /// Which phase is pore (in X-ray CT, air-filled pores are dark).
-    #[arg(long, value_enum, default_value_t = PoreIs::Dark)]
+    #[arg(long, value_enum, default_value_t = Params::default().pore_is)]
     pub pore_is: PoreIs,
     /// Filter applied before thresholding and edge detection.
     #[arg(long, value_enum, default_value_t = DenoiseArg::None)]
     pub denoise: DenoiseArg,
     /// Gaussian standard deviation in voxels (with --denoise gaussian).
-    #[arg(allow_hyphen_values = true, long, default_value_t = 1.0, value_name = "VOXELS")]
+    #[arg(allow_hyphen_values = true, long, default_value_t = DEFAULT_SIGMA, value_name = "VOXELS")]
     pub sigma: f64,
     /// Detect pore walls with the Deriche edge detector and report their agreement with the
     /// threshold interface (precision/recall/F1 within --tolerance voxels).
     #[arg(long)]
     pub edges: bool,
     /// Deriche α in 1/voxel (smaller = more smoothing; filter width ≈ 2/α voxels).
-    #[arg(allow_hyphen_values = true, long, default_value_t = 1.0, value_name = "PER_VOXEL")]
+    #[arg(allow_hyphen_values = true, long, default_value_t = EdgeParams::default().alpha, value_name = "PER_VOXEL")]
     pub alpha: f64,
     /// Upper hysteresis threshold on |∇I| in intensity units per voxel (default: automatic, Otsu
     /// of the gradient maxima).
@@ -76,7 +76,7 @@ pub struct Args {
     #[arg(allow_hyphen_values = true, long, value_name = "GRAD")]
     pub edge_low: Option<f64>,
     /// Agreement tolerance in voxels (Chebyshev distance).
-    #[arg(long, default_value_t = 1, value_name = "VOXELS")]
+    #[arg(long, default_value_t = Params::default().tolerance_voxels, value_name = "VOXELS")]
     pub tolerance: usize,
     /// Write the wall voxels (u8, 1 = wall) as a TIFF stack; implies --edges.
     #[arg(long, value_name = "WALLS.tif")]

@@ -11,27 +11,43 @@ use crate::volume::Samples;
 use serde::Serialize;
 
 /// How the threshold is chosen.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Method {
-    /// Otsu's automatic threshold of the (denoised) histogram.
+    /// Otsu's automatic threshold of the (denoised) histogram. The default.
+    #[default]
     Otsu,
     /// A given threshold, in input intensity units.
     Fixed(f64),
 }
 
-/// Parameters of [`segment`].
+/// Parameters of [`segment`]. [`Default`]: Otsu, pores dark, no denoising, no walls, a
+/// 1-voxel agreement tolerance (the CLI's defaults are these).
 #[derive(Clone, Copy, Debug)]
 pub struct Params {
-    /// Threshold choice.
+    /// Threshold choice (default Otsu).
     pub method: Method,
-    /// Pore polarity.
+    /// Pore polarity (default dark: air-filled pores absorb least in X-ray CT).
     pub pore_is: PoreIs,
-    /// Filter applied before thresholding (and before edge detection).
+    /// Filter applied before thresholding (and before edge detection); default none.
     pub denoise: Denoise,
-    /// Detect Deriche walls when set (their `pore_is` is replaced by [`Params::pore_is`]).
+    /// Detect Deriche walls when set (their `pore_is` is replaced by [`Params::pore_is`]);
+    /// default none.
     pub edges: Option<EdgeParams>,
-    /// Tolerance of the agreement figures, voxels.
+    /// Tolerance of the agreement figures, voxels (Chebyshev; default 1: a wall voxel next to
+    /// the interface agrees).
     pub tolerance_voxels: usize,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            method: Method::default(),
+            pore_is: PoreIs::default(),
+            denoise: Denoise::default(),
+            edges: None,
+            tolerance_voxels: 1,
+        }
+    }
 }
 
 /// Everything [`segment`] produces.
