@@ -1,4 +1,10 @@
 //! PNG plots (plotters, bitmap backend, bundled DejaVu Sans so no system font is needed).
+//!
+//! Every plot follows the same rules: ticks read at a glance ([`tick_label`]: `10`, `0.4`,
+//! `1e-15`, never `1.000e1`), at most about six labels per axis so they never run together,
+//! both axes named with their unit by the caller, the legend in a strip below the plot (never
+//! over the data), and a dashed reference line at 1 where the y axis is a ratio
+//! ([`ratio_log_log_png`]).
 
 use plotters::prelude::*;
 use std::path::Path;
@@ -6,6 +12,13 @@ use std::sync::Once;
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
+
+/// Plot size in pixels (width, height of the chart; the legend strip is added below).
+const SIZE: (u32, u32) = (800, 500);
+/// Height of one legend row (px).
+const LEGEND_ROW: u32 = 24;
+/// Tick labels per axis, at most.
+const TICKS: usize = 6;
 
 fn register_font() {
     REGISTER.call_once(|| {
@@ -24,9 +37,45 @@ pub struct PlotError {
     pub message: String,
 }
 
-/// Histogram of `values` (already in the unit named by `x_label`) with `bins` equal bins,
-/// written as a 800×500 PNG. Non-finite values are skipped.
-pub fn histogram_png(path: &Path, title: &str, x_label: &str, values: &[f64], bins: usize) -> Result<(), PlotError> {
+/// A tick label: 0 as `0`; values from 1e-3 to below 1e5 in plain decimals with at most three
+/// significant digits and no trailing zeros (`10`, `0.4`, `2.25`); others in short scientific
+/// form (`1e-15`, `2.5e-12`, `3e6`).
+pub fn tick_label(v: f64) -> String {
+    fn trim(s: String) -> String {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    }
+    if v == 0.0 || !v.is_finite() {
+        return if v == 0.0 { "0".into() } else { v.to_string() };
+    }
+    let a = v.abs();
+    if (1e-3..1e5).contains(&a) {
+        let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
+        return trim(format!("{v:.decimals$}"));
+    }
+    let mut e = a.log10().floor() as i32;
+    let mut m = v / 10f64.powi(e);
+    if (m.abs() * 100.0).round() >= 1000.0 {
+        m /= 10.0;
+        e += 1;
+    }
+    format!("{}e{e}", trim(format!("{m:.2}")))
+}
+
+/// Histogram of `values` (already in the unit `x_label` names) with `bins` equal bins, written
+/// as a PNG; `y_label` names what is counted (e.g. `number of pores`). Non-finite values are
+/// skipped.
+pub fn histogram_png(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    values: &[f64],
+    bins: usize,
+) -> Result<(), PlotError> {
     register_font();
     let err = |e: &dyn std::fmt::Display| PlotError { path: path.display().to_string(), message: e.to_string() };
     let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
@@ -46,20 +95,23 @@ pub fn histogram_png(path: &Path, title: &str, x_label: &str, values: &[f64], bi
         counts[b] += 1;
     }
     let ymax = counts.iter().copied().max().unwrap_or(1).max(1);
-    let root = BitMapBackend::new(path, (800, 500)).into_drawing_area();
+    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 24))
         .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
         .build_cartesian_2d(lo..hi, 0u32..ymax + ymax / 10 + 1)
         .map_err(|e| err(&e))?;
     chart
         .configure_mesh()
         .x_desc(x_label)
-        .y_desc("count")
-        .x_label_formatter(&|x| format!("{x:.3e}"))
+        .y_desc(y_label)
+        .x_labels(TICKS)
+        .y_labels(TICKS)
+        .x_label_formatter(&|x| tick_label(*x))
+        .label_style(("sans-serif", 16))
         .draw()
         .map_err(|e| err(&e))?;
     chart
@@ -82,8 +134,30 @@ pub struct Series<'a> {
     pub line: bool,
 }
 
-/// Series on logarithmic x and y axes, written as a 800×500 PNG.
+/// Series on logarithmic x and y axes, written as a PNG with the legend below the plot.
 pub fn log_log_png(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<(), PlotError> {
+    log_log(path, title, (x_label, y_label), series, None)
+}
+
+/// [`log_log_png`] for a y axis that is a ratio (network over direct, model over exact): a
+/// dashed line at y = 1, always inside the axis range, marks agreement.
+pub fn ratio_log_log_png(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<(), PlotError> {
+    log_log(path, title, (x_label, y_label), series, Some(1.0))
+}
+
+fn log_log(
+    path: &Path,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    series: &[Series],
+    reference_y: Option<f64>,
+) -> Result<(), PlotError> {
     register_font();
     let err = |e: &dyn std::fmt::Display| PlotError { path: path.display().to_string(), message: e.to_string() };
     let ok = |&(x, y): &(f64, f64)| x.is_finite() && y.is_finite() && x > 0.0 && y > 0.0;
@@ -99,13 +173,16 @@ pub fn log_log_png(path: &Path, title: &str, x_label: &str, y_label: &str, serie
         }
     };
     let (x0, x1) = range(&mut all.iter().map(|p| p.0));
-    let (y0, y1) = range(&mut all.iter().map(|p| p.1));
-    let root = BitMapBackend::new(path, (800, 500)).into_drawing_area();
+    let (y0, y1) = range(&mut all.iter().map(|p| p.1).chain(reference_y));
+    let entries = series.len() + reference_y.is_some() as usize;
+    let legend_height = LEGEND_ROW * entries as u32 + 10;
+    let root = BitMapBackend::new(path, (SIZE.0, SIZE.1 + legend_height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
-    let mut chart = ChartBuilder::on(&root)
+    let (plot, legend) = root.split_vertically(SIZE.1);
+    let mut chart = ChartBuilder::on(&plot)
         .caption(title, ("sans-serif", 24))
         .margin(15)
-        .x_label_area_size(45)
+        .x_label_area_size(50)
         .y_label_area_size(70)
         .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
         .map_err(|e| err(&e))?;
@@ -113,21 +190,36 @@ pub fn log_log_png(path: &Path, title: &str, x_label: &str, y_label: &str, serie
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
-        .x_label_formatter(&|x| format!("{x:.2e}"))
-        .y_label_formatter(&|y| format!("{y:.2e}"))
+        .x_labels(TICKS)
+        .y_labels(TICKS)
+        .x_label_formatter(&|x| tick_label(*x))
+        .y_label_formatter(&|y| tick_label(*y))
+        .label_style(("sans-serif", 16))
         .draw()
         .map_err(|e| err(&e))?;
+    let row = |i: usize| 5 + (LEGEND_ROW as i32) * i as i32 + LEGEND_ROW as i32 / 2;
+    let text = |s: &str, i: usize| Text::new(s.to_string(), (95, row(i) - 9), ("sans-serif", 16));
+    if let Some(r) = reference_y {
+        let dashed = BLACK.mix(0.6).stroke_width(1);
+        chart.draw_series(DashedLineSeries::new([(x0, r), (x1, r)], 8, 6, dashed)).map_err(|e| err(&e))?;
+        legend.draw(&PathElement::new(vec![(60, row(0)), (72, row(0))], dashed)).map_err(|e| err(&e))?;
+        legend.draw(&PathElement::new(vec![(78, row(0)), (88, row(0))], dashed)).map_err(|e| err(&e))?;
+        legend.draw(&text(&format!("{} (agreement)", tick_label(r)), 0)).map_err(|e| err(&e))?;
+    }
+    let first = reference_y.is_some() as usize;
     for (i, s) in series.iter().enumerate() {
         let color = Palette99::pick(i).to_rgba();
         let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(ok).collect();
-        let drawn = if s.line {
-            chart.draw_series(LineSeries::new(pts, color.stroke_width(2))).map_err(|e| err(&e))?
+        let y = row(first + i);
+        if s.line {
+            chart.draw_series(LineSeries::new(pts, color.stroke_width(2))).map_err(|e| err(&e))?;
+            legend.draw(&PathElement::new(vec![(60, y), (88, y)], color.stroke_width(2))).map_err(|e| err(&e))?;
         } else {
-            chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, color.filled()))).map_err(|e| err(&e))?
-        };
-        drawn.label(s.label).legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+            chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, color.filled()))).map_err(|e| err(&e))?;
+            legend.draw(&Circle::new((74, y), 4, color.filled())).map_err(|e| err(&e))?;
+        }
+        legend.draw(&text(s.label, first + i)).map_err(|e| err(&e))?;
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
@@ -202,4 +294,45 @@ pub fn lines_png(
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_read_at_a_glance() {
+        let cases = [
+            (0.0, "0"),
+            (10.0, "10"),
+            (0.4, "0.4"),
+            (0.5, "0.5"),
+            (2.25, "2.25"),
+            (12.5, "12.5"),
+            (100.0, "100"),
+            (3179.0395, "3179"),
+            (1e-15, "1e-15"),
+            (2.5e-12, "2.5e-12"),
+            (9.999e-4, "1e-3"),
+            (3e6, "3e6"),
+            (-0.25, "-0.25"),
+        ];
+        for (v, want) in cases {
+            assert_eq!(tick_label(v), want, "{v}");
+        }
+    }
+
+    #[test]
+    fn plots_are_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let pts = [(0.4, 0.9), (0.6, 1.2), (0.9, 1.05)];
+        let s = [Series { label: "throats", points: &pts, line: false }];
+        ratio_log_log_png(&dir.path().join("r.png"), "ratio", "size ratio (1)", "network / direct (1)", &s).unwrap();
+        log_log_png(&dir.path().join("l.png"), "error", "time (s)", "error (1)", &s).unwrap();
+        histogram_png(&dir.path().join("h.png"), "radii", "radius (µm)", "number of pores", &[1.0, 2.0, 2.5], 5)
+            .unwrap();
+        for f in ["r.png", "l.png", "h.png"] {
+            assert!(std::fs::metadata(dir.path().join(f)).unwrap().len() > 1000, "{f}");
+        }
+    }
 }
