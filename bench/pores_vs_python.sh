@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Benchmark (not a test): `poresph pores` against scipy.ndimage.label and cc3d, 26-connectivity,
-# on a 512³ Gaussian-blob sample (φ = 0.3). Each tool runs ROUNDS times, alternating, under
-# /usr/bin/time -v; prints wall time and peak RSS per run and the medians.
+# Benchmark (not a test): `poresph pores` (both phases labeled and classified, JSON to a file)
+# against scipy.ndimage.label and cc3d (pore phase), 26-connectivity, on a 512³ Gaussian-blob
+# sample (φ = 0.3). Each tool runs ROUNDS times, alternating, under /usr/bin/time -v; prints wall
+# time and peak RSS per run and the medians.
 # Usage: bench/pores_vs_python.sh [SAMPLE_DIR] [ROUNDS]   (needs `cargo build --release` and the
 # venv described in bench/label_python.py; PYTHON overrides the interpreter.)
 set -euo pipefail
@@ -28,7 +29,7 @@ run() { # name, command...
   rm -f "$log" "$log.out"
 }
 for i in $(seq "$rounds"); do
-  run poresph "$bin" --quiet pores "$img" --phase pore --json /dev/null
+  run poresph "$bin" --quiet pores "$img" --json "$dir/pores.json"
   run scipy "$py" "$here/bench/label_python.py" "$img" scipy
   run cc3d "$py" "$here/bench/label_python.py" "$img" cc3d
 done
