@@ -235,7 +235,9 @@ fn refine_list_gives_the_network_error_against_the_extrapolated_reference() {
         assert!((levels[i] / k - 1.0).abs() < 1e-12, "level {i}: compare {:e} m², lbm {k:e} m²", levels[i]);
     }
     let limit = study["extrapolated"]["m2"].as_f64().unwrap();
-    assert_eq!(limit, lbm["convergence"]["x"]["extrapolated"]["m2"].as_f64().unwrap());
+    // The same extrapolation of the same levels, in m² here and in voxel² (then scaled) there.
+    let lbm_limit = lbm["convergence"]["x"]["extrapolated"]["m2"].as_f64().unwrap();
+    assert!((limit / lbm_limit - 1.0).abs() < 1e-12, "compare {limit:e} m², lbm {lbm_limit:e} m²");
     let err = a["network_error_extrapolated"].as_f64().unwrap();
     assert!((err - (a["network"]["m2"].as_f64().unwrap() / limit - 1.0)).abs() < 1e-12, "{err}");
     assert!(levels[0] > levels[1] && levels[1] > levels[2] && levels[2] > limit, "{levels:?} → {limit:e}");

@@ -18,6 +18,20 @@ pub enum LbmError {
         /// Fluid nodes of the lattice.
         nodes: usize,
     },
+    /// The levels of a refinement study are not strictly increasing within 1 ..= 8.
+    #[error("refinement levels {levels:?}: a study needs one or more strictly increasing levels of 1 to 8 nodes per voxel edge")]
+    InvalidRefinement {
+        /// The levels asked for.
+        levels: Vec<usize>,
+    },
+    /// The image refined to `nodes_per_voxel` lattice nodes per voxel edge does not fit in memory.
+    #[error("the lattice of {dims} × {nodes_per_voxel}³ nodes does not fit in memory")]
+    RefinedTooLarge {
+        /// Lattice nodes per voxel edge asked for.
+        nodes_per_voxel: usize,
+        /// The image's shape (voxels).
+        dims: poresph_network::grid::Dims,
+    },
     /// A population became NaN or infinite.
     #[error("the run diverged at step {step} (non-finite populations); lower the body force or raise tau")]
     Diverged {

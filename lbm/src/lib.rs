@@ -9,7 +9,7 @@
 //! array and streams it in place by the AA pattern; [`solver`] collides, runs to a steady
 //! state and reports k; [`inlet`] holds the faces normal to the flow (reservoirs or the
 //! mirror-periodic period) and the stopping rules; [`convergence`] extrapolates k from solves
-//! on several lattices.
+//! on several lattices and [`study`] runs them (the refinement study).
 #![warn(missing_docs)]
 // Loops `for k in 0..3` over several per-axis arrays at once read like the formulas.
 #![allow(clippy::needless_range_loop)]
@@ -21,8 +21,10 @@ pub mod inlet;
 pub mod lattice;
 pub mod solver;
 mod stream;
+pub mod study;
 
 pub use domain::Lateral;
 pub use error::LbmError;
 pub use inlet::{Inlet, Stop};
 pub use solver::{permeability, LbmParams, LbmResult, Progress};
+pub use study::{refinement_study, AxisStudy, Level, StudyEvent, StudyGap};

@@ -1,15 +1,15 @@
 //! `poresph lbm`: the permeability of a segmented image by a direct lattice Boltzmann Stokes
 //! solve, the reference a pore network is checked against where no exact answer exists.
 
-use super::common::{refined_lattice, FlowImageArgs, RefineArgs};
+use super::common::{FlowImageArgs, RefineArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
 use crate::export::vtk::{DataArray, ImageData};
-use crate::report::lbm::{LbmAxis, LbmConvergence, LbmImage, LbmLevel, LbmReport};
+use crate::report::lbm::{LbmAxis, LbmConvergence, LbmImage, LbmReport};
 use anyhow::Context;
-use poresph_lbm::{permeability, Inlet, Lateral, LbmParams, Stop};
-use poresph_network::grid::Axis;
+use poresph_lbm::study::level_params;
+use poresph_lbm::{refinement_study, Inlet, Lateral, LbmError, LbmParams, Stop, StudyEvent};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -57,8 +57,8 @@ pub struct Args {
     pub vtk: Option<PathBuf>,
 }
 
-/// Runs `poresph lbm`: every axis on every `--refine` level, coarsest first; the report's
-/// `permeability` is the finest level's.
+/// Runs `poresph lbm`: the library's refinement study ([`refinement_study`]) over every axis
+/// and `--refine` level; the report's `permeability` is the finest level's.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
     let levels = args.refine.levels()?;
@@ -69,68 +69,75 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let (image, h_image) = args.flow.read()?;
     timing.insert("load".to_string(), t0.elapsed().as_secs_f64());
     let finest = *levels.last().expect("clap gives --refine at least one value");
-    let params = |n: usize| LbmParams {
+    let params = LbmParams {
         tau: args.tau,
-        buffer: args.buffer * n,
+        buffer: args.buffer,
         lateral,
         inlet: args.inlet,
         stop: args.stop,
         tolerance: args.tolerance,
         max_steps: args.max_steps,
-        field: args.vtk.is_some() && n == finest,
+        field: args.vtk.is_some(),
         ..LbmParams::default()
     };
 
     let progress = Spinner::start(global, "building the lattice");
-    let mut perm = BTreeMap::new();
-    let mut studies: BTreeMap<Axis, Vec<LbmLevel>> = BTreeMap::new();
-    for &n in &levels {
-        let refined = refined_lattice(&image, n, path)?;
-        let mask = refined.as_ref().unwrap_or(&image);
-        // Lattice spacing (m) and lattice shape.
-        let h = h_image / n as f64;
-        let dims = mask.dims().zyx();
-        let on = if levels.len() > 1 { format!(" on {n} nodes per voxel edge") } else { String::new() };
-        for &axis in &axes {
-            let t = Instant::now();
-            progress.stage(format!("lattice Boltzmann along {axis}{on}: building the lattice"));
-            let mut run = permeability(mask, axis, &params(n), &mut |p| {
-                progress.stage(format!(
-                    "lattice Boltzmann along {axis}{on}: step {}, k = {:.4e} m², change {:.1e}",
-                    p.step,
-                    p.k_voxel2 * h * h,
-                    p.change
-                ));
-            })
-            .with_context(|| format!("{}: flow along {axis}{on}", path.display()))?;
-            let secs = t.elapsed().as_secs_f64();
-            *timing.entry(format!("solve_{axis}")).or_insert(0.0) += secs;
-            if !run.converged {
-                global.warn(&format!(
-                    "{}: flow along {axis}{on} not converged after {} steps (last change {:.1e}); raise --max-steps",
-                    path.display(),
-                    run.steps,
-                    run.change
-                ));
-            }
-            if let (Some(prefix), Some(field)) = (&args.vtk, run.field.take()) {
-                let path = PathBuf::from(format!("{}_{axis}.vti", prefix.display()));
-                flow_field_image(&field, dims, h)
-                    .write(&path)
-                    .with_context(|| format!("writing {}", path.display()))?;
-            }
-            let entry = LbmAxis::new(run, h, dims, secs);
-            studies.entry(axis).or_default().push(LbmLevel::new(n, entry.m2, &entry.run, secs));
-            perm.insert(axis, entry);
+    let on = |n: usize| if levels.len() > 1 { format!(" on {n} nodes per voxel edge") } else { String::new() };
+    // The solve under way, for the message of an error.
+    let mut at = None;
+    let studied = refinement_study(&image, &axes, &levels, &params, &mut |event| match event {
+        StudyEvent::Start { axis, nodes_per_voxel: n } => {
+            at = Some((axis, n));
+            progress.stage(format!("lattice Boltzmann along {axis}{}: building the lattice", on(n)));
         }
-    }
+        StudyEvent::Check { axis, nodes_per_voxel: n, progress: p } => {
+            let h = h_image / n as f64;
+            progress.stage(format!(
+                "lattice Boltzmann along {axis}{}: step {}, k = {:.4e} m², change {:.1e}",
+                on(n),
+                p.step,
+                p.k_voxel2 * h * h,
+                p.change
+            ));
+        }
+        StudyEvent::Done { axis, level } if !level.result.converged => global.warn(&format!(
+            "{}: flow along {axis}{} not converged after {} steps (last change {:.1e}); raise --max-steps",
+            path.display(),
+            on(level.nodes_per_voxel),
+            level.result.steps,
+            level.result.change
+        )),
+        StudyEvent::Done { .. } => {}
+    });
+    let studies = studied.map_err(|err| {
+        let what = match (&err, at) {
+            (LbmError::RefinedTooLarge { nodes_per_voxel: n, .. }, _) => format!("--refine {n}"),
+            (_, Some((axis, n))) => format!("flow along {axis}{}", on(n)),
+            (_, None) => "lattice Boltzmann".to_string(),
+        };
+        anyhow::Error::new(err).context(format!("{}: {what}", path.display()))
+    })?;
     drop(progress);
+
+    let h = h_image / finest as f64;
+    let dims = image.dims().zyx().map(|d| d * finest);
+    let mut perm = BTreeMap::new();
+    let mut convergence = BTreeMap::new();
+    for mut study in studies {
+        let axis = study.axis;
+        let secs: f64 = study.levels.iter().map(|l| l.time_s).sum();
+        timing.insert(format!("solve_{axis}"), secs);
+        if levels.len() > 1 {
+            convergence.insert(axis, LbmConvergence::of_study(&study, h_image));
+        }
+        let mut finest = study.levels.pop().expect("a study has every level asked for");
+        if let (Some(prefix), Some(field)) = (&args.vtk, finest.result.field.take()) {
+            let path = PathBuf::from(format!("{}_{axis}.vti", prefix.display()));
+            flow_field_image(&field, dims, h).write(&path).with_context(|| format!("writing {}", path.display()))?;
+        }
+        perm.insert(axis, LbmAxis::new(finest.result, h, dims, finest.time_s));
+    }
     timing.insert("total".to_string(), t0.elapsed().as_secs_f64());
-    let convergence = if levels.len() > 1 {
-        studies.into_iter().map(|(axis, l)| (axis, LbmConvergence::new(l))).collect()
-    } else {
-        BTreeMap::new()
-    };
     let report = LbmReport {
         version: env!("CARGO_PKG_VERSION").to_string(),
         image: LbmImage {
@@ -140,7 +147,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
             refine: finest,
             porosity: image.fraction_true(),
         },
-        lattice: params(finest),
+        lattice: level_params(&params, finest, finest),
         permeability: perm,
         convergence,
         timing_s: timing,

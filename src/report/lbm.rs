@@ -1,8 +1,9 @@
 //! The report of `poresph lbm`: the lattice Boltzmann permeability per axis with the run's
 //! settings and convergence, as JSON and as a text summary.
 
-use poresph_lbm::convergence::richardson;
-use poresph_lbm::{LbmParams, LbmResult};
+use poresph_lbm::convergence::Extrapolation;
+use poresph_lbm::study::extrapolate;
+use poresph_lbm::{AxisStudy, LbmParams, LbmResult, StudyGap};
 use poresph_network::grid::Axis;
 use poresph_network::permeability::millidarcy;
 use serde::Serialize;
@@ -108,17 +109,27 @@ pub struct LbmConvergence {
 }
 
 impl LbmConvergence {
-    /// The study of `levels` (coarsest first, N strictly increasing).
+    /// The study of `levels` (coarsest first, N strictly increasing), extrapolated by
+    /// [`extrapolate`].
     pub fn new(levels: Vec<LbmLevel>) -> Self {
-        let why_not = |s: String| LbmConvergence { levels: levels.clone(), extrapolated: None, why_not: Some(s) };
-        if levels.iter().any(|l| l.m2 <= 0.0) {
-            return why_not("no percolating path".into());
-        }
-        if let Some(l) = levels.iter().find(|l| !l.converged) {
-            return why_not(format!("the solve on {} nodes per voxel edge did not converge", l.refine));
-        }
-        let points: Vec<(usize, f64)> = levels.iter().map(|l| (l.refine, l.m2)).collect();
-        match richardson(&points) {
+        let points: Vec<(usize, f64, bool)> = levels.iter().map(|l| (l.refine, l.m2, l.converged)).collect();
+        Self::with(levels, extrapolate(&points))
+    }
+
+    /// The report of a library study on an image of voxel edge `h` (m).
+    pub fn of_study(study: &AxisStudy, h: f64) -> Self {
+        let h2 = h * h;
+        let levels = study
+            .levels
+            .iter()
+            .map(|l| LbmLevel::new(l.nodes_per_voxel, l.k_voxel2 * h2, &l.result, l.time_s))
+            .collect();
+        let extrapolation = study.extrapolation.clone().map(|e| Extrapolation { limit: e.limit * h2, ..e });
+        Self::with(levels, extrapolation)
+    }
+
+    fn with(levels: Vec<LbmLevel>, extrapolation: Result<Extrapolation, StudyGap>) -> Self {
+        match extrapolation {
             Ok(e) => LbmConvergence {
                 extrapolated: Some(LbmExtrapolated {
                     order: e.order,
@@ -129,7 +140,7 @@ impl LbmConvergence {
                 why_not: None,
                 levels,
             },
-            Err(e) => why_not(e.to_string()),
+            Err(gap) => LbmConvergence { levels, extrapolated: None, why_not: Some(gap.to_string()) },
         }
     }
 
