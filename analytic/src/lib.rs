@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod ade;
+pub mod voxel_section;
 
 /// Hagen–Poiseuille tube of radius `r` in a periodic box of cross-section `box_area`:
 /// k = π r⁴ / (8 A_box) along the tube axis (Q = π r⁴ G / (8 μ); k = Q μ / (G A_box)). Exact.

@@ -287,8 +287,16 @@ pub struct SizeClass {
 /// Per class of ρ (bounds 0, 0.3, 0.5, 0.7, 0.9, 1), and for all conduits together (the last
 /// entry, bounds [0, 1]); empty classes are left out.
 pub fn summarise(checks: &[ConduitCheck]) -> Vec<SizeClass> {
+    summarise_by(checks, |c| c.direct_g.map(|g| c.network_g / g))
+}
+
+/// As [`summarise`] for another per-conduit ratio (network over direct, `None` where it has no
+/// meaning), e.g. of the flows, network_q / direct_q; the result's `conductance_ratio` is then
+/// the flow-weighted geometric mean of that ratio.
+pub fn summarise_by(checks: &[ConduitCheck], ratio: impl Fn(&ConduitCheck) -> Option<f64>) -> Vec<SizeClass> {
     let bounds = [0.0, 0.3, 0.5, 0.7, 0.9, 1.0 + 1e-12];
-    let usable: Vec<(&ConduitCheck, f64)> = checks.iter().filter_map(|c| c.direct_g.map(|g| (c, g))).collect();
+    let usable: Vec<(&ConduitCheck, f64)> =
+        checks.iter().filter_map(|c| ratio(c).filter(|r| *r > 0.0 && r.is_finite()).map(|r| (c, r))).collect();
     let total: f64 = usable.iter().map(|(c, _)| c.direct_q.abs()).sum();
     let class = |lo: f64, hi: f64| {
         let members: Vec<_> = usable.iter().filter(|(c, _)| c.size_ratio >= lo && c.size_ratio < hi).collect();
@@ -297,9 +305,7 @@ pub fn summarise(checks: &[ConduitCheck]) -> Vec<SizeClass> {
             size_ratio: [lo, hi.min(1.0)],
             conduits: members.len(),
             flow_share: w / total,
-            conductance_ratio: (members.iter().map(|(c, g)| c.direct_q.abs() * (c.network_g / g).ln()).sum::<f64>()
-                / w)
-                .exp(),
+            conductance_ratio: (members.iter().map(|(c, r)| c.direct_q.abs() * r.ln()).sum::<f64>() / w).exp(),
         })
     };
     bounds.windows(2).filter_map(|b| class(b[0], b[1])).chain(class(0.0, bounds[5])).collect()

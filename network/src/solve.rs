@@ -139,7 +139,33 @@ pub fn solve_flow(
     dp: f64,
     params: &SolveParams,
 ) -> Result<FlowSolution, SolveFailure> {
-    let mut diag: Vec<f64> = (0..n).map(|i| g_in[i] + g_out[i]).collect();
+    let extra: Vec<f64> = (0..n).map(|i| g_in[i] + g_out[i]).collect();
+    let rhs: Vec<f64> = (0..n).map(|i| g_in[i] * dp).collect();
+    let (pressure, method) = solve_graph(n, edges, &extra, &rhs, params)?;
+    let q_in: f64 = (0..n).map(|i| g_in[i] * (dp - pressure[i])).sum();
+    let q_out: f64 = (0..n).map(|i| g_out[i] * pressure[i]).sum();
+    if !(q_in.is_finite() && q_out.is_finite()) || pressure.iter().any(|p| !p.is_finite()) {
+        return Err(SolveFailure::NonFinite);
+    }
+    let mut work: f64 = edges.iter().map(|&(i, j, g)| g * (pressure[i as usize] - pressure[j as usize]).powi(2)).sum();
+    work += (0..n).map(|i| g_in[i] * (dp - pressure[i]).powi(2) + g_out[i] * pressure[i].powi(2)).sum::<f64>();
+    let q = work / dp;
+    let flux_balance = if q > 0.0 { (q_in - q_out).abs() / q } else { f64::INFINITY };
+    Ok(FlowSolution { pressure, q, q_in, q_out, flux_balance, method })
+}
+
+/// Solves (L + diag(`extra`)) x = `rhs` for the weighted graph Laplacian L of `edges` (i, j,
+/// g_ij > 0) on `n` nodes: symmetric, positive definite when every connected cluster has some
+/// `extra` > 0. Scaled to a unit diagonal, then Cholesky up to [`SolveParams::direct_max`]
+/// unknowns (Jacobi-PCG above it or if the factorisation fails). Returns x and the method used.
+pub fn solve_graph(
+    n: usize,
+    edges: &[(u32, u32, f64)],
+    extra: &[f64],
+    rhs: &[f64],
+    params: &SolveParams,
+) -> Result<(Vec<f64>, SolveMethod), SolveFailure> {
+    let mut diag = extra.to_vec();
     for &(i, j, g) in edges {
         diag[i as usize] += g;
         diag[j as usize] += g;
@@ -148,7 +174,7 @@ pub fn solve_flow(
         return Err(SolveFailure::Unconnected { pore: i, diagonal: diag[i] });
     }
     let s: Vec<f64> = diag.iter().map(|d| 1.0 / d.sqrt()).collect();
-    let rhs: Vec<f64> = (0..n).map(|i| s[i] * g_in[i] * dp).collect();
+    let rhs: Vec<f64> = (0..n).map(|i| s[i] * rhs[i]).collect();
     let off: Vec<(usize, usize, f64)> =
         edges.iter().map(|&(i, j, g)| (i as usize, j as usize, -g * s[i as usize] * s[j as usize])).collect();
     let (y, method) = if n <= params.direct_max {
@@ -163,17 +189,7 @@ pub fn solve_flow(
         let (y, iterations) = pcg(n, &off, &rhs, params)?;
         (y, SolveMethod::JacobiPcg { iterations, cholesky_failed: None })
     };
-    let pressure: Vec<f64> = y.iter().zip(&s).map(|(y, s)| y * s).collect();
-    let q_in: f64 = (0..n).map(|i| g_in[i] * (dp - pressure[i])).sum();
-    let q_out: f64 = (0..n).map(|i| g_out[i] * pressure[i]).sum();
-    if !(q_in.is_finite() && q_out.is_finite()) || pressure.iter().any(|p| !p.is_finite()) {
-        return Err(SolveFailure::NonFinite);
-    }
-    let mut work: f64 = edges.iter().map(|&(i, j, g)| g * (pressure[i as usize] - pressure[j as usize]).powi(2)).sum();
-    work += (0..n).map(|i| g_in[i] * (dp - pressure[i]).powi(2) + g_out[i] * pressure[i].powi(2)).sum::<f64>();
-    let q = work / dp;
-    let flux_balance = if q > 0.0 { (q_in - q_out).abs() / q } else { f64::INFINITY };
-    Ok(FlowSolution { pressure, q, q_in, q_out, flux_balance, method })
+    Ok((y.iter().zip(&s).map(|(y, s)| y * s).collect(), method))
 }
 
 /// Scaled matrix (unit diagonal, off-diagonal `off`, both triangles implied) by Cholesky.

@@ -61,7 +61,8 @@ impl Default for SoundSpeed {
 }
 
 /// Steady-state criterion: the run is steady when the mean fluid velocity ū changes by less
-/// than `tolerance`·|ū| over a window of `window` seconds.
+/// than `tolerance`·|ū| over a window of `window` seconds (and, with `extrapolate`, the change
+/// still to come is below it too).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SteadyRule {
     /// Relative change of |ū| allowed over one window (default 1e-4).
@@ -69,11 +70,19 @@ pub struct SteadyRule {
     /// Window length (s). `None`: 0.05·L²/ν with L the sound-speed reference length, i.e. a
     /// twentieth of the viscous diffusion time across a pore.
     pub window: Option<f64>,
+    /// Test the change still to come instead: the last window's change Δ_n plus its geometric
+    /// continuation Δ_n r/(1 − r) (r = Δ_n/Δ_{n−1}; infinite when r ≥ 1) must be within the
+    /// tolerance, on two windows in a row. An exponential approach with a slow mode changes
+    /// little per window while far from its limit, and a run started close to steady state
+    /// changes little at first; this test stops neither early, and with it the window can be
+    /// short. Default false (the one-window test).
+    #[serde(default)]
+    pub extrapolate: bool,
 }
 
 impl Default for SteadyRule {
     fn default() -> Self {
-        SteadyRule { tolerance: 1e-4, window: None }
+        SteadyRule { tolerance: 1e-4, window: None, extrapolate: false }
     }
 }
 

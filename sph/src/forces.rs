@@ -11,8 +11,12 @@
 //! - transport-velocity shift (Adami 2013 eq. 13, background pressure p_b):
 //!   a_b = −(p_b/m) Σ_j (V_i² + V_j²) ∇_i W_ij.
 //!
-//! Wall neighbours enter every sum with their Adami pressure, density and extrapolated
-//! velocity (see [`crate::walls`]). Every particle gathers its own sum in a fixed neighbour
+//! Wall neighbours enter every sum with their Adami pressure and density, and in the viscous
+//! term either with their Adami extrapolated velocity (see [`crate::walls`]) or, where the
+//! scene gives its wall surface, by Morris's mirror (Morris, Fox & Zhu 1997 §2.3): the wall
+//! particle moves at −(d_j/d_i)(v_i − u_wall) + u_wall with d_i, d_j the distances of the two
+//! particles to the surface along their line, so v_i − v_j = β (v_i − u_wall) with
+//! β = min(β_max, 1 + d_j/d_i) ([`crate::wall_surface`]). Every particle gathers its own sum in a fixed neighbour
 //! order, so the result does not depend on the thread count; pairwise terms are antisymmetric,
 //! so fluid–fluid forces conserve momentum to round-off.
 
@@ -21,7 +25,7 @@ use rayon::prelude::*;
 use crate::config::ViscosityModel;
 use crate::kernel::shapes::Shape;
 use crate::kernel::{with_shape, Kernel};
-use crate::neighbours::NeighbourList;
+use crate::neighbours::{NeighbourList, PairValues};
 use crate::space::{norm2, MinImage, Space};
 
 /// Constants of the force evaluation.
@@ -105,7 +109,8 @@ impl<const D: usize> Me<D> {
 /// Adds the pair term of neighbour `o` to the sums of particle `me`. Pairs beyond the support
 /// (Verlet skin) add exact zeros, as the shapes vanish there; coincident particles have no pair
 /// direction and every term vanishes by symmetry (W'(0) = 0 for smooth kernels), so they are
-/// skipped (a branch that is never taken in practice). `G` selects the viscous factor;
+/// skipped (a branch that is never taken in practice). `beta` scales the viscous velocity
+/// difference: 1, or Morris's β of a wall pair ([`WallPass::beta`]). `G` selects the viscous factor;
 /// `SHIFT`: the transport-velocity shift is on (`prm.background_pressure` is `Some`); `WRAP` as
 /// in [`MinImage::delta_if`] (skin pairs given a wrong separation still add exact zeros).
 #[inline(always)]
@@ -113,6 +118,7 @@ fn pair<S: Shape, const D: usize, const G: u8, const SHIFT: bool, const WRAP: bo
     s: &mut Sums<D>,
     me: &Me<D>,
     o: &PairState<D>,
+    beta: f64,
     k: S,
     image: &MinImage<D>,
     prm: &ForceParams<D>,
@@ -131,7 +137,7 @@ fn pair<S: Shape, const D: usize, const G: u8, const SHIFT: bool, const WRAP: bo
         // (v_j − v_i)∇²W = −∇²W (v_i − v_j): the sign is in `me.visc`.
         _ => k.laplacian(r),
     };
-    let visc = me.visc * o.inv_rho * g;
+    let visc = me.visc * o.inv_rho * g * beta;
     for a in 0..D {
         s.acc[a] += pres * d[a] + visc * (me.v[a] - o.v[a]);
     }
@@ -152,7 +158,7 @@ pub(crate) fn accelerations<const D: usize>(
     acc: &mut [[f64; D]],
     shift: Option<&mut [[f64; D]]>,
     fluid: &[PairState<D>],
-    walls: Option<(&[PairState<D>], &NeighbourList)>,
+    walls: Option<WallPass<'_, D>>,
     nff: &NeighbourList,
     kernel: &Kernel,
     space: &Space<D>,
@@ -174,10 +180,22 @@ pub(crate) fn accelerations<const D: usize>(
     })
 }
 
+/// The wall side of the force pass.
+#[derive(Clone, Copy)]
+pub(crate) struct WallPass<'a, const D: usize> {
+    /// Packed wall states.
+    pub states: &'a [PairState<D>],
+    /// Wall neighbours of each fluid particle.
+    pub nfw: &'a NeighbourList,
+    /// Per fluid–wall pair, Morris's β (v_i − v_j = β (v_i − u_wall), the packed wall velocity
+    /// being u_wall); `None`: the Adami velocity is packed and β = 1.
+    pub beta: Option<&'a PairValues>,
+}
+
 /// What the force pass reads.
 struct PassInput<'a, const D: usize> {
     fluid: &'a [PairState<D>],
-    walls: Option<(&'a [PairState<D>], &'a NeighbourList)>,
+    walls: Option<WallPass<'a, D>>,
     nff: &'a NeighbourList,
     space: &'a Space<D>,
     prm: &'a ForceParams<D>,
@@ -199,11 +217,11 @@ impl<const D: usize> PassInput<'_, D> {
         let sum = |s: &mut Sums<D>, me: &Me<D>, list: &[u32], other: &[PairState<D>], wrap: bool| {
             if wrap {
                 for &j in list {
-                    pair::<S, D, G, SHIFT, true>(s, me, &other[j as usize], shape, &image, prm);
+                    pair::<S, D, G, SHIFT, true>(s, me, &other[j as usize], 1.0, shape, &image, prm);
                 }
             } else {
                 for &j in list {
-                    pair::<S, D, G, SHIFT, false>(s, me, &other[j as usize], shape, &image, prm);
+                    pair::<S, D, G, SHIFT, false>(s, me, &other[j as usize], 1.0, shape, &image, prm);
                 }
             }
         };
@@ -211,8 +229,15 @@ impl<const D: usize> PassInput<'_, D> {
             let mut s = Sums { acc: prm.body, shift: [0.0; D] };
             let me = Me::new(&self.fluid[i], prm);
             sum(&mut s, &me, self.nff.of(i), self.fluid, !image.interior(&me.x, reach));
-            if let Some((w, nfw)) = self.walls {
-                sum(&mut s, &me, nfw.of(i), w, true);
+            if let Some(w) = self.walls {
+                match w.beta {
+                    None => sum(&mut s, &me, w.nfw.of(i), w.states, true),
+                    Some(beta) => {
+                        for (&j, &b) in w.nfw.of(i).iter().zip(w.nfw.values_of(beta, i)) {
+                            pair::<S, D, G, SHIFT, true>(&mut s, &me, &w.states[j as usize], b, shape, &image, prm);
+                        }
+                    }
+                }
             }
             s
         };

@@ -47,6 +47,7 @@ pub mod solute;
 pub mod sound_speed;
 pub mod space;
 pub mod timestep;
+pub mod wall_surface;
 mod walls;
 
 pub use config::{Cfl, SimConfig, SoundSpeed, SteadyRule, StopRule, ViscosityModel};
@@ -57,3 +58,4 @@ pub use monitor::{DtLimit, RunSummary, StepStats};
 pub use particles::WallParticles;
 pub use simulation::Simulation;
 pub use solute::{Injection, InletBoundary, Solute, SoluteConfig};
+pub use wall_surface::WallSurface;

@@ -116,6 +116,42 @@ impl NeighbourList {
     pub fn pairs(&self) -> usize {
         self.chunks.iter().map(|c| c.idx.len()).sum()
     }
+
+    /// One value per pair, `f(i, j)` for every query i and neighbour j, laid out like the lists
+    /// (read back with [`NeighbourList::values_of`]); parallel over chunks, deterministic.
+    pub fn pair_values(&self, f: impl Fn(usize, usize) -> f64 + Sync) -> PairValues {
+        let chunks = self
+            .chunks
+            .par_iter()
+            .enumerate()
+            .map(|(c, ch)| {
+                let mut v = Vec::with_capacity(ch.idx.len());
+                for l in 0..ch.offsets.len().saturating_sub(1) {
+                    let i = (c << CHUNK_SHIFT) + l;
+                    for &j in &ch.idx[ch.offsets[l] as usize..ch.offsets[l + 1] as usize] {
+                        v.push(f(i, j as usize));
+                    }
+                }
+                v
+            })
+            .collect();
+        PairValues { chunks }
+    }
+
+    /// The values of query particle i's pairs in `values` (built by [`NeighbourList::pair_values`]
+    /// on these lists), in the order of [`NeighbourList::of`].
+    #[inline(always)]
+    pub fn values_of<'a>(&self, values: &'a PairValues, i: usize) -> &'a [f64] {
+        let ch = &self.chunks[i >> CHUNK_SHIFT];
+        let l = i & (CHUNK - 1);
+        &values.chunks[i >> CHUNK_SHIFT][ch.offsets[l] as usize..ch.offsets[l + 1] as usize]
+    }
+}
+
+/// One value per pair of a [`NeighbourList`], stored in its chunk layout.
+#[derive(Clone, Debug, Default)]
+pub struct PairValues {
+    chunks: Vec<Vec<f64>>,
 }
 
 #[cfg(test)]
@@ -168,6 +204,22 @@ mod tests {
             let t: Vec<[f64; 2]> = b.iter().map(|&(x, y)| [x, y]).collect();
             let s = Space { min: [0.0; 2], len: [1.0; 2], periodic: [false, true] };
             check(&q, &t, &s, r, false);
+        }
+    }
+
+    #[test]
+    fn pair_values_follow_the_lists() {
+        let p: Vec<[f64; 2]> =
+            (0..700).map(|i| [((i * 37) % 700) as f64 / 700.0, ((i * 91) % 700) as f64 / 700.0]).collect();
+        let s = Space { min: [0.0; 2], len: [1.0; 2], periodic: [true, true] };
+        let mut cells = CellList::new();
+        cells.build(&p, 0.06, &s);
+        let mut nl = NeighbourList::new();
+        nl.build(&p, &p, &cells, &s, Cutoff::Uniform(0.06), true);
+        let v = nl.pair_values(|i, j| (1000 * i + j) as f64);
+        for i in 0..p.len() {
+            let want: Vec<f64> = nl.of(i).iter().map(|&j| (1000 * i + j as usize) as f64).collect();
+            assert_eq!(nl.values_of(&v, i), &want[..]);
         }
     }
 

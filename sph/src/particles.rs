@@ -17,6 +17,11 @@ pub struct WallParticles<const D: usize> {
     pub positions: Vec<[f64; D]>,
     /// Wall surface velocity at each particle (m/s); `None`: walls at rest.
     pub velocities: Option<Vec<[f64; D]>>,
+    /// Mirror particles: per particle, the bit mask of the axes across whose symmetry plane it
+    /// stands for the reflected fluid (bit k: axis k; 0: a solid wall particle). `None`: every
+    /// particle is solid wall. A mirror particle takes the reflected extrapolated velocity (free
+    /// slip, no flow through the plane) instead of the no-slip one; see [`crate::walls`].
+    pub mirror: Option<Vec<u8>>,
 }
 
 /// Fluid particle arrays.
@@ -84,6 +89,11 @@ pub(crate) struct Walls<const D: usize> {
     pub pos: Vec<[f64; D]>,
     /// Wall surface velocity; `None`: at rest.
     pub surface_vel: Option<Vec<[f64; D]>>,
+    /// Mirror axes per particle (see [`WallParticles::mirror`]); `None`: all solid.
+    pub mirror: Option<Vec<u8>>,
+    /// With `mirror`: per particle the fluid slot it mirrors (`u32::MAX` for solid particles or
+    /// none found), found at every neighbour-list build.
+    pub partner: Option<Vec<u32>>,
     /// Extrapolated velocity used in the viscous term: 2·u_wall − ũ (Adami 2012 eq. 23).
     pub vel: Vec<[f64; D]>,
     pub rho: Vec<f64>,
@@ -96,6 +106,8 @@ impl<const D: usize> Walls<D> {
         Walls {
             pos: w.positions,
             surface_vel: w.velocities,
+            mirror: w.mirror,
+            partner: None,
             vel: vec![[0.0; D]; n],
             rho: vec![rho0; n],
             p: vec![0.0; n],

@@ -21,17 +21,19 @@ use crate::cells::CellList;
 use crate::config::SimConfig;
 use crate::density::{summation_density, Eos};
 use crate::error::SphError;
-use crate::forces::{accelerations, pack, ForceParams, PairState};
+use crate::forces::{accelerations, pack, ForceParams, PairState, WallPass};
 use crate::kernel::Kernel;
 use crate::monitor::{check, fluid_totals, DtLimit, FluidTotals, StepStats};
-use crate::neighbours::{Cutoff, NeighbourList};
+use crate::neighbours::{Cutoff, NeighbourList, PairValues};
 use crate::particles::{Fluid, WallParticles, Walls};
 use crate::solute::paths::Tracers;
 use crate::solute::{plume_moments, PlumeMoments, Solute, SoluteConfig};
 use crate::sound_speed;
 use crate::space::{norm2, Space};
 use crate::timestep::TimeStepLimits;
+use crate::wall_surface::{beta, WallSurface};
 use crate::walls::extrapolate;
+use std::sync::Arc;
 
 mod run;
 
@@ -45,6 +47,51 @@ struct WallSet<const D: usize> {
     nfw: NeighbourList,
     /// Packed wall states for the force pass.
     pack: Vec<PairState<D>>,
+    /// The solid surface for Morris's mirror, when the scene gives one.
+    surface: Option<Arc<dyn WallSurface<D>>>,
+    /// Morris's β per fluid–wall pair of `nfw` (with `surface`), at the last list build.
+    beta: Option<PairValues>,
+}
+
+/// For each mirror particle (the others get `u32::MAX`), the fluid slot nearest to its
+/// reflection across the symmetry planes of its mask: the fluid particle it mirrors.
+fn mirror_partners<const D: usize>(
+    walls: &Walls<D>,
+    fluid: &[[f64; D]],
+    cells: &CellList<D>,
+    space: &Space<D>,
+) -> Option<Vec<u32>> {
+    let mirror = walls.mirror.as_deref()?;
+    use rayon::prelude::*;
+    let image = space.min_image();
+    Some(
+        walls
+            .pos
+            .par_iter()
+            .zip(mirror.par_iter())
+            .map(|(x, &m)| {
+                if m == 0 {
+                    return u32::MAX;
+                }
+                let r: [f64; D] = std::array::from_fn(|k| {
+                    let (lo, hi) = (space.min[k], space.min[k] + space.len[k]);
+                    match (m & (1 << k) != 0, x[k] < lo) {
+                        (false, _) => x[k],
+                        (true, true) => 2.0 * lo - x[k],
+                        (true, false) => 2.0 * hi - x[k],
+                    }
+                });
+                let mut best = (f64::INFINITY, u32::MAX);
+                cells.for_each_near(&r, |j| {
+                    let d = norm2(&image.delta(&r, &fluid[j as usize]));
+                    if d < best.0 {
+                        best = (d, j);
+                    }
+                });
+                best.1
+            })
+            .collect(),
+    )
 }
 
 /// A weakly compressible SPH simulation in D = 2 or 3 dimensions.
@@ -199,7 +246,15 @@ impl<const D: usize> Simulation<D> {
             }
             let mut cells = CellList::new();
             cells.build(&w.pos, support * (1.0 + config.neighbour_skin), &space);
-            WallSet { walls: w, cells, nwf: NeighbourList::new(), nfw: NeighbourList::new(), pack: Vec::new() }
+            WallSet {
+                walls: w,
+                cells,
+                nwf: NeighbourList::new(),
+                nfw: NeighbourList::new(),
+                pack: Vec::new(),
+                surface: None,
+                beta: None,
+            }
         });
 
         let sim_vol0 = config.dx.powi(D as i32);
@@ -256,6 +311,19 @@ impl<const D: usize> Simulation<D> {
         Ok(sim)
     }
 
+    /// Gives the walls their solid surface: the viscous term then uses Morris's mirror at that
+    /// surface ([`crate::wall_surface`]) instead of the Adami extrapolated velocity (pressure
+    /// and density stay Adami's), for every solid wall particle; mirror particles keep their
+    /// reflected velocity. Lists and forces are rebuilt at once. No effect without walls.
+    pub fn with_wall_surface(mut self, surface: Arc<dyn WallSurface<D>>) -> Self {
+        if let Some(ws) = self.walls.as_mut() {
+            ws.surface = Some(surface);
+            self.list_pos.clear();
+            self.evaluate();
+        }
+        self
+    }
+
     /// Stage 4 of the step: neighbour lists (rebuilt only when needed), density, walls, forces
     /// at the current positions and `vel_eval` velocities.
     fn evaluate(&mut self) {
@@ -274,7 +342,17 @@ impl<const D: usize> Simulation<D> {
             self.eos,
         );
         if let Some(ws) = self.walls.as_mut() {
-            extrapolate(&mut ws.walls, &ws.nwf, &self.fluid, &self.kernel, &self.space, &self.forces.body, self.eos);
+            let mirror_no_slip = ws.surface.is_some();
+            extrapolate(
+                &mut ws.walls,
+                &ws.nwf,
+                &self.fluid,
+                &self.kernel,
+                &self.space,
+                &self.forces.body,
+                self.eos,
+                mirror_no_slip,
+            );
         }
         let f = &self.fluid;
         pack(&f.pos, &f.vel_eval, &f.rho, &f.p, &mut self.fluid_pack);
@@ -286,7 +364,7 @@ impl<const D: usize> Simulation<D> {
             &mut self.fluid.acc,
             self.fluid.shift.as_deref_mut(),
             &self.fluid_pack,
-            self.walls.as_ref().map(|w| (&w.pack[..], &w.nfw)),
+            self.walls.as_ref().map(|w| WallPass { states: &w.pack[..], nfw: &w.nfw, beta: w.beta.as_ref() }),
             &self.nff,
             &self.kernel,
             &self.space,
@@ -329,6 +407,19 @@ impl<const D: usize> Simulation<D> {
         if let Some(ws) = self.walls.as_mut() {
             ws.nfw.build(&self.fluid.pos, &ws.walls.pos, &ws.cells, &self.space, cut, false);
             ws.nwf.build(&ws.walls.pos, &self.fluid.pos, &self.cells, &self.space, cut, false);
+            ws.walls.partner = mirror_partners(&ws.walls, &self.fluid.pos, &self.cells, &self.space);
+            if let Some(surface) = &ws.surface {
+                let image = self.space.min_image();
+                let (fluid, walls, mirror) = (&self.fluid.pos, &ws.walls.pos, ws.walls.mirror.as_deref());
+                ws.beta = Some(ws.nfw.pair_values(|i, j| {
+                    if mirror.is_some_and(|m| m[j] != 0) {
+                        return 1.0;
+                    }
+                    let d = image.delta(&walls[j], &fluid[i]);
+                    let wall: [f64; D] = std::array::from_fn(|k| fluid[i][k] + d[k]);
+                    beta(surface.entry(fluid[i], wall))
+                }));
+            }
         }
         self.list_pos.clone_from(&self.fluid.pos);
     }

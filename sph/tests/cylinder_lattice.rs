@@ -40,7 +40,7 @@ fn cylinder_cell(sound: SoundSpeed) -> Simulation<2> {
         sound_speed: sound,
         ..Default::default()
     };
-    Simulation::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None })).unwrap()
+    Simulation::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None, mirror: None })).unwrap()
 }
 
 /// At 20 particles per cell the cylinder (radius 5 Δx) is a staircase of lattice sites whose

@@ -45,7 +45,9 @@ fn poiseuille<const D: usize>(kernel: KernelKind, h_over_dx: f64) -> Outcome {
             w.iter().map(|p| std::array::from_fn(|k| p[k])).collect(),
         )
     };
-    let mut sim = Simulation::<D>::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None })).unwrap();
+    let mut sim =
+        Simulation::<D>::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None, mirror: None }))
+            .unwrap();
     let peak = F * L * L / (8.0 * NU);
     let mut transient = Vec::new();
     for t in [0.02, 0.05, 0.1] {

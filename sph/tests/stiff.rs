@@ -25,7 +25,7 @@ fn channel(n: usize, nu_scale: f64, f: f64, sound: Option<f64>) -> Simulation<2>
         cfg.sound_speed = SoundSpeed::Fixed(c);
     }
     let (fluid, walls, _) = plates_2d(n, nx, 3, cfg.dx);
-    Simulation::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None })).unwrap()
+    Simulation::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None, mirror: None })).unwrap()
 }
 
 fn assert_finite(sim: &Simulation<2>) {
@@ -236,7 +236,7 @@ fn nan_stop_rule_is_refused_not_run_for_ever() {
             StopRule {
                 end_time: None,
                 max_steps: None,
-                steady: Some(SteadyRule { tolerance: f64::NAN, window: None }),
+                steady: Some(SteadyRule { tolerance: f64::NAN, window: None, extrapolate: false }),
             },
             "stop.steady.tolerance",
         ),

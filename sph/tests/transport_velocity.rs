@@ -84,7 +84,8 @@ fn transport_velocity_keeps_poiseuille_within_1_percent() {
         ..morris_config(2, n, nx, 1)
     };
     let (fluid, walls, _) = plates_2d(n, nx, 3, cfg.dx);
-    let mut sim = Simulation::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None })).unwrap();
+    let mut sim =
+        Simulation::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None, mirror: None })).unwrap();
     let s =
         sim.run(StopRule { end_time: Some(3.0), max_steps: None, steady: Some(Default::default()) }, |_| {}).unwrap();
     let (f, nu, l) = (1e-4, 1e-6, 1e-3);

@@ -54,7 +54,9 @@ fn tube_3d_matches_hagen_poiseuille() {
         sound_speed: SoundSpeed::Auto { reference_length: Some(2.0 * radius), reference_velocity: None },
         ..Default::default()
     };
-    let mut sim = Simulation::<3>::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None })).unwrap();
+    let mut sim =
+        Simulation::<3>::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None, mirror: None }))
+            .unwrap();
     let s =
         sim.run(StopRule { end_time: Some(5.0), max_steps: None, steady: Some(Default::default()) }, |_| {}).unwrap();
     assert!(s.steady, "not steady by {} s", s.time);

@@ -198,7 +198,7 @@ pub fn layout<const D: usize>(spec: &SceneSpec, support_in_spacings: f64) -> Res
             (Box::new(array), k)
         }
     };
-    let space = PoreSpace { domain: domain.clone(), geometry: geometry.as_ref() };
+    let space = PoreSpace::new(domain.clone(), geometry.as_ref());
     let seeding = seed(&space, spacing, support_in_spacings * spacing)?;
     let wall_velocities =
         spec.geometry.has_moving_wall().then(|| plate_wall_velocities(&spec.geometry, &seeding, centre[1])).flatten();

@@ -7,6 +7,11 @@
 //! some fluid node lies within `layers · Δx` of it (Euclidean, minimum image on periodic axes),
 //! i.e. within the kernel support rounded up to whole layers. Solid deeper than that gets no
 //! particles, and a scene whose pore space touches no solid gets `walls: None`.
+//!
+//! Beyond a mirror face ([`PoreSpace::mirror`]) the lattice continues the same way, and a node
+//! there stands for its reflection: a wall particle where the reflection is solid, a *mirror*
+//! particle where it is fluid (`wall_mirror` holds the axes it mirrors, for the free-slip rule of
+//! the solver's wall treatment). No fluid particle is seeded beyond a face.
 
 use super::geometry::PoreSpace;
 use rayon::prelude::*;
@@ -22,6 +27,9 @@ pub struct Seeding<const D: usize> {
     pub fluid: Vec<[f64; D]>,
     /// Wall particle positions (m); `None` when no solid is within reach of the fluid.
     pub walls: Option<Vec<[f64; D]>>,
+    /// Per wall particle, the bit mask of the mirror axes across which it stands for fluid
+    /// (bit k: axis k; 0: a solid wall particle); `None` when every wall particle is solid.
+    pub wall_mirror: Option<Vec<u8>>,
     /// Lattice nodes inside the box (fluid + solid), for the lattice porosity.
     pub box_nodes: usize,
 }
@@ -109,8 +117,21 @@ pub fn seed<const D: usize>(space: &PoreSpace<'_, D>, spacing: f64, support: f64
     let position = |c: [usize; D]| -> [f64; D] {
         std::array::from_fn(|i| domain.min[i] + (c[i] as f64 - pad[i] as f64 + 0.5) * spacing)
     };
-    let solid: Vec<bool> = (0..nodes).into_par_iter().map(|k| space.is_solid(position(coords(k)))).collect();
-    let fluid: Vec<[f64; D]> = (0..nodes).into_par_iter().filter(|&k| !solid[k]).map(|k| position(coords(k))).collect();
+    // Per node: fluid inside the box, a node beyond mirror faces whose reflection is fluid, or
+    // solid.
+    let kind: Vec<NodeKind> = (0..nodes)
+        .into_par_iter()
+        .map(|k| {
+            let p = position(coords(k));
+            match (space.is_solid(p), space.reflect(p).1) {
+                (true, _) => NodeKind::Solid,
+                (false, 0) => NodeKind::Fluid,
+                (false, mask) => NodeKind::Mirror(mask),
+            }
+        })
+        .collect();
+    let fluid: Vec<[f64; D]> =
+        (0..nodes).into_par_iter().filter(|&k| kind[k] == NodeKind::Fluid).map(|k| position(coords(k))).collect();
     if fluid.is_empty() {
         return Err(SeedError::NoFluid { spacing });
     }
@@ -130,18 +151,32 @@ pub fn seed<const D: usize>(space: &PoreSpace<'_, D>, spacing: f64, support: f64
                 }
                 index += x as usize * strides[i];
             }
-            !solid[index]
+            kind[index] == NodeKind::Fluid
         })
     };
-    let walls: Vec<[f64; D]> =
-        (0..nodes).into_par_iter().filter(|&k| solid[k] && touches_fluid(k)).map(|k| position(coords(k))).collect();
+    let (walls, mirror): (Vec<[f64; D]>, Vec<u8>) = (0..nodes)
+        .into_par_iter()
+        .filter(|&k| kind[k] != NodeKind::Fluid && touches_fluid(k))
+        .map(|k| (position(coords(k)), if let NodeKind::Mirror(m) = kind[k] { m } else { 0 }))
+        .unzip();
+    let any_mirror = mirror.iter().any(|&m| m != 0);
     Ok(Seeding {
         spacing,
         wall_layers: layers,
         fluid,
+        wall_mirror: any_mirror.then_some(mirror),
         walls: (!walls.is_empty()).then_some(walls),
         box_nodes: inner.iter().product(),
     })
+}
+
+/// What a lattice node is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum NodeKind {
+    Fluid,
+    Solid,
+    /// Beyond the mirror faces of the axes in the mask, standing for fluid.
+    Mirror(u8),
 }
 
 /// Non-zero integer offsets with |o| <= layers.
@@ -172,7 +207,7 @@ mod tests {
     use crate::Domain;
 
     fn space<'a, const D: usize>(size: [f64; D], periodic: [bool; D], g: &'a dyn Occupancy<D>) -> PoreSpace<'a, D> {
-        PoreSpace { domain: Domain::new(size, periodic).unwrap(), geometry: g }
+        PoreSpace::new(Domain::new(size, periodic).unwrap(), g)
     }
 
     #[test]

@@ -59,7 +59,11 @@ pub fn stop_rule(spec: &SceneSpec) -> StopRule {
     StopRule {
         end_time: spec.run.max_time,
         max_steps,
-        steady: spec.run.stop_at_steady.then_some(SteadyRule { tolerance: spec.run.steady_tolerance, window: None }),
+        steady: spec.run.stop_at_steady.then_some(SteadyRule {
+            tolerance: spec.run.steady_tolerance,
+            window: None,
+            extrapolate: false,
+        }),
     }
 }
 
@@ -78,11 +82,11 @@ pub fn prepare<const D: usize>(spec: &SceneSpec) -> Result<Prepared<D>, SceneErr
     let config = sim_config(spec);
     let support = config.kernel.support_radius(config.h_over_dx);
     let layout = layout::<D>(spec, support)?;
-    let walls = layout
-        .seeding
-        .walls
-        .clone()
-        .map(|positions| WallParticles { positions, velocities: layout.wall_velocities.clone() });
+    let walls = layout.seeding.walls.clone().map(|positions| WallParticles {
+        positions,
+        velocities: layout.wall_velocities.clone(),
+        mirror: layout.seeding.wall_mirror.clone(),
+    });
     let simulation = Simulation::<D>::new(config, layout.seeding.fluid.clone(), walls)?;
     Ok(Prepared { layout, simulation })
 }

@@ -49,7 +49,7 @@ impl<const D: usize> Simulation<D> {
     ) -> Result<RunSummary<D>, SphError> {
         let mut detector = stop.steady.map(|s| {
             let window = s.window.unwrap_or(0.05 * self.reference_length * self.reference_length / self.nu);
-            SteadyDetector::new(s.tolerance, window, self.time)
+            SteadyDetector::new(s.tolerance, window, s.extrapolate, self.time)
         });
         let (mut steps, mut warn_steps, mut max_dev, mut steady) = (0u64, 0u64, self.totals.dev, false);
         loop {

@@ -58,7 +58,7 @@ pub fn plates_domain(dim: usize, n_across: usize, n_along: usize, n_depth: usize
 /// Walls with a velocity for the plates flagged `moving`.
 pub fn moving_walls<const D: usize>(pos: Vec<[f64; D]>, moving: &[bool], u: [f64; D]) -> WallParticles<D> {
     let velocities = Some(moving.iter().map(|&m| if m { u } else { [0.0; D] }).collect());
-    WallParticles { positions: pos, velocities }
+    WallParticles { positions: pos, velocities, mirror: None }
 }
 
 /// Morris, Fox & Zhu 1997 eq. 21: body-force driven flow between plates at y = 0 and y = L,
