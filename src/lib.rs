@@ -6,8 +6,10 @@
 
 pub mod breakthrough;
 pub mod cli;
+pub mod comparison;
 pub mod export;
 pub mod generate;
+pub mod hybrid;
 pub mod io;
 pub mod report;
 pub mod segment;

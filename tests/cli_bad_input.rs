@@ -293,10 +293,13 @@ fn compare_refuses_bad_direct_solve_settings() {
     let dir = tempfile::tempdir().unwrap();
     let channel = common::write_sample(dir.path(), "channel", [3, 3, 6], Some(1e-6), |z, y, _| z == 1 && y == 1);
     fails(
-        &["compare", s(&channel), "--axis", "x", "--tolerance", "-1"],
+        &["compare", s(&channel), "--axis", "x", "--models", "network,lbm", "--tolerance", "-1"],
         &["channel.raw", "tolerance must be finite and > 0, got -1"],
     );
-    fails(&["compare", s(&channel), "--axis", "x", "--max-steps", "0"], &["channel.raw", "max_steps"]);
+    fails(
+        &["compare", s(&channel), "--axis", "x", "--models", "lbm", "--max-steps", "0"],
+        &["channel.raw", "max_steps"],
+    );
     fails(
         &["compare", s(&channel), "--conductance", "poiseuille"],
         &["--conductance", "unknown conductance model 'poiseuille'"],

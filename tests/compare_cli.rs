@@ -1,6 +1,8 @@
-//! End-to-end `poresph compare`: the network and the direct solve side by side on an
-//! hourglass channel (two pores, one throat), where every unit of flow must pass the one
-//! throat — so the throat-by-throat check has exact answers to meet.
+//! End-to-end `poresph compare`: the models side by side on one image under one set of
+//! boundary conditions. The hourglass channel (two pores, one throat) has exact answers for the
+//! throat-by-throat check: every unit of flow must pass the one throat. The hourglass and the
+//! straight duct are mirror-symmetric along the flow, so their mirror-periodic direct solve is
+//! the plain periodic one `poresph lbm --buffer 0` runs.
 
 mod common;
 
@@ -19,6 +21,30 @@ fn compare(args: &[&str]) -> std::process::Output {
     Command::cargo_bin("poresph").unwrap().arg("compare").args(args).arg("--quiet").output().unwrap()
 }
 
+fn lbm_periodic(raw: &str, refine: &str) -> serde_json::Value {
+    let out = Command::cargo_bin("poresph")
+        .unwrap()
+        .args([
+            "lbm",
+            raw,
+            "--axis",
+            "x",
+            "--buffer",
+            "0",
+            "--refine",
+            refine,
+            "--tolerance",
+            "1e-5",
+            "--json",
+            "-",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 fn column(header: &str, name: &str) -> usize {
     header.split(',').position(|c| c == name).unwrap_or_else(|| panic!("no column {name} in {header}"))
 }
@@ -34,6 +60,8 @@ fn hourglass_throat_carries_the_whole_flow_in_both_models() {
         raw.to_str().unwrap(),
         "--axis",
         "x",
+        "--models",
+        "network,lbm",
         "--json",
         "-",
         "--csv",
@@ -43,23 +71,30 @@ fn hourglass_throat_carries_the_whole_flow_in_both_models() {
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!((v["pores"].as_u64(), v["throats"].as_u64()), (Some(2), Some(1)));
     let x = &v["axes"]["x"];
     assert_eq!(x["percolating"], true);
-    assert_eq!(x["direct"]["converged"], true);
-    let (kn, kd) = (x["network"]["m2"].as_f64().unwrap(), x["direct"]["m2"].as_f64().unwrap());
+    let (network, lbm) = (&x["models"]["network"], &x["models"]["lbm"]);
+    assert!(x["models"]["sph"].is_null(), "not asked for");
+    assert_eq!(lbm["levels"][0]["converged"], true);
+    let (kn, kd) = (network["m2"].as_f64().unwrap(), lbm["m2"].as_f64().unwrap());
+    // One lattice: the reference is that solve, not shown converged, and says so.
+    assert_eq!(x["reference"]["source"], "lbm-finest");
+    assert_eq!(x["reference"]["m2"].as_f64().unwrap(), kd);
+    assert!(v["caveats"].as_array().unwrap().iter().any(|c| c.as_str().unwrap().contains("not shown converged")));
     // The error is reported as computed from the two k (the physics bound on it is
     // tests/network_vs_lbm.rs' job).
-    assert!((x["network_error"].as_f64().unwrap() - (kn / kd - 1.0)).abs() < 1e-12);
-    assert!(x["network"]["time_s"].as_f64().unwrap() >= v["extraction_time_s"].as_f64().unwrap());
-    let history = x["direct"]["history"].as_array().unwrap();
+    assert!((network["error"].as_f64().unwrap() - (kn / kd - 1.0)).abs() < 1e-12);
+    assert!(network["wall_s"].as_f64().unwrap() > 0.0 && lbm["wall_s"].as_f64().unwrap() > 0.0);
+    let history = lbm["history"].as_array().unwrap();
     assert_eq!(history.last().unwrap()["m2"].as_f64().unwrap(), kd);
-    assert_eq!(x["throats"]["compared"], 1);
-    assert_eq!(x["throats"]["without_resolved_conductance"], 0);
+    let t = &lbm["throats"];
+    assert_eq!((t["compared"].as_u64(), t["face_contacts"].as_u64()), (Some(1), Some(2)));
+    assert_eq!(t["without_resolved_conductance"], 0);
+    // The direct field's pores balance: all the flow enters, passes the throat and leaves
+    // (interface fluxes from voxel-mean velocities: 0.5 %).
+    assert!(t["mass_balance"]["max_imbalance"].as_f64().unwrap() < 5e-3, "{t}");
 
-    assert_eq!(x["throats"]["face_contacts"], 2);
-
-    let table = std::fs::read_to_string(dir.path().join("cmp_x_throats.csv")).unwrap();
+    let table = std::fs::read_to_string(dir.path().join("cmp_x_lbm_throats.csv")).unwrap();
     let mut lines = table.lines();
     let header = lines.next().unwrap();
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
@@ -67,10 +102,10 @@ fn hourglass_throat_carries_the_whole_flow_in_both_models() {
     assert_eq!(kinds, ["throat", "inlet", "outlet"], "{table}");
     let value = |row: &[&str], name: &str| -> f64 { row[column(header, name)].parse().unwrap() };
     // All the flow passes the throat and each face contact. In the network that is its mass
-    // balance (round-off, then the CSV's 7 significant digits: 1e-6). In the direct solve the interface flux (mean of
-    // the two voxels' velocities on each face) and the face layer's flux equal the flux
-    // through any cross-section at steady state; 0.5 % allows for the unconverged remainder
-    // (tolerance 1e-5 on k) and the f32 field.
+    // balance (round-off, then the CSV's 7 significant digits: 1e-6). In the direct solve the
+    // interface flux (mean of the two voxels' velocities on each face) and the face layer's flux
+    // equal the flux through any cross-section at steady state; 0.5 % allows for the unconverged
+    // remainder (tolerance 1e-5 on k) and the f32 field.
     for row in &rows {
         assert!((value(row, "network_flow_fraction") - 1.0).abs() < 1e-6, "{table}");
         assert!((value(row, "direct_flow_fraction") - 1.0).abs() < 5e-3, "{table}");
@@ -85,10 +120,15 @@ fn hourglass_throat_carries_the_whole_flow_in_both_models() {
     // sample (to the CSV's 7 significant digits).
     let total: f64 = rows.iter().map(|r| value(r, "network_dp_fraction")).sum();
     assert!((total - 1.0).abs() < 1e-6, "{table}");
+    // The hourglass is symmetric along x: its mirror-periodic solve is the periodic one of
+    // `poresph lbm --buffer 0` (two periods against one, converged to 1e-5: 1e-4).
+    let periodic = lbm_periodic(raw.to_str().unwrap(), "1");
+    let kp = periodic["permeability"]["x"]["m2"].as_f64().unwrap();
+    assert!((kd / kp - 1.0).abs() < 1e-4, "compare {kd:e} m², lbm --buffer 0 {kp:e} m²");
 
     let page = std::fs::read_to_string(&md).unwrap();
-    assert!(page.contains("| x |"), "{page}");
-    for png in ["cmp_x_error_vs_time.png", "cmp_x_throat_conductance.png"] {
+    assert!(page.contains("| x | lattice Boltzmann |"), "{page}");
+    for png in ["cmp_x_error_vs_time.png", "cmp_x_lbm_throat_conductance.png"] {
         let bytes = std::fs::read(dir.path().join(png)).unwrap();
         assert_eq!(&bytes[1..4], b"PNG", "{png}");
         assert!(page.contains(png));
@@ -102,7 +142,7 @@ fn text_summary_has_units_and_a_sealed_axis_is_reported() {
     let out = compare(&[raw.to_str().unwrap(), "--axis", "y"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("y: not percolating (k = 0 m² in both models)"), "{text}");
+    assert!(text.contains("y: not percolating (k = 0 m²)"), "{text}");
 }
 
 #[test]
@@ -115,133 +155,116 @@ fn missing_voxel_size_is_refused() {
     assert!(err.contains("no voxel size") && err.contains("hourglass.raw"), "{err}");
 }
 
-/// `--refine 2`: the direct solve runs on 2³ nodes per voxel and its field is averaged back
-/// onto the voxels. Its k must be the one `poresph lbm --refine 2` finds on the same lattice
-/// (same settings, same threads: the same run, to round-off), the network must be the
-/// image's own, and the averaged field must still carry the whole flow through the throat
-/// and each face contact: a voxel's mean velocity is the flux through its layer averaged over
-/// the layer's node planes (0.5 %, as above).
+/// `--refine 1,2,3`: a convergence study of the direct solve. Each level's k must be the one
+/// `poresph lbm --buffer 0 --refine 1,2,3` finds (a straight duct is uniform along the flow, so
+/// the mirrored and the plain periodic lattices evolve alike: to round-off), the extrapolation
+/// becomes the reference and every model's error is computed against it. A duct two voxels
+/// wide, the thinnest channel, where the levels differ by 10 %.
 #[test]
-fn refine_checks_the_network_against_a_finer_direct_solve() {
-    let dir = tempfile::tempdir().unwrap();
-    let h = 1e-6;
-    let raw = write_sample(dir.path(), "hourglass", [20, 20, 48], Some(h), hourglass);
-    let prefix = dir.path().join("fine");
-    let json = dir.path().join("cmp.json");
-    let run = |refine: &str| -> (serde_json::Value, String) {
-        let out = compare(&[
-            raw.to_str().unwrap(),
-            "--axis",
-            "x",
-            "--refine",
-            refine,
-            "--json",
-            json.to_str().unwrap(),
-            "--csv",
-            prefix.to_str().unwrap(),
-        ]);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        (
-            serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap(),
-            String::from_utf8_lossy(&out.stdout).into_owned(),
-        )
-    };
-    let ((coarse, coarse_text), (fine, fine_text)) = (run("1"), run("2"));
-    // The text summary says when the reference was refined.
-    assert!(fine_text.contains("lattice Boltzmann on 2 nodes per voxel edge"), "{fine_text}");
-    assert!(!coarse_text.contains("nodes per voxel edge"), "{coarse_text}");
-    assert_eq!(fine["image"]["refine"], 2);
-    assert_eq!(fine["image"]["dims"], serde_json::json!([20, 20, 48]));
-    assert_eq!(fine["axes"]["x"]["network"]["m2"], coarse["axes"]["x"]["network"]["m2"]);
-    let kd = fine["axes"]["x"]["direct"]["m2"].as_f64().unwrap();
-    let out = Command::cargo_bin("poresph")
-        .unwrap()
-        .args([
-            "lbm",
-            raw.to_str().unwrap(),
-            "--axis",
-            "x",
-            "--refine",
-            "2",
-            "--tolerance",
-            "1e-5",
-            "--json",
-            "-",
-            "--quiet",
-        ])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let lbm: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let kl = lbm["permeability"]["x"]["m2"].as_f64().unwrap();
-    assert!((kd / kl - 1.0).abs() < 1e-12, "compare {kd:e} m², lbm {kl:e} m²");
-    let kc = coarse["axes"]["x"]["direct"]["m2"].as_f64().unwrap();
-    eprintln!("hourglass direct k: {kc:.5e} m² on one node per voxel, {kd:.5e} m² on two");
-
-    let table = std::fs::read_to_string(dir.path().join("fine_x_throats.csv")).unwrap();
-    let mut lines = table.lines();
-    let header = lines.next().unwrap();
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
-    assert_eq!(rows.len(), 3, "{table}");
-    for row in &rows {
-        let q: f64 = row[column(header, "direct_flow_fraction")].parse().unwrap();
-        assert!((q - 1.0).abs() < 5e-3, "{table}");
-        let dp: f64 = row[column(header, "direct_dp_fraction")].parse().unwrap();
-        assert!(dp > 0.0 && dp < 1.0, "{table}");
-    }
-}
-
-/// `--refine 1,2,3`: a convergence study of the reference. Each level's k must be the one
-/// `poresph lbm --refine 1,2,3` finds (same lattices, buffer in voxels and tolerance; to
-/// round-off), the network's error against the extrapolation must be computed from the JSON's
-/// own numbers, and the text must carry both. A duct two voxels wide between reservoirs, the
-/// thinnest channel, where the levels differ by 10 %.
-#[test]
-fn refine_list_gives_the_network_error_against_the_extrapolated_reference() {
+fn refine_list_gives_every_model_an_error_against_the_extrapolated_reference() {
     let dir = tempfile::tempdir().unwrap();
     let raw =
         write_sample(dir.path(), "duct", [4, 4, 12], Some(1e-6), |z, y, _| (1..3).contains(&z) && (1..3).contains(&y));
     let json = dir.path().join("cmp.json");
-    let out = compare(&[raw.to_str().unwrap(), "--axis", "x", "--refine", "1,2,3", "--json", json.to_str().unwrap()]);
+    let out = compare(&[
+        raw.to_str().unwrap(),
+        "--axis",
+        "x",
+        "--models",
+        "network,lbm",
+        "--refine",
+        "1,2,3",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("direct solve on 1 / 2 / 3 nodes per voxel edge") && text.contains("against it"), "{text}");
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     let a = &v["axes"]["x"];
-    let study = &a["direct_convergence"];
-    let levels: Vec<f64> = study["levels"].as_array().unwrap().iter().map(|l| l["m2"].as_f64().unwrap()).collect();
-    assert_eq!(levels[2], a["direct"]["m2"].as_f64().unwrap());
+    let lbm = &a["models"]["lbm"];
+    let levels: Vec<f64> = lbm["levels"].as_array().unwrap().iter().map(|l| l["m2"].as_f64().unwrap()).collect();
+    assert_eq!(levels[2], lbm["m2"].as_f64().unwrap());
+    let periodic = lbm_periodic(raw.to_str().unwrap(), "1,2,3");
+    for (i, l) in periodic["convergence"]["x"]["levels"].as_array().unwrap().iter().enumerate() {
+        let k = l["m2"].as_f64().unwrap();
+        assert!((levels[i] / k - 1.0).abs() < 1e-9, "level {i}: compare {:e} m², lbm {k:e} m²", levels[i]);
+    }
+    let limit = lbm["extrapolated"]["m2"].as_f64().unwrap();
+    assert!((limit / periodic["convergence"]["x"]["extrapolated"]["m2"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    assert_eq!(a["reference"]["source"], "lbm-extrapolated");
+    assert_eq!(a["reference"]["m2"].as_f64().unwrap(), limit);
+    let net = &a["models"]["network"];
+    let err = net["error"].as_f64().unwrap();
+    assert!((err - (net["m2"].as_f64().unwrap() / limit - 1.0)).abs() < 1e-12, "{err}");
+    for (i, l) in lbm["levels"].as_array().unwrap().iter().enumerate() {
+        assert!((l["error"].as_f64().unwrap() - (levels[i] / limit - 1.0)).abs() < 1e-12);
+    }
+    assert!(levels[0] > levels[1] && levels[1] > levels[2] && levels[2] > limit, "{levels:?} → {limit:e}");
+    let out = compare(&[raw.to_str().unwrap(), "--refine", "2,2"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("must increase strictly"));
+}
+
+/// All three models on a square duct 4 voxels wide (a generated sample with its exact k in the
+/// sidecar): the analytic value is the reference, every model and resolution has an error
+/// against it, SPH's two resolutions are listed with their particles and steps, and its
+/// throat check is there.
+#[test]
+fn all_three_models_on_a_generated_duct_are_scored_against_its_analytic_k() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = dir.path().join("duct.raw");
     let out = Command::cargo_bin("poresph")
         .unwrap()
         .args([
-            "lbm",
-            raw.to_str().unwrap(),
+            "generate",
+            "duct",
+            "--dims",
+            "6,6,4",
+            "--side",
+            "4",
             "--axis",
             "x",
-            "--refine",
-            "1,2,3",
-            "--tolerance",
-            "1e-5",
-            "--json",
-            "-",
+            "--voxel-size",
+            "1e-6",
+            "-o",
+            raw.to_str().unwrap(),
             "--quiet",
         ])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let lbm: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for (i, l) in lbm["convergence"]["x"]["levels"].as_array().unwrap().iter().enumerate() {
-        let k = l["m2"].as_f64().unwrap();
-        assert!((levels[i] / k - 1.0).abs() < 1e-12, "level {i}: compare {:e} m², lbm {k:e} m²", levels[i]);
+    let md = dir.path().join("all.md");
+    let out = compare(&[
+        raw.to_str().unwrap(),
+        "--axis",
+        "x",
+        "--models",
+        "network,sph,lbm",
+        "--sph-per-voxel",
+        "1,2",
+        "--json",
+        "-",
+        "--report",
+        md.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = &v["axes"]["x"];
+    assert_eq!(a["reference"]["source"], "analytic");
+    let exact = a["reference"]["m2"].as_f64().unwrap();
+    for m in ["network", "sph", "lbm"] {
+        let r = &a["models"][m];
+        let (k, e) = (r["m2"].as_f64().unwrap(), r["error"].as_f64().unwrap());
+        assert!((e - (k / exact - 1.0)).abs() < 1e-12, "{m}: {r}");
+        assert!(r["mD"].as_f64().unwrap() > 0.0 && r["wall_s"].as_f64().unwrap() > 0.0, "{m}");
     }
-    let limit = study["extrapolated"]["m2"].as_f64().unwrap();
-    // The same extrapolation of the same levels, in m² here and in voxel² (then scaled) there.
-    let lbm_limit = lbm["convergence"]["x"]["extrapolated"]["m2"].as_f64().unwrap();
-    assert!((limit / lbm_limit - 1.0).abs() < 1e-12, "compare {limit:e} m², lbm {lbm_limit:e} m²");
-    let err = a["network_error_extrapolated"].as_f64().unwrap();
-    assert!((err - (a["network"]["m2"].as_f64().unwrap() / limit - 1.0)).abs() < 1e-12, "{err}");
-    assert!(levels[0] > levels[1] && levels[1] > levels[2] && levels[2] > limit, "{levels:?} → {limit:e}");
-    let out = compare(&[raw.to_str().unwrap(), "--refine", "2,2"]);
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("must increase strictly"));
+    let sph = &a["models"]["sph"];
+    assert_eq!(sph["size_unit"], "particles");
+    let levels = sph["levels"].as_array().unwrap();
+    assert_eq!(levels.iter().map(|l| l["resolution"].as_u64().unwrap()).collect::<Vec<_>>(), [1, 2]);
+    assert!(levels[1]["size"].as_u64().unwrap() > 4 * levels[0]["size"].as_u64().unwrap());
+    assert!(levels.iter().all(|l| l["steps"].as_u64().unwrap() > 0 && l["converged"] == true));
+    assert!(sph["throats"]["mass_balance"].is_object());
+    assert_eq!(v["boundary"]["lateral"], "symmetry planes (free slip, no flow through the faces)");
+    let page = std::fs::read_to_string(&md).unwrap();
+    assert!(page.contains("| x | SPH | 2 |") && page.contains("all_x_error_vs_time.png"), "{page}");
 }

@@ -4,6 +4,7 @@
 
 mod common;
 use common::*;
+use poresph_analytic::voxel_section::{disc, section_flux_fd as fd_section};
 use poresph_network::conductance::{series_conductances, ConductanceModel};
 use poresph_network::distance_transform::distance_transform;
 use poresph_network::extract::{add_layer_resistances, extract, Network, SectionWorkspaces, SolidDistance};

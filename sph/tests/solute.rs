@@ -30,7 +30,13 @@ fn channel(n: usize, along: usize, u: f64) -> Simulation<2> {
     };
     let (fluid, walls, _) = plates_2d(n, along, 3, dx);
     let vel = fluid.iter().map(|p| [6.0 * u * p[1] * (1.0 - p[1]), 0.0]).collect();
-    Simulation::with_velocities(cfg, fluid, vel, Some(WallParticles { positions: walls, velocities: None, mirror: None })).unwrap()
+    Simulation::with_velocities(
+        cfg,
+        fluid,
+        vel,
+        Some(WallParticles { positions: walls, velocities: None, mirror: None }),
+    )
+    .unwrap()
 }
 
 /// Runs to `t` (s after now), checking after every step that C/C0 stays in [lo, hi] up to

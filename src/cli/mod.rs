@@ -12,6 +12,7 @@ mod pores;
 mod progress;
 mod segment;
 mod sph;
+mod sph_image;
 mod transport;
 
 use clap::{Parser, Subcommand};

@@ -29,6 +29,9 @@ enum Command {
     Run(RunArgs),
     /// Timed runs of a benchmark case at one or more resolutions, scored against its reference.
     Bench(BenchArgs),
+    /// Run on a segmented image: fluid in the pores that percolate along the axis, walls from
+    /// the solid, driving and initial field from the pore network, checked against it.
+    Image(super::sph_image::Args),
 }
 
 #[derive(clap::Args, Debug)]
@@ -67,6 +70,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     match args.command {
         Command::Run(a) => run_scene(a, global),
         Command::Bench(a) => bench(a, global),
+        Command::Image(a) => super::sph_image::run(a, global),
     }
 }
 

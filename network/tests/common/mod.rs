@@ -1,5 +1,4 @@
-//! Shared helpers of the network end-to-end tests: build a mask, run the whole pipeline,
-//! and the exact flow of a 2-D voxel section (from `poresph-analytic`).
+//! Shared helpers of the network end-to-end tests: build a mask and run the whole pipeline.
 #![allow(dead_code)]
 
 use poresph_network::conductance::ConductanceModel;
@@ -22,5 +21,3 @@ pub fn k_voxel(mask: &Grid<bool>, axis: Axis, model: ConductanceModel) -> AxisRe
 pub fn dims(nz: usize, ny: usize, nx: usize) -> Dims {
     Dims::new(nz, ny, nx).unwrap()
 }
-
-pub use poresph_analytic::voxel_section::{disc, section_flux_fd as fd_section};

@@ -1,0 +1,237 @@
+//! `poresph sph image IMAGE`: the particle model on a segmented image, prepared and checked by
+//! the pore network ([`crate::hybrid`]). Parses, calls the library, prints and writes files.
+
+use super::common::InputArgs;
+use super::format::write_json;
+use super::progress::Spinner;
+use super::Global;
+use crate::export::vtk::{DataArray, ImageData};
+use crate::hybrid::crop::Crop;
+use crate::hybrid::fluid::DeadEnds;
+use crate::hybrid::{run_image, ImageRun, ImageRunOutput, ImageRunParams, Progress, Seed, WallModel};
+use crate::sph_io::{particles_polydata, ParticleView};
+use anyhow::Context;
+use poresph_network::grid::Axis;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `poresph sph image`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Segmented image (raw + JSON sidecar, TIFF, or as the input flags describe).
+    pub image: PathBuf,
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Flow axis: x, y or z.
+    #[arg(long, default_value = "x")]
+    pub axis: Axis,
+    /// Particles per voxel edge K (K³ per voxel).
+    #[arg(long, default_value_t = ImageRunParams::default().per_voxel)]
+    pub per_voxel: usize,
+    /// Sub-volume Z0:Z1,Y0:Y1,X0:X1 (half-open voxel ranges).
+    #[arg(long)]
+    pub crop: Option<Crop>,
+    /// Initial velocity field: the network's flow mapped onto the particles, or rest.
+    #[arg(long, value_enum, default_value_t = Seed::Network)]
+    pub seed: Seed,
+    /// Keep dead-end pores (touching a face, not spanning the axis) as stagnant fluid.
+    #[arg(long)]
+    pub keep_blind: bool,
+    /// Wall treatment of the viscous term: Morris's mirror at the voxel faces, or Adami's
+    /// extrapolated wall velocity.
+    #[arg(long, value_enum, default_value_t = WallModel::Morris)]
+    pub walls: WallModel,
+    /// Steady when the mean velocity changes by less than this per window, now and by
+    /// extrapolation.
+    #[arg(allow_hyphen_values = true, long, default_value_t = ImageRunParams::default().steady_tolerance)]
+    pub tolerance: f64,
+    /// Step limit.
+    #[arg(long, default_value_t = ImageRunParams::default().max_steps)]
+    pub max_steps: u64,
+    /// Write the JSON report to PATH, or to stdout with `-`.
+    #[arg(long, value_name = "PATH|-")]
+    pub json: Option<String>,
+    /// Write DIR/particles.vtp (final particles) and DIR/flow.vti (the steady window's voxel
+    /// field) for ParaView.
+    #[arg(long, value_name = "DIR")]
+    pub vtk: Option<PathBuf>,
+}
+
+/// Runs `poresph sph image`.
+pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
+    let path = &args.image;
+    anyhow::ensure!(
+        args.tolerance.is_finite() && args.tolerance > 0.0,
+        "--tolerance must be a finite number > 0, got {}",
+        args.tolerance
+    );
+    let (image, h) = args.input.read_pore_image(path)?;
+    let pore = match &args.crop {
+        Some(c) => c.apply(&image).with_context(|| format!("{}: --crop", path.display()))?,
+        None => image,
+    };
+    let params = ImageRunParams {
+        axis: args.axis,
+        per_voxel: args.per_voxel,
+        seed: args.seed,
+        dead_ends: if args.keep_blind { DeadEnds::Keep } else { DeadEnds::Drop },
+        walls: args.walls,
+        steady_tolerance: args.tolerance,
+        max_steps: args.max_steps,
+        ..ImageRunParams::default()
+    };
+    let bar = Spinner::start(global, "starting");
+    let out = run_image(&pore, h, &params, &mut |p| match p {
+        Progress::Stage(s) => bar.stage(s),
+        Progress::Step(st) if st.step % 50 == 0 => bar.stage(format!(
+            "step {} t = {:.4e} s, ū = {:.4e} m/s, Mach {:.1e}",
+            st.step,
+            st.time,
+            st.mean_velocity[args.axis.xyz_index()],
+            st.mach
+        )),
+        Progress::Step(_) => {}
+    })
+    .with_context(|| format!("{}", path.display()))?;
+    drop(bar);
+    if let Some(dir) = &args.vtk {
+        write_vtk(dir, &out, h, [pore.dims().nx, pore.dims().ny, pore.dims().nz])
+            .with_context(|| format!("writing VTK into {}", dir.display()))?;
+    }
+    let origin = path.display().to_string();
+    let crop = args.crop.as_ref().map(|c| c.to_string());
+    let report = Report { image: origin, crop, voxel_size_m: h, dims: pore.dims().zyx(), run: &out.report };
+    if args.json.as_deref() != Some("-") && !global.quiet {
+        print_run(&report);
+    }
+    if let Some(target) = &args.json {
+        write_json(Path::new(target), &report)?;
+    }
+    Ok(())
+}
+
+/// The JSON document: the input, then the run's report flat.
+#[derive(serde::Serialize)]
+struct Report<'a> {
+    image: String,
+    crop: Option<String>,
+    voxel_size_m: f64,
+    /// `[nz, ny, nx]` of the (cropped) image.
+    dims: [usize; 3],
+    #[serde(flatten)]
+    run: &'a ImageRun,
+}
+
+fn write_vtk(dir: &Path, out: &ImageRunOutput, h: f64, cells: [usize; 3]) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let sim = &out.simulation;
+    let view = ParticleView {
+        fluid_positions: sim.fluid_positions(),
+        fluid_velocities: sim.fluid_velocities(),
+        fluid_density: sim.fluid_densities(),
+        fluid_pressure: sim.fluid_pressures(),
+        wall_positions: sim.wall_positions(),
+        wall_velocities: None,
+        wall_density: sim.wall_densities(),
+        wall_pressure: sim.wall_pressures(),
+    };
+    particles_polydata(&view).write(&dir.join("particles.vtp"))?;
+    if let Some((velocity, pressure)) = &out.voxel_field {
+        let r = &out.report;
+        // Per unit driving back to SI for the run's gradient: u = v G h² / μ, P = p̂ G h.
+        let (g, mu) = (r.driving.gradient_pa_per_m, r.viscosity_pa_s);
+        let vel: Vec<[f64; 3]> = velocity.iter().map(|v| v.map(|c| c as f64 * g * h * h / mu)).collect();
+        let p: Vec<f64> = pressure.iter().map(|&p| p as f64 * g * h).collect();
+        ImageData {
+            cells,
+            spacing_m: h,
+            cell_data: vec![
+                DataArray::vector("superficial_velocity_m_per_s", &vel),
+                DataArray::scalar("driving_pressure_pa", p),
+            ],
+        }
+        .write(&dir.join("flow.vti"))?;
+    }
+    Ok(())
+}
+
+fn print_run(r: &Report) {
+    let o = r.run;
+    let [nz, ny, nx] = r.dims;
+    println!(
+        "{}: {nz}x{ny}x{nx} voxels (z,y,x){}, voxel {:.4e} m, flow along {}",
+        r.image,
+        r.crop.as_ref().map(|c| format!(" (crop {c})")).unwrap_or_default(),
+        r.voxel_size_m,
+        o.axis
+    );
+    let f = &o.fluid_selection;
+    println!(
+        "  fluid: {} of {} pore voxels (dropped: {} closed, {} dead-end; kept dead-end {})",
+        f.fluid_voxels, f.pore_voxels, f.dropped_isolated, f.dropped_dead_end, f.kept_dead_end
+    );
+    println!(
+        "  particles: {} fluid + {} wall ({} mirror), {} per voxel edge (spacing {:.4e} m)",
+        o.particles.fluid, o.particles.wall, o.particles.mirror, o.per_voxel, o.particles.spacing_m
+    );
+    println!("  boundary: flow axis {}; lateral {}", o.boundary.flow_axis, o.boundary.lateral);
+    let d = &o.driving;
+    println!(
+        "  driving (from the network): G = {:.4e} Pa/m (f = {:.4e} m/s²), peak velocity {:.4e} m/s, L = {:.4e} m, Re {:.1e}",
+        d.gradient_pa_per_m, d.body_force_m_per_s2, d.peak_velocity_m_per_s, d.reference_length_m, d.reynolds
+    );
+    println!(
+        "  {} steps to t = {:.4e} s ({}; seed {:?}), dt {:.4e} s, sound speed {:.4e} m/s, max density deviation {:.2e}",
+        o.steps,
+        o.t_final_s,
+        if o.steady { "steady" } else { "not steady: step limit reached" },
+        o.seed,
+        o.dt_s,
+        o.sound_speed_m_per_s,
+        o.max_density_deviation
+    );
+    println!(
+        "  wall time {:.2} s (+ {:.2} s set-up), {:.3e} particle-steps/s",
+        o.wall_s, o.setup_s, o.particle_steps_per_s
+    );
+    println!(
+        "  k_{} = {:.4e} m² = {:.4} mD (SPH); network {:.4e} m² = {:.4} mD ({:+.1} %)",
+        o.axis,
+        o.permeability.m2,
+        o.permeability.md,
+        o.network.m2,
+        o.network.md,
+        o.network_difference * 100.0
+    );
+    if let Some(t) = &o.throats {
+        if let Some(all) = t.flow_classes.last() {
+            println!(
+                "  throats: {} compared, network / SPH flow {:.3} (flow-weighted geometric mean), conductance {:.3}",
+                t.compared,
+                all.conductance_ratio,
+                t.conductance_classes.last().map_or(f64::NAN, |c| c.conductance_ratio)
+            );
+        }
+        let m = &t.mass_balance;
+        println!(
+            "  mass balance: {} pores, max |ΣQ| {:.2} % of throughput, mean {:.2} %, {} at or above 1 %",
+            m.pores,
+            m.max_imbalance * 100.0,
+            m.mean_imbalance * 100.0,
+            m.pores_above_1_percent
+        );
+    }
+    let a = &o.advice;
+    if a.warn {
+        let at = match (a.suggested_per_voxel, a.suggested_particles, a.suggested_wall_s) {
+            (Some(k), Some(p), Some(s)) => {
+                format!("--per-voxel {k} would resolve them ({p} particles, about {s:.0} s)")
+            }
+            _ => "no K up to 16 resolves them".into(),
+        };
+        eprintln!(
+            "warning: {:.0} % of the flow runs through throats fewer than 8 particles across at K = {}; {at}",
+            a.unresolved_flow_share * 100.0,
+            a.per_voxel
+        );
+    }
+}

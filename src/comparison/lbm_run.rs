@@ -1,0 +1,111 @@
+//! The lattice Boltzmann solve's entry in a comparison: the image mirrored along the flow axis
+//! and made periodic (no buffer), mirror lateral faces, on N³ lattice nodes per voxel for each
+//! requested N; the finest level's field, brought back onto one copy of the image's voxels,
+//! checks the network throat by throat.
+
+use crate::hybrid::network_flow::NetworkFlow;
+use crate::hybrid::scene::mirrored;
+use crate::hybrid::throat_check::{check, ThroatCheck};
+use crate::report::compare::{HistoryPoint, Level, ModelResult, SizeUnit};
+use poresph_lbm::{Lateral, LbmError, LbmParams};
+use poresph_network::direct_check::coarsened;
+use poresph_network::grid::{Axis, Grid};
+use poresph_sph::scene::bench::process_cpu_seconds;
+use std::time::Instant;
+
+/// Why the direct solve could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum LbmRunError {
+    /// The refined lattice does not fit in memory.
+    #[error("the lattice of {voxels} voxels × {n}³ nodes does not fit in memory")]
+    Memory {
+        /// Voxels of the mirrored image.
+        voxels: usize,
+        /// Nodes per voxel edge.
+        n: usize,
+    },
+    /// The solver failed.
+    #[error(transparent)]
+    Lbm(#[from] LbmError),
+}
+
+/// The direct solve of `pore` (voxel edge `h`, m) along `axis` on each of `refine`
+/// (increasing) lattices; `base` gives τ, tolerance and step limit. `network` is checked
+/// against the finest level when given. `progress(n, step, k_m2, change)` at every check.
+pub fn lbm_run(
+    pore: &Grid<bool>,
+    h: f64,
+    axis: Axis,
+    refine: &[usize],
+    base: &LbmParams,
+    network: Option<&NetworkFlow>,
+    progress: &mut dyn FnMut(usize, usize, f64, f64),
+) -> Result<(ModelResult, Option<ThroatCheck>, Vec<HistoryPoint>), LbmRunError> {
+    let image = mirrored(pore, axis);
+    let finest = *refine.last().unwrap_or(&1);
+    let (mut levels, mut history, mut throats) = (Vec::new(), Vec::new(), None);
+    for &n in refine {
+        let lattice = if n == 1 {
+            None
+        } else {
+            Some(image.refined(n).ok_or(LbmRunError::Memory { voxels: image.dims().len(), n })?)
+        };
+        let mask = lattice.as_ref().unwrap_or(&image);
+        let params =
+            LbmParams { buffer: 0, lateral: Lateral::Mirror, field: n == finest && network.is_some(), ..base.clone() };
+        let hl = h / n as f64;
+        let (clock, cpu0) = (Instant::now(), process_cpu_seconds());
+        let mut points = Vec::new();
+        let mut run = poresph_lbm::permeability(mask, axis, &params, &mut |p| {
+            progress(n, p.step, p.k_voxel2 * hl * hl, p.change);
+            points.push(HistoryPoint {
+                time_s: clock.elapsed().as_secs_f64(),
+                steps: p.step,
+                m2: p.k_voxel2 * hl * hl,
+            });
+        })?;
+        let wall = clock.elapsed().as_secs_f64();
+        let cpu = cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a);
+        let k = if run.percolating { run.k_voxel2 * hl * hl } else { 0.0 };
+        levels.push(Level::new(n, k, wall, cpu, run.fluid_nodes as u64, run.steps as u64, run.converged));
+        if n == finest {
+            history = points;
+            if let (Some(net), Some(v), Some(p)) = (network, run.field.take(), run.pressure.take()) {
+                let (v, p) = one_copy(pore, &image, n, axis, &v, &p);
+                throats = Some(check(net, axis, &v, &p));
+            }
+        }
+    }
+    Ok((ModelResult::from_levels(SizeUnit::FluidNodes, levels), throats, history))
+}
+
+/// The lattice field (per unit driving) of the mirrored image on `n`³ nodes per voxel,
+/// averaged onto the mirrored image's voxels and cut to its first copy, the voxels of `pore`.
+fn one_copy(
+    pore: &Grid<bool>,
+    image: &Grid<bool>,
+    n: usize,
+    axis: Axis,
+    velocity: &[[f32; 3]],
+    pressure: &[f32],
+) -> (Vec<[f32; 3]>, Vec<f32>) {
+    let (velocity, pressure) = if n > 1 {
+        let s = n as f64;
+        let v = coarsened(image.dims(), n, 1.0 / (s * s), |j| velocity[j]);
+        let p = coarsened(image.dims(), n, 1.0 / s, |j| [pressure[j]]).into_iter().map(|[p]| p).collect();
+        (v, p)
+    } else {
+        (velocity.to_vec(), pressure.to_vec())
+    };
+    let d = image.dims();
+    let keep = |i: &usize| {
+        let (z, y, x) = d.coords(*i);
+        [x, y, z][axis.xyz_index()] < pore.dims().extent(axis)
+    };
+    // The first copy's voxels, in C order of `pore`: along x the rows are cut, along y or z
+    // whole rows or slices, so filtering the mirrored image's C order keeps the cropped order.
+    let v: Vec<[f32; 3]> = (0..d.len()).filter(keep).map(|i| velocity[i]).collect();
+    let p: Vec<f32> = (0..d.len()).filter(keep).map(|i| pressure[i]).collect();
+    debug_assert_eq!(v.len(), pore.dims().len());
+    (v, p)
+}

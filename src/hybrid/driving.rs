@@ -1,0 +1,58 @@
+//! The run's driving and scales, chosen from the pore network before the first step (no trial
+//! runs): the body force, the peak velocity it will produce, the length the sound speed and the
+//! steady-state window are built on.
+//!
+//! - Peak velocity per unit gradient: twice the largest mean throat velocity |Q|/A of the
+//!   network's throats (a Poiseuille peak is 1.5–2 × the mean), at least twice the mean
+//!   interstitial velocity k/(μ φ) (a network with no inner throat, e.g. one channel).
+//! - Length L: the diameter of the largest pore the flow passes (2 × its inscribed radius); the
+//!   slowest viscous mode of the pore space lives there.
+//! - Body force: the gradient G that makes the peak Reynolds number U L / ν equal
+//!   [`TARGET_REYNOLDS`] (creeping flow: k does not depend on it), f = G / ρ0.
+//!
+//! The solver's automatic sound speed then takes U and L (Morris's three bounds, raised to the
+//! value that keeps the step viscous-limited), and the steady window is 0.05 L²/ν.
+
+use super::network_flow::NetworkFlow;
+use serde::Serialize;
+
+/// Peak Reynolds number the driving aims at.
+pub const TARGET_REYNOLDS: f64 = 0.01;
+
+/// The driving of an image run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Driving {
+    /// Mean pressure gradient G the body force stands for (Pa/m).
+    pub gradient_pa_per_m: f64,
+    /// Body force per unit mass f = G / ρ0 (m/s²).
+    pub body_force_m_per_s2: f64,
+    /// Expected peak velocity U (m/s).
+    pub peak_velocity_m_per_s: f64,
+    /// Reference length L (m).
+    pub reference_length_m: f64,
+    /// U L / ν.
+    pub reynolds: f64,
+    /// Flow rate the network predicts through the image for G (m³/s).
+    pub network_flow_rate_m3_per_s: f64,
+}
+
+/// Chooses the driving for `network` (voxel edge `h` m, fluid fraction `porosity` of the box,
+/// density `rho` kg/m³, viscosity `mu` Pa·s).
+pub fn choose(network: &NetworkFlow, h: f64, porosity: f64, rho: f64, mu: f64) -> Driving {
+    let k = network.k_m2();
+    let nu = mu / rho;
+    let per_gradient = 2.0 * network.max_throat_velocity_per_gradient(h).max(k / (mu * porosity.max(1e-12)));
+    let r = network.largest_pore_radius().max(1.0);
+    let length = 2.0 * r * h;
+    let peak = TARGET_REYNOLDS * nu / length;
+    let gradient = peak / per_gradient;
+    let area = network.result.area_m2;
+    Driving {
+        gradient_pa_per_m: gradient,
+        body_force_m_per_s2: gradient / rho,
+        peak_velocity_m_per_s: peak,
+        reference_length_m: length,
+        reynolds: TARGET_REYNOLDS,
+        network_flow_rate_m3_per_s: k * area * gradient / mu,
+    }
+}

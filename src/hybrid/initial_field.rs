@@ -1,0 +1,340 @@
+//! An initial velocity field for a particle run, from a voxel-scale Darcy flow scaled to the
+//! pore network's flow rate.
+//!
+//! Each fluid voxel is a node of a voxel graph with a local conductivity κ = w, the solution of
+//! ∇²w = −1 on the fluid voxels with w = 0 on the faces of solid voxels (mirror faces of the
+//! image: no condition): the Poiseuille profile of the voxel section wherever the pore space is
+//! a straight channel, a lubrication picture elsewhere. The face between two fluid voxels
+//! conducts their harmonic mean, and a voxel on the inlet or outlet face conducts 2κ to its
+//! reservoir half a voxel away; the lateral faces carry nothing. Solved for an inlet at Δp = 1
+//! and the outlet at 0 ([`poresph_network::solve`], the network's own solver), the face fluxes
+//! are scaled so the total equals the flow rate the network predicts. Flow concentrates in the
+//! centres of wide channels, avoids narrow gaps, and is divergence-free voxel by voxel.
+//!
+//! At a particle the velocity is interpolated trilinearly between the centre velocities of the
+//! voxel and its neighbours (the mean of each voxel's two face velocities along each axis), a
+//! solid neighbour standing in with the opposite of the voxel's own velocity, so the field
+//! vanishes on the voxel faces of the solid (no slip) and follows the profile inside a voxel.
+//!
+//! Only the 6-connected fluid clusters that reach the inlet or the outlet face get a flow; the
+//! rest starts at rest. The field lives on one copy of the image; [`FaceFluxes::velocity`]
+//! folds positions in the mirrored copy back onto it (flow-axis velocity kept, lateral
+//! components reversed, the exact symmetry of Stokes flow through a mirrored medium).
+
+use poresph_network::grid::{Axis, Dims, Grid};
+use poresph_network::labeling::{label, Connectivity};
+use poresph_network::solve::{solve_flow, solve_graph, SolveParams};
+
+/// Volume fluxes (m³/s) through the voxel faces of one copy of the image.
+#[derive(Clone, Debug)]
+pub struct FaceFluxes {
+    dims: Dims,
+    axis: Axis,
+    /// Voxel edge (m).
+    h: f64,
+    /// Per axis d (x, y, z), the flux through the low face of every voxel along +d; the faces
+    /// at the high end of the image along d follow in `outlet` (flow axis) or carry 0 (lateral).
+    low: Vec<[f64; 3]>,
+    /// Flux through the high face of every voxel in the last layer along the flow axis, indexed
+    /// by the voxel's linear index (0 elsewhere).
+    outlet: Vec<f64>,
+}
+
+/// Why no initial field could be built.
+#[derive(Debug, thiserror::Error)]
+pub enum FieldError {
+    /// No fluid cluster reaches a flow face.
+    #[error("no 6-connected fluid path reaches the {0} faces")]
+    NoPath(Axis),
+    /// The voxel-graph solve failed.
+    #[error("voxel-scale flow solve failed: {0}")]
+    Solve(String),
+    /// The particle lattice does not fit in memory.
+    #[error("the initial field's lattice of {cells} voxels × {k}³ does not fit in memory; use --seed rest")]
+    Memory {
+        /// Voxels of the image.
+        cells: usize,
+        /// Particles per voxel edge.
+        k: usize,
+    },
+}
+
+/// Largest voxel graph solved by Cholesky; above it Jacobi-PCG (a 3-D voxel Laplacian fills in
+/// far more than a pore network: 6.4e4 unknowns factor in ~2 s, 3.4e5 take a minute,
+/// shared/reference/rust-deps.md).
+const DIRECT_MAX: usize = 60_000;
+
+impl FaceFluxes {
+    /// The scaled voxel-Darcy flow of `fluid` along `axis` (voxel edge `h`, m) carrying
+    /// `flow_rate` (m³/s) from the low face to the high face.
+    pub fn new(fluid: &Grid<bool>, axis: Axis, h: f64, flow_rate: f64) -> Result<Self, FieldError> {
+        let dims = fluid.dims();
+        let a = axis.xyz_index();
+        let last = dims.extent(axis) - 1;
+        // 6-connected clusters touching a flow face carry flow.
+        let labels = label(fluid, Connectivity::Six);
+        let mut reaches = vec![false; labels.count as usize + 1];
+        for (i, &id) in labels.grid.as_slice().iter().enumerate() {
+            let (z, y, x) = dims.coords(i);
+            let s = [x, y, z][a];
+            if id != 0 && (s == 0 || s == last) {
+                reaches[id as usize] = true;
+            }
+        }
+        let mut unknown = vec![u32::MAX; dims.len()];
+        let mut n = 0u32;
+        for (i, &id) in labels.grid.as_slice().iter().enumerate() {
+            if id != 0 && reaches[id as usize] {
+                unknown[i] = n;
+                n += 1;
+            }
+        }
+        if n == 0 {
+            return Err(FieldError::NoPath(axis));
+        }
+        let strides = [1, dims.nx, dims.slice_len()];
+        let extents = [dims.nx, dims.ny, dims.nz];
+        // A seed needs no round-off accuracy: CG to 1e-8.
+        let params = SolveParams { direct_max: DIRECT_MAX, cg_tol: 1e-8, ..SolveParams::default() };
+        let w = poiseuille_profile(fluid, &unknown, n as usize, &params)?;
+        let kappa = |i: usize| w[unknown[i] as usize];
+        let harmonic = |i: usize, j: usize| 2.0 * kappa(i) * kappa(j) / (kappa(i) + kappa(j));
+        let mut edges = Vec::new();
+        let (mut g_in, mut g_out) = (vec![0.0; n as usize], vec![0.0; n as usize]);
+        for i in 0..dims.len() {
+            let u = unknown[i];
+            if u == u32::MAX {
+                continue;
+            }
+            let (z, y, x) = dims.coords(i);
+            let c = [x, y, z];
+            for d in 0..3 {
+                if c[d] + 1 < extents[d] {
+                    let j = i + strides[d];
+                    if unknown[j] != u32::MAX {
+                        edges.push((u, unknown[j], harmonic(i, j)));
+                    }
+                }
+            }
+            if c[a] == 0 {
+                g_in[u as usize] = 2.0 * kappa(i);
+            }
+            if c[a] == last {
+                g_out[u as usize] = 2.0 * kappa(i);
+            }
+        }
+        let sol = solve_flow(n as usize, &edges, &g_in, &g_out, 1.0, &params).map_err(FieldError::Solve)?;
+        let scale = flow_rate / sol.q;
+        let p = |i: usize| sol.pressure[unknown[i] as usize];
+        let mut low = vec![[0.0; 3]; dims.len()];
+        let mut outlet = vec![0.0; dims.len()];
+        for i in 0..dims.len() {
+            if unknown[i] == u32::MAX {
+                continue;
+            }
+            let (z, y, x) = dims.coords(i);
+            let c = [x, y, z];
+            for d in 0..3 {
+                if c[d] + 1 < extents[d] {
+                    let j = i + strides[d];
+                    if unknown[j] != u32::MAX {
+                        low[j][d] = scale * harmonic(i, j) * (p(i) - p(j));
+                    }
+                }
+            }
+            if c[a] == 0 {
+                low[i][a] = scale * 2.0 * kappa(i) * (1.0 - p(i));
+            }
+            if c[a] == last {
+                outlet[i] = scale * 2.0 * kappa(i) * p(i);
+            }
+        }
+        Ok(FaceFluxes { dims, axis, h, low, outlet })
+    }
+
+    /// Velocity at the centre of voxel `i` (m/s): the mean of its two face velocities per axis.
+    fn centre(&self, i: usize) -> [f64; 3] {
+        let (z, y, x) = self.dims.coords(i);
+        let c = [x, y, z];
+        let a = self.axis.xyz_index();
+        let strides = [1, self.dims.nx, self.dims.slice_len()];
+        let extents = [self.dims.nx, self.dims.ny, self.dims.nz];
+        std::array::from_fn(|d| {
+            let hi = if c[d] + 1 < extents[d] {
+                self.low[i + strides[d]][d]
+            } else if d == a {
+                self.outlet[i]
+            } else {
+                0.0
+            };
+            0.5 * (self.low[i][d] + hi) / (self.h * self.h)
+        })
+    }
+
+    /// Total flux through the inlet face (m³/s).
+    pub fn inlet_flow(&self) -> f64 {
+        let a = self.axis.xyz_index();
+        (0..self.dims.len())
+            .filter(|&i| {
+                let (z, y, x) = self.dims.coords(i);
+                [x, y, z][a] == 0
+            })
+            .map(|i| self.low[i][a])
+            .sum()
+    }
+
+    /// Velocity (m/s) at `p` (m, SPH axis order x, y, z) in the mirror-doubled box whose first
+    /// copy along the flow axis is this image (module docs: trilinear between voxel centres,
+    /// no slip on solid faces).
+    pub fn velocity(&self, fluid: &Grid<bool>, p: [f64; 3]) -> [f64; 3] {
+        let a = self.axis.xyz_index();
+        let len = self.dims.extent(self.axis) as f64 * self.h;
+        let mut q = p;
+        let folded = q[a] >= len;
+        if folded {
+            q[a] = 2.0 * len - q[a];
+        }
+        let extents = [self.dims.nx, self.dims.ny, self.dims.nz];
+        let mut c = [0usize; 3];
+        let mut t = [0.0; 3];
+        let mut side = [0i64; 3];
+        for d in 0..3 {
+            let s = (q[d] / self.h).clamp(0.0, extents[d] as f64 - 1e-9);
+            c[d] = s.floor() as usize;
+            let f = s - c[d] as f64;
+            // Towards the nearer neighbour centre: weight |f − ½| on it.
+            side[d] = if f >= 0.5 { 1 } else { -1 };
+            t[d] = (f - 0.5).abs();
+        }
+        let i = self.dims.index(c[2], c[1], c[0]);
+        let own = self.centre(i);
+        let mut u = [0.0; 3];
+        for corner in 0..8u8 {
+            let mut w = 1.0;
+            let mut n = [c[0] as i64, c[1] as i64, c[2] as i64];
+            for d in 0..3 {
+                if corner & (1 << d) != 0 {
+                    w *= t[d];
+                    n[d] += side[d];
+                } else {
+                    w *= 1.0 - t[d];
+                }
+            }
+            if w == 0.0 {
+                continue;
+            }
+            // Beyond the image: the mirror faces (flow-axis ends and lateral planes) reflect.
+            let m: [usize; 3] = std::array::from_fn(|d| {
+                let e = extents[d] as i64;
+                (if n[d] < 0 {
+                    -1 - n[d]
+                } else if n[d] >= e {
+                    2 * e - 1 - n[d]
+                } else {
+                    n[d]
+                }) as usize
+            });
+            let j = self.dims.index(m[2], m[1], m[0]);
+            let v = if *fluid.as_slice().get(j).unwrap_or(&false) { self.centre(j) } else { own.map(|x| -x) };
+            for d in 0..3 {
+                u[d] += w * v[d];
+            }
+        }
+        if folded {
+            for (d, x) in u.iter_mut().enumerate() {
+                if d != a {
+                    *x = -*x;
+                }
+            }
+        }
+        u
+    }
+}
+
+/// w of ∇²w = −1 (voxel units) on the fluid voxels numbered by `unknown` (`n` of them), w = 0 on
+/// the faces of solid voxels, nothing across the image faces (mirror planes). A cluster that
+/// touches no solid has no finite w; a weak absorption (1e-9 per voxel) keeps it finite and
+/// very conductive, which is what such an open cluster is.
+fn poiseuille_profile(
+    fluid: &Grid<bool>,
+    unknown: &[u32],
+    n: usize,
+    params: &SolveParams,
+) -> Result<Vec<f64>, FieldError> {
+    let dims = fluid.dims();
+    let strides = [1, dims.nx, dims.slice_len()];
+    let extents = [dims.nx, dims.ny, dims.nz];
+    let mut edges = Vec::new();
+    let mut extra = vec![1e-9; n];
+    for i in 0..dims.len() {
+        let u = unknown[i];
+        if u == u32::MAX {
+            continue;
+        }
+        let (z, y, x) = dims.coords(i);
+        let c = [x, y, z];
+        for d in 0..3 {
+            for up in [false, true] {
+                let inside = if up { c[d] + 1 < extents[d] } else { c[d] > 0 };
+                if !inside {
+                    continue;
+                }
+                let j = if up { i + strides[d] } else { i - strides[d] };
+                if !fluid.as_slice()[j] {
+                    // The solid face half a voxel away: w = 0 there.
+                    extra[u as usize] += 2.0;
+                } else if up && unknown[j] != u32::MAX {
+                    edges.push((u, unknown[j], 1.0));
+                }
+            }
+        }
+    }
+    let (w, _) = solve_graph(n, &edges, &extra, &vec![1.0; n], params).map_err(FieldError::Solve)?;
+    Ok(w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_straight_channel_carries_the_flow_rate_without_divergence() {
+        // A 3 x 3 voxel channel along x through a 5 x 5 section, 4 voxels long.
+        let dims = Dims::new(5, 5, 4).unwrap();
+        let fluid = Grid::from_fn(dims, |z, y, _| (1..4).contains(&z) && (1..4).contains(&y));
+        let h = 1e-6;
+        let f = FaceFluxes::new(&fluid, Axis::X, h, 3e-12).unwrap();
+        assert!((f.inlet_flow() / 3e-12 - 1.0).abs() < 1e-12);
+        // Uniform along x, fastest in the centre and zero across; zero on the solid faces.
+        let centre = f.velocity(&fluid, [1.5 * h, 2.5 * h, 2.5 * h]);
+        let side = f.velocity(&fluid, [1.5 * h, 1.5 * h, 2.5 * h]);
+        assert!(centre[0] > side[0] && side[0] > 0.0);
+        assert!(centre[1].abs() < 1e-9 * centre[0] && centre[2].abs() < 1e-9 * centre[0]);
+        let wall = f.velocity(&fluid, [1.5 * h, 1.0 * h, 2.5 * h]);
+        assert!(wall[0].abs() < 1e-12 * centre[0], "{wall:?}");
+        // The mirrored copy carries the same flow along x.
+        let mirrored = f.velocity(&fluid, [6.5 * h, 2.5 * h, 2.5 * h]);
+        assert!((mirrored[0] / centre[0] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn flow_is_conserved_through_a_bend() {
+        // An L-shaped path: in along x at y = 1, up along y at x = 3, out along x at y = 3.
+        let dims = Dims::new(1, 5, 6).unwrap();
+        let fluid =
+            Grid::from_fn(dims, |_, y, x| (y == 1 && x <= 3) || (x == 3 && (1..=3).contains(&y)) || (y == 3 && x >= 3));
+        let f = FaceFluxes::new(&fluid, Axis::X, 1.0, 1.0).unwrap();
+        // Every voxel balances: in through its low faces, out through its high faces.
+        for i in 0..dims.len() {
+            if !fluid.as_slice()[i] {
+                continue;
+            }
+            let (_, y, x) = dims.coords(i);
+            let out_x = if x + 1 < 6 { f.low[i + 1][0] } else { f.outlet[i] };
+            let out_y = if y + 1 < 5 { f.low[i + 6][1] } else { 0.0 };
+            let div = out_x + out_y - f.low[i][0] - f.low[i][1];
+            assert!(div.abs() < 1e-12, "voxel {i}: divergence {div}");
+        }
+        assert!((f.inlet_flow() - 1.0).abs() < 1e-12);
+    }
+}

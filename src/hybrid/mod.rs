@@ -1,0 +1,23 @@
+//! SPH on a segmented image, prepared and checked by the pore network.
+//!
+//! Stages, each a plain value passed on ([`run::run_image`] runs them in order):
+//! [`crop`] (the sub-volume) → [`fluid`] (which pore voxels carry the flow) →
+//! [`network_flow`] (the network on the same voxels and boundary conditions) → [`driving`]
+//! (body force, peak velocity and lengths chosen from it) → [`scene`] (particles on a K³
+//! sub-lattice per voxel, mirror-periodic along the flow, symmetry planes laterally) →
+//! [`initial_field`] (the network's flow mapped onto the particles) → the solver →
+//! [`voxel_field`] (the particles' steady flow on the voxels) → [`throat_check`] (throat by
+//! throat against the network) and [`advisor`] (is K enough for the throats that carry the flow).
+
+pub mod advisor;
+pub mod crop;
+pub mod driving;
+pub mod fluid;
+pub mod initial_field;
+pub mod network_flow;
+pub mod run;
+pub mod scene;
+pub mod throat_check;
+pub mod voxel_field;
+
+pub use run::{run_image, ImageRun, ImageRunError, ImageRunOutput, ImageRunParams, Progress, Seed, WallModel};

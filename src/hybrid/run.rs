@@ -1,0 +1,391 @@
+//! One particle run on an image, prepared and checked by the pore network: fluid selection →
+//! network flow → driving → particle scene → initial field → run to steady state → the
+//! run's permeability, its throat-by-throat check and the resolution advice.
+
+use super::advisor::{advise, Advice};
+use super::driving::{choose, Driving};
+use super::fluid::{select_fluid, DeadEnds, FluidCounts};
+use super::initial_field::{FaceFluxes, FieldError};
+use super::network_flow::NetworkFlow;
+use super::scene::{Boundary, ImageScene, BOUNDARY};
+use super::throat_check::{check, ThroatCheck};
+use super::voxel_field::VoxelSampler;
+use poresph_network::conductance::ConductanceModel;
+use poresph_network::error::NetworkError;
+use poresph_network::grid::{Axis, Grid};
+use poresph_network::permeability::millidarcy;
+use poresph_sph::scene::bench::process_cpu_seconds;
+use poresph_sph::scene::SeedError;
+use poresph_sph::{SimConfig, Simulation, SoundSpeed, SphError, SteadyRule, StepStats, StopRule, WallParticles};
+use serde::Serialize;
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+/// How the run's particles start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Seed {
+    /// The network's flow mapped onto the particles ([`super::initial_field`]).
+    #[default]
+    Network,
+    /// At rest.
+    Rest,
+}
+
+/// How the viscous term treats the solid walls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallModel {
+    /// Morris's mirror at the voxel faces each pair's line crosses (second order at a flat wall,
+    /// and the staircase where the image has it).
+    #[default]
+    Morris,
+    /// Adami 2012's Shepard-extrapolated wall velocity (first order; the analytic scenes' model).
+    Adami,
+}
+
+/// Parameters of an image run (SI).
+#[derive(Clone, Debug)]
+pub struct ImageRunParams {
+    /// Flow axis.
+    pub axis: Axis,
+    /// Particles per voxel edge K.
+    pub per_voxel: usize,
+    /// Initial field.
+    pub seed: Seed,
+    /// Dead-end pores: dropped or kept as stagnant fluid.
+    pub dead_ends: DeadEnds,
+    /// Wall treatment of the viscous term.
+    pub walls: WallModel,
+    /// Relative change of the mean velocity per steady window, also for the change still to
+    /// come ([`SteadyRule::extrapolate`]). Default 1e-3.
+    pub steady_tolerance: f64,
+    /// Step limit (default 200 000).
+    pub max_steps: u64,
+    /// Fluid density ρ0 (kg/m³); default 1000.
+    pub density: f64,
+    /// Dynamic viscosity μ (Pa·s); default 1.0e-3, the network's.
+    pub viscosity: f64,
+}
+
+impl Default for ImageRunParams {
+    fn default() -> Self {
+        ImageRunParams {
+            axis: Axis::X,
+            per_voxel: 2,
+            seed: Seed::Network,
+            dead_ends: DeadEnds::Drop,
+            walls: WallModel::Morris,
+            steady_tolerance: 1e-3,
+            max_steps: 200_000,
+            density: 1000.0,
+            viscosity: 1.0e-3,
+        }
+    }
+}
+
+/// Why an image could not be run.
+#[derive(Debug, thiserror::Error)]
+pub enum ImageRunError {
+    /// No pore path joins the two faces normal to the axis.
+    #[error("no pore path joins the two {axis} faces ({reason}): nothing flows, no particle run")]
+    NoPath {
+        /// Flow axis.
+        axis: Axis,
+        /// What the classification or the network found.
+        reason: String,
+    },
+    /// `per_voxel` is 0.
+    #[error("--per-voxel must be at least 1, got {0}")]
+    PerVoxel(usize),
+    /// The network failed.
+    #[error(transparent)]
+    Network(#[from] NetworkError),
+    /// The particle lattice could not be seeded.
+    #[error(transparent)]
+    Seed(#[from] SeedError),
+    /// The initial field could not be built.
+    #[error(transparent)]
+    Field(#[from] FieldError),
+    /// The solver refused the set-up or blew up.
+    #[error(transparent)]
+    Solver(#[from] SphError),
+}
+
+/// Particle counts of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Particles {
+    /// Fluid particles.
+    pub fluid: usize,
+    /// Wall particles (solid and mirror).
+    pub wall: usize,
+    /// Of the wall particles, mirror particles beyond the lateral symmetry planes.
+    pub mirror: usize,
+    /// Particle spacing Δx = h / K (m).
+    pub spacing_m: f64,
+}
+
+/// A permeability in both units.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Permeability {
+    /// k (m²).
+    pub m2: f64,
+    /// k (mD).
+    #[serde(rename = "mD")]
+    pub md: f64,
+}
+
+impl Permeability {
+    /// `m2` in both units.
+    pub fn new(m2: f64) -> Self {
+        Permeability { m2, md: millidarcy(m2) }
+    }
+}
+
+/// The network's side of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct NetworkSide {
+    /// k (m²) for the same crop, axis and boundary conditions.
+    pub m2: f64,
+    /// k (mD).
+    #[serde(rename = "mD")]
+    pub md: f64,
+    /// Extraction and solve wall time (s).
+    pub wall_s: f64,
+}
+
+/// What a run did and found (the JSON keys are the field names).
+#[derive(Clone, Debug, Serialize)]
+pub struct ImageRun {
+    /// Flow axis.
+    pub axis: Axis,
+    /// Particles per voxel edge.
+    pub per_voxel: usize,
+    /// Initial field.
+    pub seed: Seed,
+    /// Wall treatment of the viscous term.
+    pub walls: WallModel,
+    /// Boundary conditions.
+    pub boundary: Boundary,
+    /// Fluid density ρ0 (kg/m³).
+    pub density_kg_per_m3: f64,
+    /// Dynamic viscosity μ (Pa·s).
+    pub viscosity_pa_s: f64,
+    /// How the pore voxels were decided.
+    pub fluid_selection: FluidCounts,
+    /// Particle counts.
+    pub particles: Particles,
+    /// Driving and scales from the network.
+    pub driving: Driving,
+    /// Sound speed (m/s).
+    pub sound_speed_m_per_s: f64,
+    /// First time step (s).
+    pub dt_s: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time (s).
+    pub t_final_s: f64,
+    /// Wall time of the time loop (s).
+    pub wall_s: f64,
+    /// Process CPU time of the time loop (s), where the platform reports it.
+    pub cpu_s: Option<f64>,
+    /// Wall time of fluid selection, network, seeding and solver set-up (s).
+    pub setup_s: f64,
+    /// (fluid + wall particles) × steps / wall_s.
+    pub particle_steps_per_s: f64,
+    /// Whether the steady rule fired (else the step limit ended the run).
+    pub steady: bool,
+    /// Largest |ρ − ρ0|/ρ0 seen.
+    pub max_density_deviation: f64,
+    /// The particles' permeability k = μ q / (ρ0 f) along the axis.
+    pub permeability: Permeability,
+    /// The network's.
+    pub network: NetworkSide,
+    /// k_particles / k_network − 1.
+    pub network_difference: f64,
+    /// The throat-by-throat check over the last steady window (None if it saw no sample).
+    pub throats: Option<ThroatCheck>,
+    /// Resolution advice after the run.
+    pub advice: Advice,
+}
+
+/// A finished run: its report, the solver at its final state (particles for VTK), and the
+/// steady window's voxel field (per unit driving: velocity in voxel², pressure in voxel).
+pub struct ImageRunOutput {
+    /// The report.
+    pub report: ImageRun,
+    /// The solver after the last step.
+    pub simulation: Simulation<3>,
+    /// The averaged voxel field of the last window, when it holds a sample.
+    pub voxel_field: Option<(Vec<[f32; 3]>, Vec<f32>)>,
+}
+
+/// Progress of a run, for display.
+pub enum Progress<'a> {
+    /// A stage begins.
+    Stage(&'a str),
+    /// A time step finished.
+    Step(&'a StepStats<3>),
+}
+
+/// Runs the particle model on `pore` (`true` = pore; a crop of an image) of voxel edge `h` (m).
+pub fn run_image(
+    pore: &Grid<bool>,
+    h: f64,
+    params: &ImageRunParams,
+    progress: &mut (dyn FnMut(Progress) + Send),
+) -> Result<ImageRunOutput, ImageRunError> {
+    let setup = Instant::now();
+    let axis = params.axis;
+    if params.per_voxel == 0 {
+        return Err(ImageRunError::PerVoxel(0));
+    }
+    progress(Progress::Stage("selecting the fluid: 26-connected pore components"));
+    let selection = select_fluid(pore, axis, params.dead_ends);
+    if selection.counts.fluid_voxels == 0 {
+        return Err(ImageRunError::NoPath {
+            axis,
+            reason: format!(
+                "none of the {} pore voxels is in a 26-connected component spanning the axis",
+                selection.counts.pore_voxels
+            ),
+        });
+    }
+    progress(Progress::Stage("pore network: extraction and flow"));
+    let network = NetworkFlow::solve(pore, h, axis, params.viscosity, ConductanceModel::default())?;
+    if !network.result.percolating {
+        return Err(ImageRunError::NoPath {
+            axis,
+            reason: network.result.reason.clone().unwrap_or_else(|| "the network does not percolate".into()),
+        });
+    }
+    let porosity = selection.counts.fluid_voxels as f64 / pore.dims().len() as f64;
+    let driving = choose(&network, h, porosity, params.density, params.viscosity);
+    progress(Progress::Stage("seeding particles"));
+    // The solver's default kernel (quintic spline, h = Δx: 1 % at 20 particles across a channel).
+    let support = poresph_sph::config::DEFAULT_KERNEL.support_radius(poresph_sph::config::DEFAULT_H_OVER_DX);
+    let scene = ImageScene::new(selection.fluid, h, axis, params.per_voxel, support)?;
+    let velocities = match params.seed {
+        Seed::Rest => vec![[0.0; 3]; scene.seeding.fluid.len()],
+        Seed::Network => {
+            progress(Progress::Stage("initial field from the network"));
+            // On the particle lattice itself (the fluid image refined K times): every particle
+            // sits at a cell centre, and a channel gets its Poiseuille profile at particle spacing.
+            let k = params.per_voxel;
+            let lattice = scene.fluid.refined(k).ok_or(FieldError::Memory { cells: scene.fluid.dims().len(), k })?;
+            let field = FaceFluxes::new(&lattice, axis, h / k as f64, driving.network_flow_rate_m3_per_s)?;
+            let mut v: Vec<[f64; 3]> = scene.seeding.fluid.iter().map(|&p| field.velocity(&lattice, p)).collect();
+            // The particles carry the network's flow rate: q = Σ Δx³ v / V_box = k G / μ.
+            let dx3 = scene.spacing().powi(3);
+            let q: f64 = v.iter().map(|u| u[axis.xyz_index()]).sum::<f64>() * dx3 / scene.domain.volume();
+            let target = network.k_m2() * driving.gradient_pa_per_m / params.viscosity;
+            let scale = if q > 0.0 { target / q } else { 0.0 };
+            v.iter_mut().for_each(|u| *u = u.map(|c| c * scale));
+            v
+        }
+    };
+    let a = axis.xyz_index();
+    let mut body_force = vec![0.0; 3];
+    body_force[a] = driving.body_force_m_per_s2;
+    let nu = params.viscosity / params.density;
+    // A fifth of the scenes' window (0.05 L²/ν): the extrapolated test does not need long
+    // windows, and shorter ones stop closer to where the tail falls below the tolerance.
+    let window = 0.01 * driving.reference_length_m.powi(2) / nu;
+    let config = SimConfig {
+        density: params.density,
+        viscosity: params.viscosity,
+        body_force: Some(body_force),
+        dx: scene.spacing(),
+        domain: Some(scene.domain.clone()),
+        sound_speed: SoundSpeed::Auto {
+            reference_length: Some(driving.reference_length_m),
+            reference_velocity: Some(driving.peak_velocity_m_per_s),
+        },
+        ..Default::default()
+    };
+    let walls = scene.seeding.walls.clone().map(|positions| WallParticles {
+        positions,
+        velocities: None,
+        mirror: scene.seeding.wall_mirror.clone(),
+    });
+    let particles = Particles {
+        fluid: scene.seeding.fluid.len(),
+        wall: scene.seeding.walls.as_ref().map_or(0, Vec::len),
+        mirror: scene.mirror_particles(),
+        spacing_m: scene.spacing(),
+    };
+    let mut sim = Simulation::<3>::with_velocities(config, scene.seeding.fluid.clone(), velocities, walls)?;
+    if params.walls == WallModel::Morris {
+        sim = sim.with_wall_surface(std::sync::Arc::new(scene.surface()));
+    }
+    let dt = sim.time_step_limits().dt();
+    let setup_s = setup.elapsed().as_secs_f64();
+
+    progress(Progress::Stage("running to steady state"));
+    let stop = StopRule {
+        end_time: None,
+        max_steps: Some(params.max_steps),
+        steady: Some(SteadyRule { tolerance: params.steady_tolerance, window: Some(window), extrapolate: true }),
+    };
+    // The sampler follows the steady detector's windows: a window's samples are dropped when
+    // the next window's first sample comes, so at the end it holds the last (steady) window.
+    let mut sampler =
+        VoxelSampler::new(pore.dims(), axis, h, scene.spacing(), params.density, driving.gradient_pa_per_m);
+    let every = ((window / dt) / 16.0).max(1.0) as u64;
+    let (mut window_start, mut pending_clear) = (None::<f64>, false);
+    let (clock, cpu0) = (Instant::now(), process_cpu_seconds());
+    let summary = sim.run_observed(stop, |sim, st| {
+        progress(Progress::Step(st));
+        let start = *window_start.get_or_insert(st.time);
+        let boundary = st.time - start >= window;
+        if st.step % every == 0 || boundary {
+            if pending_clear {
+                sampler.clear();
+                pending_clear = false;
+            }
+            sampler.add(sim.fluid_positions(), sim.fluid_velocities(), sim.fluid_densities(), sim.fluid_pressures());
+        }
+        if boundary {
+            window_start = Some(st.time);
+            pending_clear = true;
+        }
+        ControlFlow::Continue(())
+    })?;
+    let wall_s = clock.elapsed().as_secs_f64();
+    let cpu_s = cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a);
+    let k = summary.permeability.unwrap_or(0.0);
+    progress(Progress::Stage("checking against the network, throat by throat"));
+    let voxel_field = sampler.field(params.viscosity);
+    let throats = voxel_field.as_ref().map(|(v, p)| check(&network, axis, v, p));
+    let total = (particles.fluid + particles.wall) as u64;
+    let rate = total as f64 * summary.steps as f64 / wall_s.max(1e-12);
+    let advice = advise(&network.flowing_conduits(), params.per_voxel, total, Some((summary.steps, rate)));
+    let report = ImageRun {
+        axis,
+        per_voxel: params.per_voxel,
+        seed: params.seed,
+        walls: params.walls,
+        boundary: BOUNDARY,
+        density_kg_per_m3: params.density,
+        viscosity_pa_s: params.viscosity,
+        fluid_selection: selection.counts,
+        particles,
+        driving,
+        sound_speed_m_per_s: summary.sound_speed,
+        dt_s: dt,
+        steps: summary.steps,
+        t_final_s: summary.time,
+        wall_s,
+        cpu_s,
+        setup_s,
+        particle_steps_per_s: rate,
+        steady: summary.steady,
+        max_density_deviation: summary.max_density_deviation,
+        permeability: Permeability::new(k),
+        network: NetworkSide { m2: network.k_m2(), md: millidarcy(network.k_m2()), wall_s: network.time_s },
+        network_difference: k / network.k_m2() - 1.0,
+        throats,
+        advice,
+    };
+    Ok(ImageRunOutput { report, simulation: sim, voxel_field })
+}

@@ -1,0 +1,117 @@
+//! The network checks the particle run throat by throat: the particles' time-averaged volume
+//! flux through each throat's interface against the network's throat flow under the same
+//! driving, and the mass balance of every pore in the particle field.
+//!
+//! Both flows are per unit driving ([`poresph_network::direct_check`] units). The summaries are
+//! those `poresph compare` gives for the lattice Boltzmann solve: per class of the size ratio,
+//! the flow-weighted geometric mean of network / particle conductance and of network / particle
+//! flow.
+
+use super::network_flow::NetworkFlow;
+use poresph_network::direct_check::{
+    check_face_contacts, check_throats, summarise, summarise_by, Conduit, ConduitCheck, NetworkPressures, ResolvedFlow,
+    SizeClass,
+};
+use poresph_network::grid::Axis;
+use serde::Serialize;
+
+/// The throat-by-throat check of one run.
+#[derive(Clone, Debug, Serialize)]
+pub struct ThroatCheck {
+    /// Throats compared (both pores kept on the axis).
+    pub compared: usize,
+    /// Face contacts compared.
+    pub face_contacts: usize,
+    /// Conduits whose particle flow is zero or runs against the particle pressure difference.
+    pub without_resolved_conductance: usize,
+    /// Network / particle conductance per size-ratio class, then all throats (last).
+    pub conductance_classes: Vec<SizeClass>,
+    /// The face contacts together.
+    pub face_class: Option<SizeClass>,
+    /// Network / particle throat flow per size-ratio class, then all throats (last); the
+    /// `conductance_ratio` field holds the flow ratio.
+    pub flow_classes: Vec<SizeClass>,
+    /// The pores' mass balance in the particle field.
+    pub mass_balance: MassBalance,
+    /// Every conduit (throats, then face contacts); not part of the JSON (the CSV has it).
+    #[serde(skip)]
+    pub conduits: Vec<ConduitCheck>,
+}
+
+/// |Σ Q| over each pore's conduits, relative to the pore's throughput ½ Σ |Q|.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MassBalance {
+    /// Pores with at least one compared conduit.
+    pub pores: usize,
+    /// Largest |Σ Q| / throughput.
+    pub max_imbalance: f64,
+    /// Throughput-weighted mean of |Σ Q| / throughput.
+    pub mean_imbalance: f64,
+    /// Pores whose imbalance is at or above 1 %.
+    pub pores_above_1_percent: usize,
+}
+
+/// Checks the particle field (`velocity` in voxel², `pressure` in voxel per voxel of the
+/// image, [`super::voxel_field`]) against the network's flow along `axis`.
+pub fn check(network: &NetworkFlow, axis: Axis, velocity: &[[f32; 3]], pressure: &[f32]) -> ThroatCheck {
+    let net = &network.network;
+    let result = &network.result;
+    let n = net.dims.extent(axis) as f64;
+    let scale = n / result.dp_pa;
+    let pores: Vec<Option<f64>> = result.pore_pressure_pa.iter().map(|p| p.map(|p| p * scale)).collect();
+    let network_p = NetworkPressures { pores: &pores, faces: [result.dp_pa * scale, 0.0] };
+    let resolved = ResolvedFlow::new(velocity, pressure, &network.regions, net.pores.len());
+    let inner = check_throats(net, &network.regions, &resolved, &network_p, &network.model);
+    let faces = check_face_contacts(net, &network.regions, &resolved, &network_p, axis, &network.model);
+    let flow_classes = summarise_by(&inner, |c| (c.direct_q != 0.0).then(|| c.network_q / c.direct_q));
+    let all: Vec<ConduitCheck> = inner.iter().cloned().chain(faces.iter().cloned()).collect();
+    ThroatCheck {
+        compared: inner.len(),
+        face_contacts: faces.len(),
+        without_resolved_conductance: all.iter().filter(|c| c.direct_g.is_none()).count(),
+        conductance_classes: summarise(&inner),
+        face_class: summarise(&faces).pop(),
+        flow_classes,
+        mass_balance: mass_balance(net.pores.len(), &all),
+        conduits: all,
+    }
+}
+
+/// Per pore: out-flows positive through its throats and its outlet contacts, in-flows through
+/// its inlet contacts.
+fn mass_balance(pores: usize, conduits: &[ConduitCheck]) -> MassBalance {
+    let mut net = vec![0.0f64; pores];
+    let mut through = vec![0.0f64; pores];
+    for c in conduits {
+        match c.conduit {
+            Conduit::Throat { pores: [a, b], .. } => {
+                // direct_q counts from a to b.
+                net[a as usize] += c.direct_q;
+                net[b as usize] -= c.direct_q;
+                through[a as usize] += c.direct_q.abs();
+                through[b as usize] += c.direct_q.abs();
+            }
+            // Face flows count along the mean flow: in at the inlet, out at the outlet.
+            Conduit::Face { pore, outlet } => {
+                net[pore as usize] += if outlet { c.direct_q } else { -c.direct_q };
+                through[pore as usize] += c.direct_q.abs();
+            }
+        }
+    }
+    let mut b = MassBalance { pores: 0, max_imbalance: 0.0, mean_imbalance: 0.0, pores_above_1_percent: 0 };
+    let (mut sum_w, mut sum) = (0.0, 0.0);
+    for (q, t) in net.iter().zip(&through) {
+        if *t <= 0.0 {
+            continue;
+        }
+        let throughput = 0.5 * t;
+        let r = q.abs() / throughput;
+        b.pores += 1;
+        b.max_imbalance = b.max_imbalance.max(r);
+        b.pores_above_1_percent += (r >= 0.01) as usize;
+        sum += throughput * r;
+        sum_w += throughput;
+    }
+    b.mean_imbalance = if sum_w > 0.0 { sum / sum_w } else { 0.0 };
+    b
+}
