@@ -48,7 +48,7 @@ pub enum FieldError {
     NoPath(Axis),
     /// The voxel-graph solve failed.
     #[error("voxel-scale flow solve failed: {0}")]
-    Solve(String),
+    Solve(#[from] poresph_network::solve::SolveFailure),
     /// The particle lattice does not fit in memory.
     #[error("the initial field's lattice of {cells} voxels × {k}³ does not fit in memory; use --seed rest")]
     Memory {
@@ -123,7 +123,7 @@ impl FaceFluxes {
                 g_out[u as usize] = 2.0 * kappa(i);
             }
         }
-        let sol = solve_flow(n as usize, &edges, &g_in, &g_out, 1.0, &params).map_err(FieldError::Solve)?;
+        let sol = solve_flow(n as usize, &edges, &g_in, &g_out, 1.0, &params)?;
         let scale = flow_rate / sol.q;
         let p = |i: usize| sol.pressure[unknown[i] as usize];
         let mut low = vec![[0.0; 3]; dims.len()];
@@ -289,7 +289,7 @@ fn poiseuille_profile(
             }
         }
     }
-    let (w, _) = solve_graph(n, &edges, &extra, &vec![1.0; n], params).map_err(FieldError::Solve)?;
+    let (w, _) = solve_graph(n, &edges, &extra, &vec![1.0; n], params)?;
     Ok(w)
 }
 
