@@ -18,7 +18,7 @@ fn hourglass(z: usize, y: usize, x: usize) -> bool {
 }
 
 fn compare(args: &[&str]) -> std::process::Output {
-    Command::cargo_bin("poresph").unwrap().arg("compare").args(args).arg("--quiet").output().unwrap()
+    Command::cargo_bin("poresph").unwrap().arg("compare").args(args).output().unwrap()
 }
 
 fn lbm_periodic(raw: &str, refine: &str) -> serde_json::Value {

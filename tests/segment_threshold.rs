@@ -152,8 +152,8 @@ fn gaussian_keeps_constants_and_the_mass_of_a_bump() {
     // Normalised taps and a bump 10 voxels (> 3σ) from every border: total mass is kept.
     let total: f64 = b.as_slice().iter().map(|&v| v as f64).sum();
     assert!((total - 1000.0).abs() < 1e-2, "{total}");
-    // Peak: 1000 × (centre tap)³ with taps e^{-k²/2} normalised over |k| ≤ 3 (= 63.546).
-    let norm: f64 = (-3i32..=3).map(|k| (-(k * k) as f64 / 2.0).exp()).sum();
+    // Peak: 1000 × (centre tap)³ with taps e^{-k²/2} normalised over |k| ≤ ⌈4σ⌉ = 4 (= 63.494).
+    let norm: f64 = (-4i32..=4).map(|k| (-(k * k) as f64 / 2.0).exp()).sum();
     let peak = 1000.0 / norm.powi(3);
     assert!((*b.get(10, 10, 10) as f64 - peak).abs() < 1e-3, "{} vs {peak}", b.get(10, 10, 10));
     assert!(gaussian(&Samples::F32(b), -1.0).is_err());

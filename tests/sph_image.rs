@@ -6,8 +6,8 @@
 //! Boundary conditions (mirror-periodic along the flow, symmetry planes laterally) are those
 //! of a straight channel in an infinite medium, so a channel's k is its exact Stokes flow over
 //! the box section. Tolerance: 3 % at K = 2 (the floor); the SPH core is within 1 % at
-//! 20 particles across a slit (sph/tests/poiseuille.rs), and these channels are 16 particles
-//! across, with staircase walls for the tube.
+//! 20 particles across a slit (sph/tests/poiseuille.rs); the duct is 16 particles across, the
+//! staircase tube 32.
 
 use poresph::hybrid::fluid::DeadEnds;
 use poresph::hybrid::{run_image, ImageRunError, ImageRunParams, Seed};
@@ -67,17 +67,18 @@ fn square_duct_image_within_3_percent_of_exact_stokes_at_k2() {
 
 #[test]
 fn staircase_tube_image_within_3_percent_of_exact_stokes_at_k2() {
-    // Staircase disc R = 6 voxels, centre off the lattice (the section of the network's own
-    // straight-channel test); exact Q from the refined FD solve of the same voxel section (good
-    // to ~0.1 %, analytic::voxel_section). 24 particles across at K = 2. The SPH kernel smooths
-    // the staircase's corners, an error that grows as the steps get coarse against the radius:
-    // measured +5.6 % at R = 4, +2 % at R = 6, +1.1 % at R = 8 (against the network).
-    let r0 = 6.0;
-    let section = disc(16, r0 + 1.3, r0 + 1.8, r0);
+    // Staircase disc R = 8 voxels, centre off the lattice; exact Q from the refined FD solve of
+    // the same voxel section (good to ~0.1 %, analytic::voxel_section). 32 particles across at
+    // K = 2. The kernel smooths the staircase's corners, a first-order error in the step size
+    // against the radius: measured at K = 2 +5.6 / +3.4 / +2.3 % at R = 4 / 6 / 8 (error × R
+    // ≈ 20 % voxel), so 3 % holds from R = 8 on.
+    let r0 = 8.0;
+    let n = 20;
+    let section = disc(n, r0 + 1.3, r0 + 1.8, r0);
     let flux = section_flux(&section);
     assert!((flux.levels[2] / flux.extrapolated - 1.0).abs() < 5e-3, "{flux:?}");
     let pore = channel(&section, Axis::X, 2);
-    let exact = flux.extrapolated * H.powi(4) / (256.0 * H * H);
+    let exact = flux.extrapolated * H.powi(4) / ((n * n) as f64 * H * H);
     let r = run(&pore, Axis::X, 2, Seed::Network).unwrap();
     let err = r.permeability.m2 / exact - 1.0;
     eprintln!(

@@ -93,3 +93,38 @@ fn snapshots_do_not_change_the_run() {
     assert_eq!(files as u64, expected);
     assert!(vtk.join("series.csv").exists());
 }
+
+/// An image scene file (`[geometry] kind = "image"`) runs as `poresph sph image` does with the
+/// same settings: same particles, steps and k (both runs are deterministic for 2 threads).
+#[test]
+fn an_image_scene_repeats_the_image_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = dir.path().join("duct.raw");
+    let gen = Command::cargo_bin("poresph")
+        .unwrap()
+        .args(["generate", "duct", "--dims", "6,6,4", "--side", "4", "--axis", "x", "-q", "-o"])
+        .arg(&raw)
+        .output()
+        .unwrap();
+    assert!(gen.status.success(), "{}", String::from_utf8_lossy(&gen.stderr));
+    let scene = dir.path().join("duct.toml");
+    let text = "[geometry]\nkind = \"image\"\npath = \"duct.raw\"\n[flow]\naxis = \"x\"\nper_voxel = 1\n\
+                [run]\nmax_steps = 300\n";
+    std::fs::write(&scene, text).unwrap();
+    let from_file = run(&scene, &[]);
+    let out = Command::cargo_bin("poresph")
+        .unwrap()
+        .env("RAYON_NUM_THREADS", "2")
+        .args(["sph", "image"])
+        .arg(&raw)
+        .args(["--axis", "x", "--per-voxel", "1", "--max-steps", "300", "--quiet", "--json", "-"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let from_flags: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["particles", "steps", "permeability", "boundary", "per_voxel", "seed"] {
+        assert_eq!(from_file[key], from_flags[key], "{key}");
+    }
+    assert_eq!(from_file["network"]["m2"], from_flags["network"]["m2"]);
+    assert!(from_file["permeability"]["m2"].as_f64().unwrap() > 0.0);
+}

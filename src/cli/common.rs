@@ -266,7 +266,7 @@ impl clap::builder::TypedValueParser for ConductanceParser {
 }
 
 /// `--conductance`: a model name, or `seed-table:FILE` whose α(ξ) table is read here.
-pub fn parse_model(s: &str) -> anyhow::Result<ConductanceModel> {
+fn parse_model(s: &str) -> anyhow::Result<ConductanceModel> {
     if let Some(file) = s.strip_prefix("seed-table:") {
         let table = read_alpha_table(Path::new(file)).map_err(anyhow::Error::msg)?;
         return Ok(ConductanceModel::Seed { alpha: SeedAlpha::Table(Arc::new(table)) });

@@ -3,7 +3,7 @@
 //! time, error against the best reference and each direct model's throat-by-throat check of
 //! the network. Parses, calls the library, prints and writes files.
 
-use super::common::{parse_model, FlowImageArgs, RefineArgs};
+use super::common::{ConductanceParser, FlowImageArgs, RefineArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -21,6 +21,7 @@ use crate::report::compare::{
 };
 use anyhow::Context;
 use poresph_lbm::LbmParams;
+use poresph_network::conductance::ConductanceModel;
 use poresph_network::grid::Axis;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -56,8 +57,8 @@ pub struct Args {
     #[arg(long, default_value_t = LbmParams::default().max_steps)]
     pub max_steps: usize,
     /// The network's conduit model, as for `poresph network --conductance`.
-    #[arg(long, default_value = "voxel-stokes-layers")]
-    pub conductance: String,
+    #[arg(long, value_parser = ConductanceParser, default_value_t = ConductanceModel::default())]
+    pub conductance: ConductanceModel,
     /// Write the JSON report here ('-' = stdout instead of the text summary).
     #[arg(long)]
     pub json: Option<String>,
@@ -73,7 +74,7 @@ pub struct Args {
 /// Runs `poresph compare`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
-    let model = parse_model(&args.conductance).context("--conductance")?;
+    let model = args.conductance.clone();
     let refine = args.refine.levels()?;
     let per_voxel = &args.sph_per_voxel;
     anyhow::ensure!(

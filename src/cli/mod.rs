@@ -54,7 +54,7 @@ enum Command {
 
 /// Parses `std::env::args` and runs the chosen subcommand.
 pub fn run() -> anyhow::Result<()> {
-    let cli = Cli::parse();
+    let cli = parse_args()?;
     cli.global.install_thread_pool()?;
     match cli.command {
         Command::Info(a) => info::run(a, &cli.global),
@@ -66,5 +66,32 @@ pub fn run() -> anyhow::Result<()> {
         Command::Transport(a) => transport::run(a, &cli.global),
         Command::Lbm(a) => lbm::run(a, &cli.global),
         Command::Compare(a) => compare::run(a, &cli.global),
+    }
+}
+
+/// Parses the command line. `--help` and `--version` print and exit 0 as clap does; any other
+/// flag error becomes this program's one-line error (clap's first paragraph; `--help` has the
+/// rest).
+fn parse_args() -> anyhow::Result<Cli> {
+    use clap::error::ErrorKind;
+    match Cli::try_parse() {
+        Ok(cli) => Ok(cli),
+        Err(e)
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) =>
+        {
+            e.exit()
+        }
+        Err(e) => {
+            let text = e.render().to_string();
+            // The first paragraph, on one line.
+            let words: Vec<&str> =
+                text.lines().map(str::trim).skip_while(|l| l.is_empty()).take_while(|l| !l.is_empty()).collect();
+            anyhow::bail!("{} (see --help)", words.join(" ").trim_start_matches("error: "))
+        }
     }
 }

@@ -5,7 +5,9 @@ use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
 use crate::export::vtk::PolyData;
-use crate::sph_io::{load_scene, particles_polydata, ParticleView, RunReport, RunTiming, SeriesRow, TimeSeries};
+use crate::sph_io::{
+    load_scene_file, particles_polydata, ParticleView, RunReport, RunTiming, SceneFile, SeriesRow, TimeSeries,
+};
 use anyhow::Context;
 use poresph_sph::scene::bench::{error_vs_time_slope, observed_order, run_case, BenchRun};
 use poresph_sph::scene::cases::{BenchCase, CASE_NAMES};
@@ -36,7 +38,7 @@ enum Command {
 
 #[derive(clap::Args, Debug)]
 struct RunArgs {
-    /// Scene file (TOML).
+    /// Scene file (TOML): an analytic scene, or an image scene (`[geometry] kind = "image"`).
     scene: PathBuf,
     /// Write the JSON summary to PATH, or to stdout with `-`.
     #[arg(long, value_name = "PATH|-")]
@@ -75,7 +77,26 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
 }
 
 fn run_scene(args: RunArgs, global: &Global) -> anyhow::Result<()> {
-    let spec = load_scene(&args.scene)?;
+    let spec = match load_scene_file(&args.scene)? {
+        SceneFile::Analytic(spec) => spec,
+        SceneFile::Image(scene) => {
+            anyhow::ensure!(
+                args.csv.is_none(),
+                "{}: --csv is for analytic scenes; an image scene writes its report with --json",
+                args.scene.display()
+            );
+            let outputs = super::sph_image::Outputs { json: args.json, vtk: args.vtk };
+            let input = super::common::InputArgs::default();
+            return super::sph_image::run_on(
+                &scene.image,
+                &input,
+                scene.crop.as_ref(),
+                &scene.params,
+                &outputs,
+                global,
+            );
+        }
+    };
     let origin = args.scene.display().to_string();
     let csv = args.csv.clone().or_else(|| args.vtk.as_ref().map(|d| d.join("series.csv")));
     if let Some(dir) = &args.vtk {

@@ -58,17 +58,6 @@ pub struct Args {
 
 /// Runs `poresph sph image`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
-    let path = &args.image;
-    anyhow::ensure!(
-        args.tolerance.is_finite() && args.tolerance > 0.0,
-        "--tolerance must be a finite number > 0, got {}",
-        args.tolerance
-    );
-    let (image, h) = args.input.read_pore_image(path)?;
-    let pore = match &args.crop {
-        Some(c) => c.apply(&image).with_context(|| format!("{}: --crop", path.display()))?,
-        None => image,
-    };
     let params = ImageRunParams {
         axis: args.axis,
         per_voxel: args.per_voxel,
@@ -79,31 +68,64 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         max_steps: args.max_steps,
         ..ImageRunParams::default()
     };
+    let outputs = Outputs { json: args.json, vtk: args.vtk };
+    run_on(&args.image, &args.input, args.crop.as_ref(), &params, &outputs, global)
+}
+
+/// Where an image run's report and fields go.
+pub struct Outputs {
+    /// JSON report path, `-` for stdout.
+    pub json: Option<String>,
+    /// VTK folder.
+    pub vtk: Option<PathBuf>,
+}
+
+/// Runs `params` on the image at `path` (read with `input`, cut to `crop`), prints the summary
+/// and writes `outputs`; `poresph sph run` calls it for an image scene file.
+pub fn run_on(
+    path: &Path,
+    input: &InputArgs,
+    crop: Option<&Crop>,
+    params: &ImageRunParams,
+    outputs: &Outputs,
+    global: &Global,
+) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        params.steady_tolerance.is_finite() && params.steady_tolerance > 0.0,
+        "--tolerance must be a finite number > 0, got {}",
+        params.steady_tolerance
+    );
+    let (image, h) = input.read_pore_image(path)?;
+    let pore = match crop {
+        Some(c) => c.apply(&image).with_context(|| format!("{}: --crop", path.display()))?,
+        None => image,
+    };
+    let axis = params.axis;
     let bar = Spinner::start(global, "starting");
-    let out = run_image(&pore, h, &params, &mut |p| match p {
+    let out = run_image(&pore, h, params, &mut |p| match p {
         Progress::Stage(s) => bar.stage(s),
         Progress::Step(st) if st.step % 50 == 0 => bar.stage(format!(
             "step {} t = {:.4e} s, ū = {:.4e} m/s, Mach {:.1e}",
             st.step,
             st.time,
-            st.mean_velocity[args.axis.xyz_index()],
+            st.mean_velocity[axis.xyz_index()],
             st.mach
         )),
         Progress::Step(_) => {}
     })
     .with_context(|| format!("{}", path.display()))?;
     drop(bar);
-    if let Some(dir) = &args.vtk {
+    if let Some(dir) = &outputs.vtk {
         write_vtk(dir, &out, h, [pore.dims().nx, pore.dims().ny, pore.dims().nz])
             .with_context(|| format!("writing VTK into {}", dir.display()))?;
     }
     let origin = path.display().to_string();
-    let crop = args.crop.as_ref().map(|c| c.to_string());
+    let crop = crop.map(|c| c.to_string());
     let report = Report { image: origin, crop, voxel_size_m: h, dims: pore.dims().zyx(), run: &out.report };
-    if args.json.as_deref() != Some("-") && !global.quiet {
+    if outputs.json.as_deref() != Some("-") && !global.quiet {
         print_run(&report);
     }
-    if let Some(target) = &args.json {
+    if let Some(target) = &outputs.json {
         write_json(Path::new(target), &report)?;
     }
     Ok(())

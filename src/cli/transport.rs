@@ -2,7 +2,7 @@
 //! it), then a tracer's advection–diffusion between pores and its breakthrough at the outlet
 //! face; print a summary, write JSON / CSV / PNG / Markdown.
 
-use super::common::{parse_model, InputArgs};
+use super::common::{ConductanceParser, InputArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -11,6 +11,7 @@ use crate::report::breakthrough::{breakthrough_png, write_csv};
 use crate::report::network::ImageSummary;
 use crate::report::transport::{TransportContext, TransportReport};
 use anyhow::Context;
+use poresph_network::conductance::ConductanceModel;
 use poresph_network::grid::Axis;
 use poresph_network::permeability::{permeability, FlowParams};
 use poresph_network::pipeline::{extract_network, LayerResistances};
@@ -101,8 +102,8 @@ pub struct Args {
     #[arg(allow_hyphen_values = true, long, default_value_t = 1.0e-3)]
     pub viscosity: f64,
     /// Flow conduit model, as for `poresph network`.
-    #[arg(long, default_value = "voxel-stokes-layers")]
-    pub conductance: String,
+    #[arg(long, value_parser = ConductanceParser, default_value_t = ConductanceModel::default())]
+    pub conductance: ConductanceModel,
     /// Write the JSON report here ('-' = stdout instead of the text summary).
     #[arg(long)]
     pub json: Option<String>,
@@ -162,7 +163,7 @@ impl Args {
 /// Runs `poresph transport`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let (axis, injection, drive) = args.check()?;
-    let model = parse_model(&args.conductance).context("--conductance")?;
+    let model = args.conductance.clone();
     let path = &args.image;
     let progress = Spinner::start(global, "reading image");
     let mut timing = BTreeMap::new();

@@ -3,7 +3,6 @@
 //! field's dotted path. Every error names the file.
 
 use poresph_sph::scene::{FieldError, SceneSpec};
-use std::path::Path;
 
 /// Why a scene file could not be used.
 #[derive(Debug, thiserror::Error)]
@@ -52,13 +51,6 @@ fn one_line(e: &toml::de::Error, text: &str) -> String {
     let line = before.matches('\n').count() + 1;
     let column = before[line_start..].chars().count() + 1;
     format!("line {line}, column {column}: {message}")
-}
-
-/// Reads, parses and validates the scene file at `path`.
-pub fn load_scene(path: &Path) -> Result<SceneSpec, SceneFileError> {
-    let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|error| SceneFileError::Read { path: origin.clone(), error })?;
-    parse_scene(&text, &origin)
 }
 
 #[cfg(test)]
@@ -112,20 +104,5 @@ gap = 1e-3
         assert!(err.contains("geometry.top_velocity[1]"), "{err}");
         let still = couette.replace("[1e-5, 0.0]", "[0.0, 0.0]");
         assert!(parse_scene(&still, "c.toml").unwrap_err().to_string().contains("nothing drives the flow"));
-    }
-
-    /// Every scene shipped in scenes/ parses and validates.
-    #[test]
-    fn shipped_scenes_are_valid() {
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-        let mut n = 0;
-        for entry in std::fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.extension().is_some_and(|e| e == "toml") {
-                load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
-                n += 1;
-            }
-        }
-        assert!(n >= 7, "{n} scenes in {}", dir.display());
     }
 }

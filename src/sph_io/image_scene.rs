@@ -1,0 +1,204 @@
+//! Image scene files: `[geometry] kind = "image"` names a segmented image and the run on it, the
+//! flags of `poresph sph image` as TOML, so an image run is repeated from a file:
+//!
+//! ```toml
+//! [geometry]
+//! kind = "image"
+//! path = "../datasets/leopard_drp317/leopard_100.raw"  # relative to the scene file
+//! crop = "0:24,0:24,0:24"                             # optional, Z0:Z1,Y0:Y1,X0:X1
+//!
+//! [flow]            # every key optional; defaults as `poresph sph image`
+//! axis = "x"
+//! per_voxel = 2
+//! seed = "network"  # or "rest"
+//! keep_blind = false
+//! walls = "morris"  # or "adami"
+//!
+//! [fluid]
+//! density = 1000.0     # kg/m³
+//! viscosity = 1.0e-3   # Pa·s
+//!
+//! [run]
+//! tolerance = 1e-3
+//! max_steps = 200000
+//! ```
+//!
+//! The image must describe itself (raw with its JSON sidecar, or a TIFF with a voxel size).
+
+use super::scene_file::SceneFileError;
+use crate::hybrid::crop::Crop;
+use crate::hybrid::fluid::DeadEnds;
+use crate::hybrid::{ImageRunParams, Seed, WallModel};
+use poresph_network::grid::Axis;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// A parsed, validated image scene.
+#[derive(Clone, Debug)]
+pub struct ImageScene {
+    /// The segmented image, resolved against the scene file's folder.
+    pub image: PathBuf,
+    /// The sub-volume to run on, if any.
+    pub crop: Option<Crop>,
+    /// The run's parameters.
+    pub params: ImageRunParams,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    geometry: Geometry,
+    #[serde(default)]
+    flow: Flow,
+    #[serde(default)]
+    fluid: Fluid,
+    #[serde(default)]
+    run: Run,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Geometry {
+    #[allow(dead_code, reason = "the tag that routed the file here; read by serde only")]
+    kind: ImageKind,
+    path: PathBuf,
+    crop: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum ImageKind {
+    Image,
+}
+
+#[derive(Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct Flow {
+    axis: Axis,
+    per_voxel: usize,
+    seed: Seed,
+    keep_blind: bool,
+    walls: WallModel,
+}
+
+impl Default for Flow {
+    fn default() -> Self {
+        let d = ImageRunParams::default();
+        Flow { axis: d.axis, per_voxel: d.per_voxel, seed: d.seed, keep_blind: false, walls: d.walls }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct Fluid {
+    density: f64,
+    viscosity: f64,
+}
+
+impl Default for Fluid {
+    fn default() -> Self {
+        let d = ImageRunParams::default();
+        Fluid { density: d.density, viscosity: d.viscosity }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct Run {
+    tolerance: f64,
+    max_steps: u64,
+}
+
+impl Default for Run {
+    fn default() -> Self {
+        let d = ImageRunParams::default();
+        Run { tolerance: d.steady_tolerance, max_steps: d.max_steps }
+    }
+}
+
+/// Whether scene text is an image scene (`[geometry] kind = "image"`). Text that is not TOML is
+/// not; the analytic parser then reports its error.
+pub fn is_image_scene(text: &str) -> bool {
+    let Ok(value) = text.parse::<toml::Table>() else { return false };
+    value.get("geometry").and_then(|g| g.get("kind")).and_then(|k| k.as_str()) == Some("image")
+}
+
+/// Parses and validates image scene text; `origin` names the file in errors and its folder
+/// resolves a relative image path.
+pub fn parse_image_scene(text: &str, origin: &Path) -> Result<ImageScene, SceneFileError> {
+    let name = origin.display().to_string();
+    let parse = |message: String| SceneFileError::Parse { path: name.clone(), message };
+    let file: File = toml::from_str(text).map_err(|e| parse(e.message().trim().replace('\n', "; ")))?;
+    let positive = |key: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(parse(format!("{key} must be a finite number > 0, got {v}")))
+        }
+    };
+    let (density, viscosity) =
+        (positive("fluid.density", file.fluid.density)?, positive("fluid.viscosity", file.fluid.viscosity)?);
+    let tolerance = positive("run.tolerance", file.run.tolerance)?;
+    if file.flow.per_voxel == 0 {
+        return Err(parse("flow.per_voxel must be at least 1".into()));
+    }
+    let crop = match &file.geometry.crop {
+        Some(c) => Some(c.parse::<Crop>().map_err(|e| parse(format!("geometry.crop: {e}")))?),
+        None => None,
+    };
+    let image = match origin.parent() {
+        Some(dir) if file.geometry.path.is_relative() => dir.join(&file.geometry.path),
+        _ => file.geometry.path.clone(),
+    };
+    let params = ImageRunParams {
+        axis: file.flow.axis,
+        per_voxel: file.flow.per_voxel,
+        seed: file.flow.seed,
+        dead_ends: if file.flow.keep_blind { DeadEnds::Keep } else { DeadEnds::Drop },
+        walls: file.flow.walls,
+        steady_tolerance: tolerance,
+        max_steps: file.run.max_steps,
+        density,
+        viscosity,
+    };
+    Ok(ImageScene { image, crop, params })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SCENE: &str = r#"
+[geometry]
+kind = "image"
+path = "leopard.raw"
+crop = "0:8,0:8,0:8"
+[flow]
+axis = "z"
+per_voxel = 3
+seed = "rest"
+"#;
+
+    #[test]
+    fn reads_the_flags_and_resolves_the_path() {
+        assert!(is_image_scene(SCENE));
+        let s = parse_image_scene(SCENE, Path::new("scenes/a.toml")).unwrap();
+        assert_eq!(s.image, Path::new("scenes/leopard.raw"));
+        assert_eq!(s.crop.unwrap().to_string(), "0:8,0:8,0:8");
+        assert_eq!((s.params.axis, s.params.per_voxel, s.params.seed), (Axis::Z, 3, Seed::Rest));
+        assert_eq!(s.params.walls, WallModel::Morris);
+        assert_eq!(s.params.max_steps, ImageRunParams::default().max_steps);
+    }
+
+    #[test]
+    fn refuses_unknown_keys_and_bad_values() {
+        let unknown = SCENE.replace("per_voxel", "per_voxels");
+        assert!(parse_image_scene(&unknown, Path::new("a.toml")).unwrap_err().to_string().contains("per_voxels"));
+        let bad = format!("{SCENE}[fluid]\ndensity = 1000.0\nviscosity = -1.0\n");
+        let e = parse_image_scene(&bad, Path::new("a.toml")).unwrap_err().to_string();
+        assert!(e.starts_with("a.toml: fluid.viscosity"), "{e}");
+        let crop = SCENE.replace("0:8,0:8,0:8", "0:8");
+        assert!(parse_image_scene(&crop, Path::new("a.toml")).unwrap_err().to_string().contains("geometry.crop"));
+        assert!(!is_image_scene("[geometry]\nkind = \"plates\"\n"));
+    }
+}
