@@ -205,18 +205,6 @@ impl RefineArgs {
     }
 }
 
-/// The lattice for `mask` (read from `path`) on `n` nodes per voxel edge: `None` at n = 1
-/// (the image itself), else the image refined n times; Err, naming the file, when that does
-/// not fit in memory.
-pub fn refined_lattice(mask: &Grid<bool>, n: usize, path: &Path) -> anyhow::Result<Option<Grid<bool>>> {
-    if n == 1 {
-        return Ok(None);
-    }
-    mask.refined(n).map(Some).with_context(|| {
-        format!("{}: --refine {n}: the lattice of {} × {n}³ nodes does not fit in memory", path.display(), mask.dims())
-    })
-}
-
 /// The named conduit models of `--conductance` (with `seed:ALPHA` and `seed-table:FILE`
 /// besides, which carry a parameter).
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -7,31 +7,17 @@ use crate::hybrid::network_flow::NetworkFlow;
 use crate::hybrid::scene::mirrored;
 use crate::hybrid::throat_check::{check, ThroatCheck};
 use crate::report::compare::{HistoryPoint, Level, ModelResult, SizeUnit};
+use poresph_lbm::study::{refinement_study, StudyEvent};
 use poresph_lbm::{Lateral, LbmError, LbmParams};
 use poresph_network::direct_check::coarsened;
 use poresph_network::grid::{Axis, Grid};
 use poresph_sph::scene::bench::process_cpu_seconds;
 use std::time::Instant;
 
-/// Why the direct solve could not run.
-#[derive(Debug, thiserror::Error)]
-pub enum LbmRunError {
-    /// The refined lattice does not fit in memory.
-    #[error("the lattice of {voxels} voxels × {n}³ nodes does not fit in memory")]
-    Memory {
-        /// Voxels of the mirrored image.
-        voxels: usize,
-        /// Nodes per voxel edge.
-        n: usize,
-    },
-    /// The solver failed.
-    #[error(transparent)]
-    Lbm(#[from] LbmError),
-}
-
 /// The direct solve of `pore` (voxel edge `h`, m) along `axis` on each of `refine`
-/// (increasing) lattices; `base` gives τ, tolerance and step limit. `network` is checked
-/// against the finest level when given. `progress(n, step, k_m2, change)` at every check.
+/// (strictly increasing) lattices, by [`refinement_study`]; `base` gives τ, tolerance and step
+/// limit. `network` is checked against the finest level when given. `progress(n, step, k_m2,
+/// change)` at every check.
 pub fn lbm_run(
     pore: &Grid<bool>,
     h: f64,
@@ -40,40 +26,48 @@ pub fn lbm_run(
     base: &LbmParams,
     network: Option<&NetworkFlow>,
     progress: &mut dyn FnMut(usize, usize, f64, f64),
-) -> Result<(ModelResult, Option<ThroatCheck>, Vec<HistoryPoint>), LbmRunError> {
+) -> Result<(ModelResult, Option<ThroatCheck>, Vec<HistoryPoint>), LbmError> {
     let image = mirrored(pore, axis);
-    let finest = *refine.last().unwrap_or(&1);
-    let (mut levels, mut history, mut throats) = (Vec::new(), Vec::new(), None);
-    for &n in refine {
-        let lattice = if n == 1 {
-            None
-        } else {
-            Some(image.refined(n).ok_or(LbmRunError::Memory { voxels: image.dims().len(), n })?)
-        };
-        let mask = lattice.as_ref().unwrap_or(&image);
-        let params =
-            LbmParams { buffer: 0, lateral: Lateral::Mirror, field: n == finest && network.is_some(), ..base.clone() };
-        let hl = h / n as f64;
-        let (clock, cpu0) = (Instant::now(), process_cpu_seconds());
-        let mut points = Vec::new();
-        let mut run = poresph_lbm::permeability(mask, axis, &params, &mut |p| {
+    let params = LbmParams { buffer: 0, lateral: Lateral::Mirror, field: network.is_some(), ..base.clone() };
+    // CPU seconds and k history of each level, from the study's events.
+    let (mut clock, mut cpu0) = (Instant::now(), process_cpu_seconds());
+    let (mut points, mut history, mut cpu) = (Vec::new(), Vec::new(), Vec::new());
+    let mut studies = refinement_study(&image, &[axis], refine, &params, &mut |event| match event {
+        StudyEvent::Start { .. } => {
+            (clock, cpu0) = (Instant::now(), process_cpu_seconds());
+            points.clear();
+        }
+        StudyEvent::Check { nodes_per_voxel: n, progress: p, .. } => {
+            let hl = h / n as f64;
             progress(n, p.step, p.k_voxel2 * hl * hl, p.change);
             points.push(HistoryPoint {
                 time_s: clock.elapsed().as_secs_f64(),
                 steps: p.step,
                 m2: p.k_voxel2 * hl * hl,
             });
-        })?;
-        let wall = clock.elapsed().as_secs_f64();
-        let cpu = cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a);
-        let k = if run.percolating { run.k_voxel2 * hl * hl } else { 0.0 };
-        levels.push(Level::new(n, k, wall, cpu, run.fluid_nodes as u64, run.steps as u64, run.converged));
-        if n == finest {
-            history = points;
-            if let (Some(net), Some(v), Some(p)) = (network, run.field.take(), run.pressure.take()) {
-                let (v, p) = one_copy(pore, &image, n, axis, &v, &p);
-                throats = Some(check(net, axis, &v, &p));
-            }
+        }
+        StudyEvent::Done { .. } => {
+            cpu.push(cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a));
+            history = std::mem::take(&mut points);
+        }
+    })?;
+    let mut study = studies.pop().expect("one axis asked for");
+    let levels = study
+        .levels
+        .iter()
+        .zip(&cpu)
+        .map(|(l, &cpu)| {
+            let r = &l.result;
+            let k = if r.percolating { l.k_voxel2 * h * h } else { 0.0 };
+            Level::new(l.nodes_per_voxel, k, l.time_s, cpu, r.fluid_nodes as u64, r.steps as u64, r.converged)
+        })
+        .collect();
+    let mut throats = None;
+    if let (Some(net), Some(finest)) = (network, study.levels.last_mut()) {
+        let n = finest.nodes_per_voxel;
+        if let (Some(v), Some(p)) = (finest.result.field.take(), finest.result.pressure.take()) {
+            let (v, p) = one_copy(pore, &image, n, axis, &v, &p);
+            throats = Some(check(net, axis, &v, &p));
         }
     }
     Ok((ModelResult::from_levels(SizeUnit::FluidNodes, levels), throats, history))
