@@ -202,7 +202,7 @@ fn print_run(r: &Report) {
         d.gradient_pa_per_m, d.body_force_m_per_s2, d.peak_velocity_m_per_s, d.reference_length_m, d.reynolds
     );
     println!(
-        "  {} steps to t = {:.4e} s ({}; seed {:?}), dt {:.4e} s, sound speed {:.4e} m/s, max density deviation {:.2e}",
+        "  {} steps to t = {:.4e} s ({}; seed {}), dt {:.4e} s, sound speed {:.4e} m/s, max density deviation {:.2e}",
         o.steps,
         o.t_final_s,
         if o.steady { "steady" } else { "not steady: step limit reached" },

@@ -21,6 +21,18 @@ pub enum ReferenceSource {
     SphFinest,
 }
 
+impl std::fmt::Display for ReferenceSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            ReferenceSource::Analytic => "analytic",
+            ReferenceSource::LbmExtrapolated => "lattice Boltzmann, extrapolated",
+            ReferenceSource::SphExtrapolated => "SPH, extrapolated",
+            ReferenceSource::LbmFinest => "finest lattice Boltzmann",
+            ReferenceSource::SphFinest => "finest SPH",
+        })
+    }
+}
+
 /// A reference permeability.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Reference {

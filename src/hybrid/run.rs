@@ -32,6 +32,15 @@ pub enum Seed {
     Rest,
 }
 
+impl std::fmt::Display for Seed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Seed::Network => "network",
+            Seed::Rest => "rest",
+        })
+    }
+}
+
 /// How the viscous term treats the solid walls.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]

@@ -31,6 +31,16 @@ pub enum SizeUnit {
     FluidNodes,
 }
 
+impl std::fmt::Display for SizeUnit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            SizeUnit::Pores => "pores",
+            SizeUnit::Particles => "particles",
+            SizeUnit::FluidNodes => "fluid nodes",
+        })
+    }
+}
+
 /// One resolution of one model.
 #[derive(Clone, Debug, Serialize)]
 pub struct Level {
@@ -293,7 +303,7 @@ impl CompareReport {
                     let u = r.uncertainty.map(|u| format!(" ± {:.1} %", 100.0 * u)).unwrap_or_default();
                     let _ = writeln!(
                         s,
-                        "k_{axis} reference: {:.4e} m² = {:.4} mD{u} ({:?}: {})",
+                        "k_{axis} reference: {:.4e} m² = {:.4} mD{u} ({}: {})",
                         r.m2, r.md, r.source, r.detail
                     );
                 }
@@ -311,7 +321,7 @@ impl CompareReport {
                     };
                     let _ = writeln!(
                         s,
-                        "  {:<28} {:.4e} m² = {:>10.4} mD in {:>8.2} s{cpu} ({} {:?}{steps}); error {}",
+                        "  {:<28} {:.4e} m² = {:>10.4} mD in {:>8.2} s{cpu} ({} {}{steps}); error {}",
                         resolution_label(m, l.resolution),
                         l.m2,
                         l.md,
@@ -388,13 +398,13 @@ impl CompareReport {
         let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
         for (axis, a) in &self.axes {
             if let Some(r) = &a.reference {
-                let _ = writeln!(s, "| {axis} | reference ({:?}) | | {:.4} | | | | | |", r.source, r.md);
+                let _ = writeln!(s, "| {axis} | reference ({}) | | {:.4} | | | | | |", r.source, r.md);
             }
             for (m, r) in a.models.present() {
                 for l in &r.levels {
                     let _ = writeln!(
                         s,
-                        "| {axis} | {} | {} | {:.4} | {} | {:.2} | {} | {} {:?} | {} |",
+                        "| {axis} | {} | {} | {:.4} | {} | {:.2} | {} | {} {} | {} |",
                         model_label(m),
                         l.resolution,
                         l.md,
@@ -468,7 +478,7 @@ impl CompareReport {
             .map(|(l, p)| Series { label: l, points: p, line: true })
             .chain(points.iter().map(|(l, p)| Series { label: l, points: p, line: false }))
             .collect();
-        let source = a.reference.as_ref().map_or("none".to_string(), |r| format!("{:?}", r.source));
+        let source = a.reference.as_ref().map_or("none".to_string(), |r| r.source.to_string());
         log_log_png(
             path,
             &format!("Error against run time, flow along {axis} (reference: {source})"),
