@@ -126,16 +126,7 @@ fn snapshot<const D: usize>(
     dir: &Path,
     index: usize,
 ) -> anyhow::Result<()> {
-    let view = ParticleView {
-        fluid_positions: sim.fluid_positions(),
-        fluid_velocities: sim.fluid_velocities(),
-        fluid_density: sim.fluid_densities(),
-        fluid_pressure: sim.fluid_pressures(),
-        wall_positions: sim.wall_positions(),
-        wall_velocities,
-        wall_density: sim.wall_densities(),
-        wall_pressure: sim.wall_pressures(),
-    };
+    let view = ParticleView::of(sim, wall_velocities);
     let poly: PolyData = particles_polydata(&view);
     poly.write(&dir.join(format!("particles_{index:05}.vtp")))?;
     Ok(())

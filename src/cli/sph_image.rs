@@ -146,16 +146,7 @@ struct Report<'a> {
 fn write_vtk(dir: &Path, out: &ImageRunOutput, h: f64, cells: [usize; 3]) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
     let sim = &out.simulation;
-    let view = ParticleView {
-        fluid_positions: sim.fluid_positions(),
-        fluid_velocities: sim.fluid_velocities(),
-        fluid_density: sim.fluid_densities(),
-        fluid_pressure: sim.fluid_pressures(),
-        wall_positions: sim.wall_positions(),
-        wall_velocities: None,
-        wall_density: sim.wall_densities(),
-        wall_pressure: sim.wall_pressures(),
-    };
+    let view = ParticleView::of(sim, None);
     particles_polydata(&view).write(&dir.join("particles.vtp"))?;
     if let Some((velocity, pressure)) = &out.voxel_field {
         let r = &out.report;

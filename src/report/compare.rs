@@ -4,12 +4,13 @@
 //! error of each against the best reference available, and the throat-by-throat check of the
 //! network by each direct model — as JSON, text and Markdown with PNG plots and CSV tables.
 
+use super::extrapolated::Extrapolated;
 use crate::comparison::reference::Reference;
 use crate::comparison::Model;
 use crate::hybrid::scene::Boundary;
 use crate::hybrid::throat_check::ThroatCheck;
 use crate::report::plots::{log_log_png, Series};
-use poresph_lbm::convergence::richardson;
+use poresph_lbm::study::extrapolate;
 use poresph_network::direct_check::{Conduit, ConduitCheck, SizeClass};
 use poresph_network::grid::Axis;
 use poresph_network::permeability::millidarcy;
@@ -81,20 +82,6 @@ impl Level {
     }
 }
 
-/// A model's Richardson extrapolation through its three finest resolutions.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct Extrapolated {
-    /// Observed order p of k(N) = k∞ + C N^(−p).
-    pub order: f64,
-    /// k∞ (m²).
-    pub m2: f64,
-    /// k∞ (mD).
-    #[serde(rename = "mD")]
-    pub md: f64,
-    /// Grid convergence index of the finest level (relative).
-    pub gci: f64,
-}
-
 /// One model on one axis.
 #[derive(Clone, Debug, Serialize)]
 pub struct ModelResult {
@@ -142,17 +129,10 @@ impl ModelResult {
         let cpu: Option<f64> = levels.iter().map(|l| l.cpu_s).sum();
         let (mut extrapolated, mut why_not) = (None, None);
         if levels.len() >= 3 {
-            if let Some(l) = levels.iter().find(|l| !l.converged || l.m2 <= 0.0) {
-                why_not = Some(format!("resolution {} did not converge or found no path", l.resolution));
-            } else {
-                let points: Vec<(usize, f64)> = levels.iter().map(|l| (l.resolution, l.m2)).collect();
-                match richardson(&points) {
-                    Ok(e) => {
-                        extrapolated =
-                            Some(Extrapolated { order: e.order, m2: e.limit, md: millidarcy(e.limit), gci: e.gci })
-                    }
-                    Err(e) => why_not = Some(e.to_string()),
-                }
+            let points: Vec<(usize, f64, bool)> = levels.iter().map(|l| (l.resolution, l.m2, l.converged)).collect();
+            match extrapolate(&points) {
+                Ok(e) => extrapolated = Some(Extrapolated::from(&e)),
+                Err(gap) => why_not = Some(gap.to_string()),
             }
         }
         ModelResult {

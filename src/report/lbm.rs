@@ -1,6 +1,7 @@
 //! The report of `poresph lbm`: the lattice Boltzmann permeability per axis with the run's
 //! settings and convergence, as JSON and as a text summary.
 
+use super::extrapolated::Extrapolated;
 use poresph_lbm::convergence::Extrapolation;
 use poresph_lbm::study::extrapolate;
 use poresph_lbm::{AxisStudy, LbmParams, LbmResult, StudyGap};
@@ -80,21 +81,6 @@ impl LbmLevel {
     }
 }
 
-/// What the three finest levels of a study give
-/// ([`richardson`](poresph_lbm::convergence::richardson)).
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct LbmExtrapolated {
-    /// Observed order p of k(N) = k∞ + C N^(−p).
-    pub order: f64,
-    /// Extrapolated k∞ (m²).
-    pub m2: f64,
-    /// Extrapolated k∞ (mD).
-    #[serde(rename = "mD")]
-    pub md: f64,
-    /// Roache's grid convergence index of the finest level: the relative uncertainty of its k.
-    pub gci: f64,
-}
-
 /// A convergence study of one axis: k on every lattice, and the extrapolation or why there
 /// is none.
 #[derive(Clone, Debug, Serialize)]
@@ -102,7 +88,7 @@ pub struct LbmConvergence {
     /// Coarsest first.
     pub levels: Vec<LbmLevel>,
     /// From the three finest levels; `None` with `why_not`.
-    pub extrapolated: Option<LbmExtrapolated>,
+    pub extrapolated: Option<Extrapolated>,
     /// Why there is no extrapolation (fewer than three levels, a level not converged, no
     /// power law through the levels, no percolating path).
     pub why_not: Option<String>,
@@ -130,16 +116,7 @@ impl LbmConvergence {
 
     fn with(levels: Vec<LbmLevel>, extrapolation: Result<Extrapolation, StudyGap>) -> Self {
         match extrapolation {
-            Ok(e) => LbmConvergence {
-                extrapolated: Some(LbmExtrapolated {
-                    order: e.order,
-                    m2: e.limit,
-                    md: millidarcy(e.limit),
-                    gci: e.gci,
-                }),
-                why_not: None,
-                levels,
-            },
+            Ok(e) => LbmConvergence { extrapolated: Some(Extrapolated::from(&e)), why_not: None, levels },
             Err(gap) => LbmConvergence { levels, extrapolated: None, why_not: Some(gap.to_string()) },
         }
     }

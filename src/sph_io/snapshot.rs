@@ -25,6 +25,22 @@ pub struct ParticleView<'a, const D: usize> {
     pub wall_pressure: Option<&'a [f64]>,
 }
 
+impl<'a, const D: usize> ParticleView<'a, D> {
+    /// The current state of `sim`; `wall_velocities` as the field says.
+    pub fn of(sim: &'a poresph_sph::Simulation<D>, wall_velocities: Option<&'a [[f64; D]]>) -> Self {
+        ParticleView {
+            fluid_positions: sim.fluid_positions(),
+            fluid_velocities: sim.fluid_velocities(),
+            fluid_density: sim.fluid_densities(),
+            fluid_pressure: sim.fluid_pressures(),
+            wall_positions: sim.wall_positions(),
+            wall_velocities,
+            wall_density: sim.wall_densities(),
+            wall_pressure: sim.wall_pressures(),
+        }
+    }
+}
+
 fn to3<const D: usize>(p: &[f64; D]) -> [f64; 3] {
     std::array::from_fn(|i| if i < D { p[i] } else { 0.0 })
 }
