@@ -10,8 +10,23 @@ pub enum LbmError {
     #[error("the image has no solid voxels: between free-slip mirror faces nothing resists the flow and k is unbounded; use no-slip lateral walls (lateral = wall) for the permeability of a duct of the image's section")]
     NoSolid,
     /// A parameter is out of its range.
-    #[error("invalid lattice Boltzmann parameter: {0}")]
-    InvalidParameter(String),
+    #[error("invalid lattice Boltzmann parameter: {name} must be {must}, got {value}")]
+    InvalidParameter {
+        /// Which parameter (`tau`, `the magic parameter`, ...).
+        name: &'static str,
+        /// Its range, in words.
+        must: String,
+        /// What it was.
+        value: f64,
+    },
+    /// The convergence checks do not fit the step limit.
+    #[error("invalid lattice Boltzmann parameter: need check_every ≥ 1 and max_steps ≥ check_every, got {check_every} and {max_steps}")]
+    InvalidCheckInterval {
+        /// Steps between convergence checks.
+        check_every: usize,
+        /// Step limit.
+        max_steps: usize,
+    },
     /// The lattice is too large for 32-bit streaming indices.
     #[error("{nodes} fluid nodes (pore voxels plus buffer layers) need more than 2³² streaming indices; crop or coarsen the image, or use fewer buffer layers")]
     TooLarge {

@@ -101,24 +101,21 @@ impl Default for LbmParams {
 
 impl LbmParams {
     fn validate(&self) -> Result<(), LbmError> {
-        let bad = |what: String| Err(LbmError::InvalidParameter(what));
+        let bad = |name, must: &str, value| Err(LbmError::InvalidParameter { name, must: must.to_string(), value });
         if !(self.tau > 0.5 && self.tau <= TAU_MAX) {
-            return bad(format!("tau must be in (0.5, {TAU_MAX}], got {}", self.tau));
+            return bad("tau", &format!("in (0.5, {TAU_MAX}]"), self.tau);
         }
         if !(self.magic.is_finite() && self.magic > 0.0) {
-            return bad(format!("the magic parameter must be finite and > 0, got {}", self.magic));
+            return bad("the magic parameter", "finite and > 0", self.magic);
         }
         if !(self.force.is_finite() && self.force > 0.0) {
-            return bad(format!("the body force must be finite and > 0, got {}", self.force));
+            return bad("the body force", "finite and > 0", self.force);
         }
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
-            return bad(format!("the tolerance must be finite and > 0, got {}", self.tolerance));
+            return bad("the tolerance", "finite and > 0", self.tolerance);
         }
         if self.check_every == 0 || self.max_steps < self.check_every {
-            return bad(format!(
-                "need check_every ≥ 1 and max_steps ≥ check_every, got {} and {}",
-                self.check_every, self.max_steps
-            ));
+            return Err(LbmError::InvalidCheckInterval { check_every: self.check_every, max_steps: self.max_steps });
         }
         Ok(())
     }

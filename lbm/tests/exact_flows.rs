@@ -190,6 +190,10 @@ fn bad_parameters_and_all_solid_images_are_refused() {
     ] {
         let e = permeability(&open, Axis::X, &p, &mut |_| {}).unwrap_err();
         assert!(e.to_string().contains("invalid"), "{e}");
+        assert!(
+            matches!(e, LbmError::InvalidParameter { .. } | LbmError::InvalidCheckInterval { check_every: 0, .. }),
+            "{e}"
+        );
     }
 }
 
@@ -222,6 +226,7 @@ fn unbounded_flow_degenerate_tau_and_huge_buffers_are_refused() {
     let e =
         permeability(&channel, Axis::X, &LbmParams { tau: 1e300, ..LbmParams::default() }, &mut |_| {}).unwrap_err();
     assert!(e.to_string().contains("tau must be in (0.5, 1000]"), "{e}");
+    assert!(matches!(e, LbmError::InvalidParameter { name: "tau", value: 1e300, .. }), "{e}");
     let e =
         permeability(&channel, Axis::X, &LbmParams { buffer: 100_000_000_000, ..LbmParams::default() }, &mut |_| {})
             .unwrap_err();

@@ -109,18 +109,46 @@ pub struct AlphaTable {
     pub source: String,
 }
 
+/// Why points make no α(ξ) table (points numbered from 1).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum AlphaTableError {
+    /// No point at all.
+    #[error("the α(ξ) table has no points")]
+    Empty,
+    /// ξ not finite, or α not finite and positive.
+    #[error("point {point}: (ξ, α) = ({xi}, {alpha}): ξ must be finite and α finite and > 0")]
+    BadPoint {
+        /// Point number, from 1.
+        point: usize,
+        /// Its ξ.
+        xi: f64,
+        /// Its α.
+        alpha: f64,
+    },
+    /// ξ not above the previous point's.
+    #[error("point {point}: ξ = {xi} does not increase (previous {previous})")]
+    NotIncreasing {
+        /// Point number, from 1.
+        point: usize,
+        /// Its ξ.
+        xi: f64,
+        /// The previous point's ξ.
+        previous: f64,
+    },
+}
+
 impl AlphaTable {
     /// A table from `(ξ, α)` points; Err says which point breaks which rule.
-    pub fn new(points: &[(f64, f64)], source: impl Into<String>) -> Result<Self, String> {
+    pub fn new(points: &[(f64, f64)], source: impl Into<String>) -> Result<Self, AlphaTableError> {
         if points.is_empty() {
-            return Err("the α(ξ) table has no points".into());
+            return Err(AlphaTableError::Empty);
         }
-        for (i, &(x, a)) in points.iter().enumerate() {
-            if !x.is_finite() || !a.is_finite() || a <= 0.0 {
-                return Err(format!("point {}: (ξ, α) = ({x}, {a}): ξ must be finite and α finite and > 0", i + 1));
+        for (i, &(xi, alpha)) in points.iter().enumerate() {
+            if !xi.is_finite() || !alpha.is_finite() || alpha <= 0.0 {
+                return Err(AlphaTableError::BadPoint { point: i + 1, xi, alpha });
             }
-            if i > 0 && x <= points[i - 1].0 {
-                return Err(format!("point {}: ξ = {x} does not increase (previous {})", i + 1, points[i - 1].0));
+            if i > 0 && xi <= points[i - 1].0 {
+                return Err(AlphaTableError::NotIncreasing { point: i + 1, xi, previous: points[i - 1].0 });
             }
         }
         Ok(AlphaTable {
@@ -516,10 +544,16 @@ mod tests {
 
     #[test]
     fn alpha_table_rejects_bad_points() {
-        assert!(AlphaTable::new(&[], "t").is_err());
-        assert!(AlphaTable::new(&[(0.5, 0.1), (0.5, 0.2)], "t").unwrap_err().contains("point 2"));
-        assert!(AlphaTable::new(&[(0.5, -0.1)], "t").unwrap_err().contains("point 1"));
-        assert!(AlphaTable::new(&[(f64::NAN, 0.1)], "t").is_err());
+        assert_eq!(AlphaTable::new(&[], "t"), Err(AlphaTableError::Empty));
+        assert_eq!(
+            AlphaTable::new(&[(0.5, 0.1), (0.5, 0.2)], "t"),
+            Err(AlphaTableError::NotIncreasing { point: 2, xi: 0.5, previous: 0.5 })
+        );
+        assert_eq!(
+            AlphaTable::new(&[(0.5, -0.1)], "t"),
+            Err(AlphaTableError::BadPoint { point: 1, xi: 0.5, alpha: -0.1 })
+        );
+        assert!(AlphaTable::new(&[(f64::NAN, 0.1)], "t").unwrap_err().to_string().contains("point 1"));
     }
 
     #[test]

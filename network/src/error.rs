@@ -41,7 +41,27 @@ pub enum NetworkError {
         /// What it was.
         value: f64,
     },
-    /// The transport solve could not run.
-    #[error("transport: {0}")]
-    Transport(String),
+    /// No flow crosses the sample between the two faces at the given drop.
+    #[error("transport: no flow through the {axis} faces at a drop of {pressure_drop_pa:.4e} Pa")]
+    NoThroughFlow {
+        /// Flow axis.
+        axis: Axis,
+        /// Pressure drop across the sample (Pa).
+        pressure_drop_pa: f64,
+    },
+    /// Nothing enters through the inlet face (no advective or diffusive transfer from it).
+    #[error("transport: no flow enters through the inlet face")]
+    NoInflow,
+    /// Nothing leaves through the outlet face.
+    #[error("transport: no flow leaves through the outlet face (outflow {outflow_m3_s:e} m³/s)")]
+    NoOutflow {
+        /// Volumetric flow out (m³/s).
+        outflow_m3_s: f64,
+    },
+    /// faer's sparse LU of the implicit step's matrix failed.
+    #[error("transport: sparse LU of the implicit step failed: {message}")]
+    SparseLu {
+        /// faer's report.
+        message: String,
+    },
 }

@@ -44,9 +44,62 @@ pub enum SphError {
         /// What is wrong with it.
         reason: String,
     },
-    /// The particle input cannot be simulated (empty, overlapping, outside the domain, ...).
-    #[error("invalid SPH particle input: {0}")]
-    Input(String),
+    /// No fluid particle was given.
+    #[error("invalid SPH particle input: no fluid particles")]
+    NoFluid,
+    /// Per-particle arrays of different lengths.
+    #[error("invalid SPH particle input: {values} {kind} velocities for {particles} {kind} particles")]
+    LengthMismatch {
+        /// "fluid" or "wall".
+        kind: &'static str,
+        /// Velocities given.
+        values: usize,
+        /// Particles given.
+        particles: usize,
+    },
+    /// A position or velocity component is NaN or infinite.
+    #[error("invalid SPH particle input: {what} {index} is not finite: {value:?}")]
+    NotFinite {
+        /// "fluid position", "wall velocity", ...
+        what: &'static str,
+        /// Index of the particle in its input array.
+        index: usize,
+        /// Its components.
+        value: Vec<f64>,
+    },
+    /// The initial density of a fluid particle is beyond the run's density error limit.
+    #[error(
+        "invalid SPH particle input: initial density at fluid particle {particle} is {ratio:.3} × ρ0 (limit ±{:.0} %): particles overlap, or dx = {dx_m:e} m does not match the seeding spacing",
+        limit * 100.0
+    )]
+    InitialDensity {
+        /// Input index of the particle.
+        particle: usize,
+        /// Its density over ρ0.
+        ratio: f64,
+        /// The limit on |ρ − ρ0|/ρ0 (`SimConfig::density_error`).
+        limit: f64,
+        /// The configured particle spacing (m).
+        dx_m: f64,
+    },
+    /// The initial concentration of a fluid particle is NaN or infinite.
+    #[error(
+        "invalid SPH particle input: initial concentration of fluid particle {particle} at {position:?} is {value}"
+    )]
+    InitialConcentration {
+        /// Input index of the particle.
+        particle: usize,
+        /// Its position (m).
+        position: Vec<f64>,
+        /// The concentration given.
+        value: f64,
+    },
+    /// Tracer paths were asked for but no fluid particle moves downstream.
+    #[error("invalid SPH particle input: no fluid particle moves downstream along axis {axis}: no tracer paths can start (is the flow developed?)")]
+    NoTracerPaths {
+        /// The flow axis (0 = x).
+        axis: usize,
+    },
     /// The run blew up: a field went non-finite or beyond its safety bound.
     #[error(
         "SPH blow-up at step {step} (t = {time:.6e} s): {quantity} of {kind} particle {particle} is {value:e}{hint}"

@@ -154,14 +154,14 @@ impl<const D: usize> Simulation<D> {
         config.validate(D)?;
         let kernel = Kernel::new(config.kernel, config.h_over_dx * config.dx, D)?;
         if fluid_positions.is_empty() {
-            return Err(SphError::Input("no fluid particles".into()));
+            return Err(SphError::NoFluid);
         }
         if fluid_velocities.len() != fluid_positions.len() {
-            return Err(SphError::Input(format!(
-                "{} fluid velocities for {} fluid particles",
-                fluid_velocities.len(),
-                fluid_positions.len()
-            )));
+            return Err(SphError::LengthMismatch {
+                kind: "fluid",
+                values: fluid_velocities.len(),
+                particles: fluid_positions.len(),
+            });
         }
         check_finite("fluid position", &fluid_positions)?;
         check_finite("fluid velocity", &fluid_velocities)?;
@@ -170,11 +170,11 @@ impl<const D: usize> Simulation<D> {
             check_finite("wall position", &w.positions)?;
             if let Some(v) = &w.velocities {
                 if v.len() != w.positions.len() {
-                    return Err(SphError::Input(format!(
-                        "{} wall velocities for {} wall particles",
-                        v.len(),
-                        w.positions.len()
-                    )));
+                    return Err(SphError::LengthMismatch {
+                        kind: "wall",
+                        values: v.len(),
+                        particles: w.positions.len(),
+                    });
                 }
                 check_finite("wall velocity", v)?;
             }
@@ -298,14 +298,12 @@ impl<const D: usize> Simulation<D> {
         sim.totals = fluid_totals(&sim.fluid, sim.mass, sim.config.density, sim.vol0, &mut sim.totals_buf);
         if sim.totals.dev > sim.config.density_error {
             let slot = sim.totals.dev_slot;
-            return Err(SphError::Input(format!(
-                "initial density at fluid particle {} is {:.3} × ρ0 (limit ±{:.0} %): particles overlap, \
-                 or dx = {:e} m does not match the seeding spacing",
-                sim.fluid.id[slot],
-                sim.fluid.rho[slot] / sim.config.density,
-                sim.config.density_error * 100.0,
-                sim.config.dx
-            )));
+            return Err(SphError::InitialDensity {
+                particle: sim.fluid.id[slot] as usize,
+                ratio: sim.fluid.rho[slot] / sim.config.density,
+                limit: sim.config.density_error,
+                dx_m: sim.config.dx,
+            });
         }
         check(&sim.totals, &sim.fluid, 0, 0.0, f64::INFINITY, c)?;
         Ok(sim)
@@ -562,10 +560,11 @@ impl<const D: usize> Simulation<D> {
         config.validate(D, &self.space.periodic)?;
         let c0: Vec<f64> = self.fluid.pos.iter().map(&initial).collect();
         if let Some(slot) = c0.iter().position(|c| !c.is_finite()) {
-            return Err(SphError::Input(format!(
-                "initial concentration of fluid particle {} at {:?} is {}",
-                self.fluid.id[slot], self.fluid.pos[slot], c0[slot]
-            )));
+            return Err(SphError::InitialConcentration {
+                particle: self.fluid.id[slot] as usize,
+                position: self.fluid.pos[slot].to_vec(),
+                value: c0[slot],
+            });
         }
         let a = config.axis;
         let tracers = if config.paths > 0 {
@@ -582,9 +581,7 @@ impl<const D: usize> Simulation<D> {
                 self.kernel.support_radius(),
             );
             if t.paths.is_empty() {
-                return Err(SphError::Input(format!(
-                    "no fluid particle moves downstream along axis {a}: no tracer paths can start (is the flow developed?)"
-                )));
+                return Err(SphError::NoTracerPaths { axis: a });
             }
             Some(t)
         } else {
@@ -700,9 +697,9 @@ impl<const D: usize> Simulation<D> {
     }
 }
 
-fn check_finite<const D: usize>(what: &str, v: &[[f64; D]]) -> Result<(), SphError> {
+fn check_finite<const D: usize>(what: &'static str, v: &[[f64; D]]) -> Result<(), SphError> {
     match v.iter().position(|x| x.iter().any(|a| !a.is_finite())) {
-        Some(i) => Err(SphError::Input(format!("{what} {i} is not finite: {:?}", v[i]))),
+        Some(index) => Err(SphError::NotFinite { what, index, value: v[index].to_vec() }),
         None => Ok(()),
     }
 }

@@ -193,9 +193,9 @@ fn coincident_particles_are_refused_with_the_particle_named() {
     let mut p = lattice(16, dx, 0.0);
     p[37] = [p[36][0] + 0.02 * dx, p[36][1]];
     match Simulation::new(periodic_cfg(16, dx), p, None) {
-        Err(SphError::Input(msg)) => {
-            eprintln!("{msg}");
-            assert!(msg.contains("particle 36") || msg.contains("particle 37"), "{msg}");
+        Err(SphError::InitialDensity { particle, ratio, .. }) => {
+            assert!(particle == 36 || particle == 37, "particle {particle}");
+            assert!(ratio > 1.0, "{ratio}");
         }
         Err(e) => panic!("wrong error: {e}"),
         Ok(_) => panic!("overlapping start must be refused"),

@@ -79,7 +79,7 @@ impl ImplicitEuler {
             let symbolic = SymbolicSparseColMatRef::new_checked(n, n, indptr.raw_storage(), None, csc.indices());
             SparseColMatRef::new(symbolic, csc.data())
                 .sp_lu()
-                .map_err(|e| NetworkError::Transport(format!("sparse LU of the implicit step failed: {e:?}")))?
+                .map_err(|e| NetworkError::SparseLu { message: format!("{e:?}") })?
         };
         Ok(ImplicitEuler { lu, storage, entry: transfers.entry.clone(), exits, c, rhs: faer::Mat::zeros(n, 1), dt })
     }
@@ -165,7 +165,7 @@ pub fn ade_breakthrough(
 ) -> Result<AdeCurve, NetworkError> {
     let q = sys.outflow_m3_s();
     if q.is_nan() || q <= 0.0 {
-        return Err(NetworkError::Transport("no flow leaves through the outlet face".into()));
+        return Err(NetworkError::NoOutflow { outflow_m3_s: q });
     }
     let steps_per_pv = params.steps_per_pore_volume.max(1) as f64;
     let tau = reach.volume_m3 / sys.inflow_m3_s();

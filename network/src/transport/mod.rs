@@ -119,7 +119,7 @@ pub struct Reach {
 /// The pores reachable from the inlet along transfers (a depth-first search of the walk's
 /// rate graph from every pore the inlet feeds).
 pub fn reachable_volume(sys: &TransportSystem, transfers: &Transfers) -> Result<Reach, NetworkError> {
-    let g = walk::rate_graph(transfers, &sys.volume_m3)?;
+    let g = walk::rate_graph(transfers, &sys.volume_m3);
     let n = sys.pores() as u32;
     let mut seen = vec![false; sys.pores()];
     let mut dfs = Dfs::empty(&g);
@@ -198,7 +198,7 @@ pub fn transport(
     let sys = &system.system;
     let q = sys.inflow_m3_s();
     if !(q > 0.0 && sys.outflow_m3_s() > 0.0) {
-        return Err(NetworkError::Transport(format!("no flow through the {axis} faces at a drop of {dp_pa:.4e} Pa")));
+        return Err(NetworkError::NoThroughFlow { axis, pressure_drop_pa: dp_pa });
     }
     let transfers = Transfers::new(sys, params.scheme, params.inlet, params.outlet);
     let reach = reachable_volume(sys, &transfers)?;

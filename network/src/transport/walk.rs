@@ -69,7 +69,7 @@ pub struct Walk {
 /// edge weights (petgraph's compressed sparse rows: a node's out-edges are contiguous);
 /// parallel transfers between one ordered pair (two throats joining the same pores) are one
 /// edge with the sum of their rates.
-pub fn rate_graph(transfers: &Transfers, volume_m3: &[f64]) -> Result<Csr<(), f64, Directed, u32>, NetworkError> {
+pub fn rate_graph(transfers: &Transfers, volume_m3: &[f64]) -> Csr<(), f64, Directed, u32> {
     let mut edges: Vec<(u32, u32, f64)> =
         transfers.transfers.iter().map(|t| (t.from, t.to, t.weight / volume_m3[t.from as usize])).collect();
     edges.sort_by_key(|e| (e.0, e.1));
@@ -82,7 +82,7 @@ pub fn rate_graph(transfers: &Transfers, volume_m3: &[f64]) -> Result<Csr<(), f6
     });
     // Nodes up to the largest index an edge names: a face no transfer reaches is no node,
     // and nothing asks for its edges.
-    Csr::from_sorted_edges(&edges).map_err(|e| NetworkError::Transport(format!("rate graph: {e:?}")))
+    Csr::from_sorted_edges(&edges).expect("edges sorted by (from, to) above")
 }
 
 /// Releases `params.particles` walkers on `transfers` (of a system with pore volumes
@@ -94,15 +94,16 @@ pub fn walk(
     params: &WalkParams,
 ) -> Result<Walk, NetworkError> {
     let entry_total = transfers.entry_weight();
-    if !(entry_total > 0.0 && outflow_m3_s > 0.0) {
-        return Err(NetworkError::Transport(
-            "no flow enters through the inlet face or leaves through the outlet".into(),
-        ));
+    if entry_total.is_nan() || entry_total <= 0.0 {
+        return Err(NetworkError::NoInflow);
+    }
+    if outflow_m3_s.is_nan() || outflow_m3_s <= 0.0 {
+        return Err(NetworkError::NoOutflow { outflow_m3_s });
     }
     if params.particles == 0 {
         return Err(NetworkError::InvalidParameter { name: "particles", must: "at least 1", value: 0.0 });
     }
-    let g = rate_graph(transfers, volume_m3)?;
+    let g = rate_graph(transfers, volume_m3);
     let nodes = g.node_count() as u32;
     let total_rate: Vec<f64> = (0..transfers.pores as u32)
         .map(|i| if i < nodes { g.edges(i).map(|e| *e.weight()).sum() } else { 0.0 })
