@@ -7,18 +7,13 @@ use super::common::{ConductanceParser, FlowImageArgs, RefineArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
-use crate::comparison::lbm_run::lbm_run;
-use crate::comparison::network_run::network_run;
-use crate::comparison::reference::{best, Candidate, ReferenceSource};
-use crate::comparison::sph_run::sph_run;
+use crate::comparison::axis::{compare_axis, ComparisonEvent, ComparisonParams, ThroatTable};
+use crate::comparison::reference::analytic_per_axis;
 use crate::comparison::Model;
-use crate::hybrid::advisor::advise;
 use crate::hybrid::crop::Crop;
 use crate::hybrid::scene::BOUNDARY;
 use crate::hybrid::{ImageRunParams, Progress};
-use crate::report::compare::{
-    conductance_png, write_throat_table, CompareAxis, CompareImage, CompareReport, ModelsOnAxis,
-};
+use crate::report::compare::{conductance_png, write_throat_table, CompareImage, CompareReport};
 use anyhow::Context;
 use poresph_lbm::LbmParams;
 use poresph_network::conductance::ConductanceModel;
@@ -74,7 +69,6 @@ pub struct Args {
 /// Runs `poresph compare`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
-    let model = args.conductance.clone();
     let refine = args.refine.levels()?;
     let per_voxel = &args.sph_per_voxel;
     anyhow::ensure!(
@@ -92,93 +86,49 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         None => image,
     };
     // The sidecar's analytic value is for the whole generated image.
-    let analytic = if args.crop.is_none() { analytic_per_axis(path) } else { BTreeMap::new() };
+    let analytic = match (&args.crop, crate::io::sidecar::read_sidecar(path)) {
+        (None, Ok(Some(sidecar))) => analytic_per_axis(&sidecar),
+        _ => BTreeMap::new(),
+    };
     let sph_params = ImageRunParams {
         steady_tolerance: args.sph_tolerance,
         max_steps: args.sph_max_steps,
         ..ImageRunParams::default()
     };
     let lbm_params = LbmParams { tolerance: args.tolerance, max_steps: args.max_steps, ..LbmParams::default() };
-    let mu = sph_params.viscosity;
+    let params = ComparisonParams {
+        models: models.clone(),
+        conductance: args.conductance.clone(),
+        sph_per_voxel: per_voxel.clone(),
+        sph: sph_params,
+        refine,
+        lbm: lbm_params,
+    };
     let mut report_axes = BTreeMap::new();
-    let mut caveats = Vec::new();
+    let mut caveats: Vec<String> = Vec::new();
     let mut tables = Vec::new();
     for &axis in &axes {
-        progress.stage(format!("network along {axis}"));
-        let (net_result, network) = network_run(&pore, h, axis, mu, model.clone())
-            .with_context(|| format!("{}: network along {axis}", path.display()))?;
-        if !network.result.percolating {
-            let reason = network.result.reason.clone();
-            report_axes.insert(
-                axis,
-                CompareAxis { percolating: false, reason, reference: None, models: ModelsOnAxis::default() },
-            );
-            continue;
-        }
-        for c in poresph_network::validity::caveats(pore.fraction_true(), &network.network.throats.area) {
+        let compared = compare_axis(&pore, h, axis, &params, analytic.get(&axis), &mut |event| match event {
+            ComparisonEvent::Network => progress.stage(format!("network along {axis}")),
+            ComparisonEvent::Sph { per_voxel: k, progress: Progress::Stage(s) } => {
+                progress.stage(format!("SPH along {axis}, K = {k}: {s}"))
+            }
+            ComparisonEvent::Sph { per_voxel: k, progress: Progress::Step(st) } if st.step % 50 == 0 => {
+                progress.stage(format!("SPH along {axis}, K = {k}: step {}, Mach {:.1e}", st.step, st.mach))
+            }
+            ComparisonEvent::Sph { .. } => {}
+            ComparisonEvent::Lbm { nodes_per_voxel: n, step, m2, change } => progress.stage(format!(
+                "lattice Boltzmann along {axis}, N = {n}: step {step}, k = {m2:.4e} m², change {change:.1e}"
+            )),
+        })
+        .with_context(|| path.display().to_string())?;
+        for c in compared.caveats {
             if !caveats.contains(&c) {
                 caveats.push(c);
             }
         }
-        let mut on_axis = ModelsOnAxis::default();
-        if models.contains(&Model::Network) {
-            on_axis.network = Some(net_result);
-        }
-        if models.contains(&Model::Sph) {
-            let (mut r, check) = sph_run(&pore, h, axis, per_voxel, &sph_params, &mut |k, p| match p {
-                Progress::Stage(s) => progress.stage(format!("SPH along {axis}, K = {k}: {s}")),
-                Progress::Step(st) if st.step % 50 == 0 => {
-                    progress.stage(format!("SPH along {axis}, K = {k}: step {}, Mach {:.1e}", st.step, st.mach))
-                }
-                Progress::Step(_) => {}
-            })
-            .with_context(|| format!("{}: SPH along {axis}", path.display()))?;
-            if let Some(c) = &check {
-                tables.push((axis, Model::Sph, c.conduits.clone(), r.m2));
-            }
-            r.throats = check;
-            on_axis.sph = Some(r);
-        }
-        if models.contains(&Model::Lbm) {
-            let (mut r, check, history) =
-                lbm_run(&pore, h, axis, &refine, &lbm_params, Some(&network), &mut |n, step, k, change| {
-                    progress.stage(format!(
-                        "lattice Boltzmann along {axis}, N = {n}: step {step}, k = {k:.4e} m², change {change:.1e}"
-                    ))
-                })
-                .with_context(|| format!("{}: lattice Boltzmann along {axis}", path.display()))?;
-            if let Some(c) = &check {
-                tables.push((axis, Model::Lbm, c.conduits.clone(), r.m2));
-            }
-            r.throats = check;
-            r.history = history;
-            on_axis.lbm = Some(r);
-        }
-        let reference = best(candidates(&on_axis, analytic.get(&axis)));
-        if let Some(r) = &reference {
-            on_axis.present_mut().for_each(|m| m.score(r.m2));
-            if matches!(r.source, ReferenceSource::LbmFinest | ReferenceSource::SphFinest) {
-                caveats.push(format!(
-                    "{axis}: the reference is the finest direct solve, not shown converged; run three or more resolutions (--refine 1,2,3 or --sph-per-voxel 1,2,3) for an extrapolated reference"
-                ));
-            }
-        }
-        // Is the finest direct solve fine enough for the throats that carry the flow?
-        let throats = network.flowing_conduits();
-        for (m, n) in [(Model::Lbm, refine.last()), (Model::Sph, per_voxel.last())] {
-            let Some(&n) = n.filter(|_| models.contains(&m)) else { continue };
-            let a = advise(&throats, n, 0, None);
-            if a.warn {
-                caveats.push(format!(
-                    "{axis}: {:.0} % of the network's flow runs through throats fewer than 8 {} across at {} = {n}; {m} is not resolved there{}",
-                    a.unresolved_flow_share * 100.0,
-                    if m == Model::Lbm { "lattice nodes" } else { "particles" },
-                    if m == Model::Lbm { "N" } else { "K" },
-                    a.suggested_per_voxel.map(|k| format!(" (resolution {k} would be)")).unwrap_or_default()
-                ));
-            }
-        }
-        report_axes.insert(axis, CompareAxis { percolating: true, reason: None, reference, models: on_axis });
+        tables.extend(compared.tables);
+        report_axes.insert(axis, compared.axis);
     }
     drop(progress);
     let report = CompareReport {
@@ -196,11 +146,12 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         caveats,
     };
     if let Some(prefix) = &args.csv {
-        for (axis, m, checks, k_direct) in &tables {
+        for t in &tables {
+            let (axis, m) = (t.axis, t.model);
             let p = PathBuf::from(format!("{}_{axis}_{m}_throats.csv", prefix.display()));
-            let len = pore.dims().extent(*axis) as f64;
-            let k_network = network_k(&report, *axis);
-            write_throat_table(&p, checks, h, len, pore.dims().len() as f64 / len, k_network, *k_direct)
+            let len = pore.dims().extent(axis) as f64;
+            let k_network = network_k(&report, axis);
+            write_throat_table(&p, &t.conduits, h, len, pore.dims().len() as f64 / len, k_network, t.k_direct_m2)
                 .with_context(|| format!("writing {}", p.display()))?;
         }
     }
@@ -222,56 +173,8 @@ fn network_k(report: &CompareReport, axis: Axis) -> f64 {
     report.axes[&axis].models.network.as_ref().map_or(f64::NAN, |n| n.m2)
 }
 
-/// Reference candidates of one axis: the analytic value, and each direct model's extrapolated
-/// and finest k.
-fn candidates(models: &ModelsOnAxis, analytic: Option<&(f64, String)>) -> Vec<Candidate> {
-    let mut c = Vec::new();
-    if let Some((m2, formula)) = analytic {
-        c.push(Candidate { m2: *m2, source: ReferenceSource::Analytic, detail: formula.clone(), uncertainty: None });
-    }
-    for (r, extrapolated, finest, name) in [
-        (&models.lbm, ReferenceSource::LbmExtrapolated, ReferenceSource::LbmFinest, "N"),
-        (&models.sph, ReferenceSource::SphExtrapolated, ReferenceSource::SphFinest, "K"),
-    ] {
-        let Some(r) = r else { continue };
-        let list = r.levels.iter().map(|l| l.resolution.to_string()).collect::<Vec<_>>().join(", ");
-        if let Some(e) = &r.extrapolated {
-            c.push(Candidate {
-                m2: e.m2,
-                source: extrapolated,
-                detail: format!("{name} = {list}, order {:.2}", e.order),
-                uncertainty: Some(e.gci),
-            });
-        }
-        if let Some(l) = r.levels.last().filter(|l| l.converged) {
-            c.push(Candidate {
-                m2: l.m2,
-                source: finest,
-                detail: format!("{name} = {}", l.resolution),
-                uncertainty: None,
-            });
-        }
-    }
-    c
-}
-
-/// The sidecar's `analytic.per_axis_m2` with its formula, per axis.
-fn analytic_per_axis(path: &Path) -> BTreeMap<Axis, (f64, String)> {
-    let Ok(Some(sidecar)) = crate::io::sidecar::read_sidecar(path) else { return BTreeMap::new() };
-    let Some(a) = sidecar.extra.get("analytic").filter(|a| !a.is_null()) else { return BTreeMap::new() };
-    let formula = a["formula"].as_str().unwrap_or("analytic").to_string();
-    Axis::ALL
-        .iter()
-        .filter_map(|&axis| a["per_axis_m2"][axis.name()].as_f64().map(|k| (axis, (k, formula.clone()))))
-        .collect()
-}
-
 /// The Markdown page and its plots per axis.
-fn write_markdown(
-    path: &Path,
-    report: &CompareReport,
-    tables: &[(Axis, Model, Vec<poresph_network::direct_check::ConduitCheck>, f64)],
-) -> anyhow::Result<()> {
+fn write_markdown(path: &Path, report: &CompareReport, tables: &[ThroatTable]) -> anyhow::Result<()> {
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "compare".into());
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let mut plots = Vec::new();
@@ -283,9 +186,14 @@ fn write_markdown(
         report.error_vs_time_png(*axis, &dir.join(&file))?;
         plots.push((format!("error against run time, {axis}"), file));
     }
-    for (axis, m, checks, _) in tables {
+    for t in tables {
+        let (axis, m) = (t.axis, t.model);
         let file = format!("{stem}_{axis}_{m}_throat_conductance.png");
-        conductance_png(&dir.join(&file), &format!("Throat conductance, network over {m}, flow along {axis}"), checks)?;
+        conductance_png(
+            &dir.join(&file),
+            &format!("Throat conductance, network over {m}, flow along {axis}"),
+            &t.conduits,
+        )?;
         plots.push((format!("throat conductance ratio against {m}, {axis}"), file));
     }
     std::fs::write(path, report.markdown(&plots)).with_context(|| format!("writing {}", path.display()))

@@ -9,9 +9,11 @@
 //! realise them on the image mirrored along the flow axis made periodic, with mirror lateral
 //! faces ([`crate::hybrid::scene`]).
 //!
-//! One function per model ([`network_run`], [`sph_run`], [`lbm_run`]) and one report type that
-//! holds any subset of them ([`crate::report::compare::CompareAxis`]).
+//! One function per model ([`network_run`], [`sph_run`], [`lbm_run`]), one per axis that runs
+//! the requested subset and scores it against the best reference ([`axis::compare_axis`]), and
+//! one report type that holds any subset of them ([`crate::report::compare::CompareAxis`]).
 
+pub mod axis;
 pub mod lbm_run;
 pub mod network_run;
 pub mod reference;

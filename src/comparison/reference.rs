@@ -3,7 +3,10 @@
 //! `poresph generate`, valid for the whole image only), else a direct solve extrapolated in its
 //! resolution (lattice Boltzmann first), else the finest direct solve.
 
+use crate::io::sidecar::Sidecar;
+use poresph_network::grid::Axis;
 use serde::Serialize;
+use std::collections::BTreeMap;
 
 /// Where a reference comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -80,6 +83,17 @@ pub fn best(candidates: Vec<Candidate>) -> Option<Reference> {
             uncertainty: c.uncertainty,
         }
     })
+}
+
+/// The exact k (m²) per axis and its formula from a sidecar's `analytic` record
+/// (`per_axis_m2`, `formula`), as `poresph generate` writes it; empty without one.
+pub fn analytic_per_axis(sidecar: &Sidecar) -> BTreeMap<Axis, (f64, String)> {
+    let Some(a) = sidecar.extra.get("analytic").filter(|a| !a.is_null()) else { return BTreeMap::new() };
+    let formula = a["formula"].as_str().unwrap_or("analytic").to_string();
+    Axis::ALL
+        .iter()
+        .filter_map(|&axis| a["per_axis_m2"][axis.name()].as_f64().map(|k| (axis, (k, formula.clone()))))
+        .collect()
 }
 
 #[cfg(test)]
