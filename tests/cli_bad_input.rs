@@ -14,20 +14,7 @@ use tiff::encoder::{colortype, TiffEncoder};
 
 mod common;
 
-/// Runs `poresph <args>` and checks: exit 2, one line `poresph: error: ...` on stderr that
-/// contains every string of `expect`, nothing that looks like a panic.
-fn fails(args: &[&str], expect: &[&str]) {
-    let out = Command::cargo_bin("poresph").unwrap().args(args).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: stderr {err}");
-    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{args:?}: {err}");
-    let lines: Vec<&str> = err.lines().collect();
-    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
-    assert!(lines[0].starts_with("poresph: error: "), "{err}");
-    for e in expect {
-        assert!(lines[0].contains(e), "{args:?}: '{e}' missing from: {err}");
-    }
-}
+use common::fails;
 
 /// Library-level: `read_volume` fails with a message containing every string of `expect`.
 fn read_fails(path: &Path, opts: &ReadOptions, expect: &[&str]) {

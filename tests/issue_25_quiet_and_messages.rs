@@ -1,13 +1,11 @@
 //! Regressions of issue 25: `--quiet` prints nothing but errors in every subcommand (it used
 //! to leave the tables of `pores` and `network` and the lines of `segment`), and messages fit
-//! the input (a TIFF has no sidecar; "1 pore component").
-//!
-//! `compare` is left out here: its CLI is being restructured (issue of the lead).
+//! the input (a TIFF has no sidecar; "1 pore component"); every subcommand names a missing or bad file.
 
 mod common;
 
 use assert_cmd::Command;
-use common::write_sample;
+use common::{fails, write_sample};
 use std::path::Path;
 
 fn poresph(args: &[&str]) -> assert_cmd::assert::Assert {
@@ -52,6 +50,9 @@ fn quiet_silences_every_subcommand_but_errors() {
     let (_scene_dir, scene) = common::write_scene(common::BENCH_PLATES);
     silent(&["sph", "run", s(&scene), "--json", s(&json)]);
     silent(&["sph", "bench", "poiseuille-2d", "--resolution", "8", "--json", s(&json)]);
+    silent(&["sph", "image", s(&img), "--axis", "x", "--per-voxel", "1", "--max-steps", "100", "--json", s(&json)]);
+    silent(&["compare", s(&img), "--axis", "x", "--models", "network", "--json", s(&json)]);
+    silent(&["transport", s(&img), "--axis", "x", "--diffusivity", "1e-9", "--peclet", "1", "--json", s(&json)]);
     // Errors still print, once, with the file.
     let err = poresph(&["--quiet", "pores", s(&d.join("nothere.raw"))]).code(2).get_output().stderr.clone();
     let err = String::from_utf8_lossy(&err);
@@ -86,4 +87,43 @@ fn a_missing_scene_is_named() {
     let err = poresph(&["sph", "run", "nothere.toml"]).code(2).get_output().stderr.clone();
     let err = String::from_utf8_lossy(&err);
     assert!(err.starts_with("poresph: error: nothere.toml: "), "{err}");
+}
+
+/// Every subcommand that reads or writes a file names it when it is missing, unreadable or
+/// unwritable: one line, exit 2, no panic.
+#[test]
+fn every_subcommand_names_a_missing_or_bad_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let img = tube(d);
+    let missing = d.join("nothere.raw");
+    let m = s(&missing);
+    let seg = d.join("seg.tif");
+    for args in [
+        vec!["info", m],
+        vec!["pores", m],
+        vec!["segment", m, "-o", s(&seg)],
+        vec!["network", m],
+        vec!["lbm", m],
+        vec!["compare", m],
+        vec!["transport", m, "--diffusivity", "1e-9", "--peclet", "1"],
+        vec!["sph", "image", m],
+    ] {
+        fails(&args, &["nothere.raw"]);
+    }
+    fails(&["sph", "run", s(&d.join("nothere.toml"))], &["nothere.toml"]);
+    std::fs::write(d.join("bad.toml"), "dimension = [").unwrap();
+    fails(&["sph", "run", s(&d.join("bad.toml"))], &["bad.toml"]);
+    // A sidecar that is not JSON.
+    std::fs::write(d.join("junk.raw"), [0u8; 8]).unwrap();
+    std::fs::write(d.join("junk.json"), "{").unwrap();
+    fails(&["network", s(&d.join("junk.raw"))], &["junk.json"]);
+    fails(&["network", s(&img), "--conductance", &format!("seed-table:{}", s(&d.join("alpha.csv")))], &["alpha.csv"]);
+    // Outputs into a directory that does not exist.
+    let gone = d.join("gone");
+    let out = |name: &str| gone.join(name).to_str().unwrap().to_string();
+    let (json, raw) = (out("out.json"), out("gen.raw"));
+    fails(&["generate", "tube", "--dims", "8,8,8", "--radius", "3", "-o", &raw], &["gen.raw"]);
+    fails(&["network", s(&img), "--json", &json], &["out.json"]);
+    fails(&["sph", "bench", "poiseuille-2d", "--resolution", "8", "--json", &json], &["out.json"]);
 }

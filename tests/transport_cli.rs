@@ -4,7 +4,7 @@
 use assert_cmd::Command;
 mod common;
 
-use common::write_sample;
+use common::{fails, write_sample};
 
 /// A 6 × 6 duct along x through a 12 × 10 × 24 box (solid elsewhere): percolates along x
 /// only.
@@ -100,18 +100,6 @@ fn a_comb_of_dead_ends_is_stable_with_and_without_diffusion() {
         } else {
             assert_eq!(reached, kept);
         }
-    }
-}
-
-/// Runs `poresph <args>`: exit 2 and one line naming the problem.
-fn fails(args: &[&str], expect: &[&str]) {
-    let out = run(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    let lines: Vec<&str> = err.lines().collect();
-    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
-    for e in expect {
-        assert!(lines[0].contains(e), "'{e}' missing from: {err}");
     }
 }
 

@@ -53,3 +53,18 @@ pub fn write_sample(
     std::fs::write(dir.join(format!("{name}.json")), side.to_string()).unwrap();
     raw
 }
+
+/// Runs `poresph <args>` and checks: exit 2, one line `poresph: error: ...` on stderr that
+/// contains every string of `expect`, nothing that looks like a panic.
+pub fn fails(args: &[&str], expect: &[&str]) {
+    let out = assert_cmd::Command::cargo_bin("poresph").unwrap().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: stderr {err}");
+    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{args:?}: {err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
+    assert!(lines[0].starts_with("poresph: error: "), "{err}");
+    for e in expect {
+        assert!(lines[0].contains(e), "{args:?}: '{e}' missing from: {err}");
+    }
+}
