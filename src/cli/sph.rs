@@ -13,6 +13,8 @@ use poresph_sph::scene::bench::{error_vs_time_slope, observed_order, run_case, B
 use poresph_sph::scene::cases::{BenchCase, CASE_NAMES};
 use poresph_sph::scene::simulate::stop_rule;
 use poresph_sph::scene::{prepare, SceneSpec};
+use poresph_sph::solute::bench::{run_solute_case, SoluteBenchRun};
+use poresph_sph::solute::cases::{SoluteCase, SOLUTE_CASE_NAMES};
 use poresph_sph::Simulation;
 use std::io::Write;
 use std::ops::ControlFlow;
@@ -53,7 +55,8 @@ struct RunArgs {
 
 #[derive(clap::Args, Debug)]
 struct BenchArgs {
-    /// Case: poiseuille-2d, poiseuille-3d, tube-3d, cylinders-square-2d, spheres-sc-3d, couette.
+    /// Case: poiseuille-2d, poiseuille-3d, tube-3d, cylinders-square-2d, spheres-sc-3d, couette;
+    /// solute: diffusion-gaussian, ogata-banks, taylor-aris-plates, taylor-aris-tube.
     case: String,
     /// Particles across the characteristic length (repeatable or comma-separated; default: the
     /// case's own list).
@@ -244,8 +247,17 @@ fn print_run(r: &RunReport) {
 }
 
 fn bench(args: BenchArgs, global: &Global) -> anyhow::Result<()> {
-    let case = BenchCase::parse(&args.case, args.solid_fraction)
-        .with_context(|| format!("unknown bench case '{}'; known: {}", args.case, CASE_NAMES.join(", ")))?;
+    if let Some(case) = SoluteCase::parse(&args.case) {
+        return solute_bench(case, &args, global);
+    }
+    let case = BenchCase::parse(&args.case, args.solid_fraction).with_context(|| {
+        format!(
+            "unknown bench case '{}'; known: {}, {}",
+            args.case,
+            CASE_NAMES.join(", "),
+            SOLUTE_CASE_NAMES.join(", ")
+        )
+    })?;
     let arrays = matches!(case, BenchCase::CylindersSquare2d { .. } | BenchCase::SpheresSc3d { .. });
     anyhow::ensure!(
         arrays || args.solid_fraction.is_none(),
@@ -337,4 +349,77 @@ fn print_bench(runs: &[BenchRun], order: Option<f64>, time_slope: Option<f64>) {
         writeln!(out, "observed order of convergence (−d ln|err| / d ln res): {}", opt(order, |o| format!("{o:.2}")));
     let _ =
         writeln!(out, "error vs wall time slope (d ln|err| / d ln wall_s): {}", opt(time_slope, |o| format!("{o:.2}")));
+}
+
+/// `poresph sph bench` on a solute case: its runs (dimensions, Péclet numbers, inlets) at each
+/// resolution, scored against the exact answers.
+fn solute_bench(case: SoluteCase, args: &BenchArgs, global: &Global) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        args.solid_fraction.is_none(),
+        "--solid-fraction applies to the array cases cylinders-square-2d and spheres-sc-3d only, not to {}",
+        case.name()
+    );
+    let resolutions =
+        if args.resolution.is_empty() { vec![case.default_resolution()] } else { args.resolution.clone() };
+    let bar = Spinner::start(global, "starting");
+    let mut runs: Vec<SoluteBenchRun> = Vec::new();
+    for run in resolutions.iter().flat_map(|&n| case.runs(n)) {
+        bar.stage(format!("{} {}-D at resolution {}, Pe {}", case.name(), run.dimension, run.resolution, run.peclet));
+        let r = run_solute_case(case, run)
+            .with_context(|| format!("bench {} at resolution {}, Pe {}", case.name(), run.resolution, run.peclet))?;
+        runs.push(r);
+    }
+    drop(bar);
+    if args.json.as_deref() != Some("-") && !global.quiet {
+        print_solute_bench(&runs);
+    }
+    if let Some(target) = &args.json {
+        write_json(Path::new(target), &serde_json::json!({ "case": case.name(), "runs": runs }))?;
+    }
+    Ok(())
+}
+
+fn print_solute_bench(runs: &[SoluteBenchRun]) {
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(
+        out,
+        "{:>3} {:>4} {:>8} {:>9} {:>9} {:>8} {:>10} {:>10} {:>13} {:>13} {:>10} {:>9} {:>15}",
+        "D",
+        "res",
+        "Pe",
+        "inlet",
+        "particles",
+        "steps",
+        "wall [s]",
+        "quantity",
+        "value",
+        "reference",
+        "rel.err",
+        "balance",
+        "C/C0 range"
+    );
+    for r in runs {
+        let _ = writeln!(
+            out,
+            "{:>3} {:>4} {:>8.3} {:>9} {:>9} {:>8} {:>10.3} {:>10} {:>13.6e} {:>13.6e} {:>9.3}% {:>9.1e} {:>7.4}..{:<7.4}",
+            r.dimension,
+            r.resolution,
+            r.peclet,
+            r.inlet.unwrap_or("-"),
+            r.particles,
+            r.steps,
+            r.wall_s,
+            r.quantity,
+            r.value,
+            r.reference,
+            r.rel_error * 100.0,
+            r.solute_balance_error,
+            r.min_concentration,
+            r.max_concentration
+        );
+    }
+    if let Some(r) = runs.first() {
+        let _ = writeln!(out, "case {}, {} thread(s); reference: {}", r.case, r.threads, r.reference_source);
+        let _ = writeln!(out, "Pe: {}", r.peclet_definition);
+    }
 }

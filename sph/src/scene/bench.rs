@@ -176,7 +176,8 @@ pub fn error_vs_time_slope(runs: &[BenchRun]) -> Option<f64> {
     least_squares_slope(&pts)
 }
 
-fn least_squares_slope(pts: &[(f64, f64)]) -> Option<f64> {
+/// Least-squares slope dy/dx of `pts` (x, y); `None` with fewer than two points or all x equal.
+pub fn least_squares_slope(pts: &[(f64, f64)]) -> Option<f64> {
     if pts.len() < 2 {
         return None;
     }

@@ -12,6 +12,8 @@
 //! The diffusive time-step limit, dt ≤ C_d w²/D_m ([`DIFFUSIVE_CFL`]), joins the flow's limits
 //! and is reported as [`crate::DtLimit::Diffusive`] when it binds.
 
+pub mod bench;
+pub mod cases;
 pub mod config;
 mod diffusion;
 pub mod moments;
