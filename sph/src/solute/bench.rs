@@ -276,7 +276,7 @@ fn taylor_run<const D: usize>(
         reference_source: source,
         rel_error: d_eff / reference - 1.0,
         solute_balance_error: balance_error(sim, m0),
-        ..blank(&t, &sim)
+        ..blank(&t, sim)
     })
 }
 
