@@ -7,10 +7,12 @@
 //! solid included, so every value is a Darcy (superficial-velocity) permeability.
 //! Formulas and tables: `../shared/reference/ground-truth.md` (sections 1–3), whose values are
 //! embedded below with their provenance; nothing here reads files. Solute transport
-//! (Ogata–Banks, the network chain, closed-vessel moments, Taylor–Aris) is in [`ade`].
+//! (Ogata–Banks, the network chain, closed-vessel moments, Taylor–Aris) is in [`ade`];
+//! elastic-solid references (cantilever plate, Lamé cylinder, Hooke, Turek–Hron) in [`elastic`].
 #![warn(missing_docs)]
 
 pub mod ade;
+pub mod elastic;
 pub mod voxel_section;
 
 /// Hagen–Poiseuille tube of radius `r` in a periodic box of cross-section `box_area`:

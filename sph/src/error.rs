@@ -120,6 +120,9 @@ pub enum SphError {
         /// A hint at the cause, empty or starting with "; ".
         hint: String,
     },
+    /// The elastic solid refused its input or blew up.
+    #[error(transparent)]
+    Solid(#[from] crate::solid::SolidError),
 }
 
 impl SphError {

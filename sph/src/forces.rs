@@ -164,11 +164,7 @@ pub(crate) fn accelerations<const D: usize>(
     space: &Space<D>,
     prm: &ForceParams<D>,
 ) {
-    let g = match prm.model {
-        ViscosityModel::Morris if prm.eta2 == 0.0 => MORRIS,
-        ViscosityModel::Morris => MORRIS_REGULARISED,
-        ViscosityModel::LaplacianW => LAPLACIAN_W,
-    };
+    let g = viscous_factor(prm);
     let lists = PassInput { fluid, walls, nff, space, prm };
     with_shape!(kernel, |shape| match (g, shift) {
         (MORRIS, None) => lists.run::<_, MORRIS, false>(shape, acc, None),
@@ -190,6 +186,65 @@ pub(crate) struct WallPass<'a, const D: usize> {
     /// Per fluid–wall pair, Morris's β (v_i − v_j = β (v_i − u_wall), the packed wall velocity
     /// being u_wall); `None`: the Adami velocity is packed and β = 1.
     pub beta: Option<&'a PairValues>,
+}
+
+/// The viscous factor `G` of the pair loops for the configured model.
+fn viscous_factor<const D: usize>(prm: &ForceParams<D>) -> u8 {
+    match prm.model {
+        ViscosityModel::Morris if prm.eta2 == 0.0 => MORRIS,
+        ViscosityModel::Morris => MORRIS_REGULARISED,
+        ViscosityModel::LaplacianW => LAPLACIAN_W,
+    }
+}
+
+/// The fluid's force on the wall particles `first..first + out.len()` (N; N/m in 2-D): for each
+/// such wall particle w, −m Σ_{f ∈ nwf(w)} a_{f←w}, where a_{f←w} is the wall term of fluid
+/// particle f's acceleration computed by the same `pair` as in [`accelerations`] (same packed
+/// states, so the same value). Fluid and walls thus exchange momentum pair by pair: the fluid's
+/// and the walls' momentum changes cancel to round-off. The transport-velocity shift is an
+/// advection correction, not a force, and has no reaction.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn wall_reactions<const D: usize>(
+    out: &mut [[f64; D]],
+    first: usize,
+    fluid: &[PairState<D>],
+    walls: &[PairState<D>],
+    nwf: &NeighbourList,
+    kernel: &Kernel,
+    space: &Space<D>,
+    prm: &ForceParams<D>,
+) {
+    fn run<S: Shape, const D: usize, const G: u8>(
+        shape: S,
+        out: &mut [[f64; D]],
+        first: usize,
+        fluid: &[PairState<D>],
+        walls: &[PairState<D>],
+        nwf: &NeighbourList,
+        image: &MinImage<D>,
+        prm: &ForceParams<D>,
+    ) {
+        out.par_iter_mut().enumerate().for_each(|(s, f)| {
+            let w = first + s;
+            let mut total = [0.0; D];
+            for &i in nwf.of(w) {
+                let me = Me::new(&fluid[i as usize], prm);
+                let mut term = Sums { acc: [0.0; D], shift: [0.0; D] };
+                pair::<S, D, G, false, true>(&mut term, &me, &walls[w], 1.0, shape, image, prm);
+                for a in 0..D {
+                    total[a] -= prm.mass * term.acc[a];
+                }
+            }
+            *f = total;
+        });
+    }
+    let image = space.min_image();
+    let g = viscous_factor(prm);
+    with_shape!(kernel, |shape| match g {
+        MORRIS => run::<_, D, MORRIS>(shape, out, first, fluid, walls, nwf, &image, prm),
+        MORRIS_REGULARISED => run::<_, D, MORRIS_REGULARISED>(shape, out, first, fluid, walls, nwf, &image, prm),
+        _ => run::<_, D, LAPLACIAN_W>(shape, out, first, fluid, walls, nwf, &image, prm),
+    })
 }
 
 /// What the force pass reads.

@@ -94,6 +94,9 @@ pub(crate) struct Walls<const D: usize> {
     /// With `mirror`: per particle the fluid slot it mirrors (`u32::MAX` for solid particles or
     /// none found), found at every neighbour-list build.
     pub partner: Option<Vec<u32>>,
+    /// Wall acceleration a_w in the Adami pressure (m/s²); `None`: fixed walls (a_w = 0). Set
+    /// for the particles of an elastic solid.
+    pub acc: Option<Vec<[f64; D]>>,
     /// Extrapolated velocity used in the viscous term: 2·u_wall − ũ (Adami 2012 eq. 23).
     pub vel: Vec<[f64; D]>,
     pub rho: Vec<f64>,
@@ -108,6 +111,7 @@ impl<const D: usize> Walls<D> {
             surface_vel: w.velocities,
             mirror: w.mirror,
             partner: None,
+            acc: None,
             vel: vec![[0.0; D]; n],
             rho: vec![rho0; n],
             p: vec![0.0; n],

@@ -36,6 +36,7 @@ use crate::walls::extrapolate;
 use std::sync::Arc;
 
 mod run;
+mod solid;
 
 /// Wall particles with their own (static) cell list and the wall→fluid neighbour lists.
 struct WallSet<const D: usize> {
@@ -126,6 +127,8 @@ pub struct Simulation<const D: usize> {
     list_pos: Vec<[f64; D]>,
     /// The passive solute, when one was added.
     solute: Option<Solute<D>>,
+    /// The elastic solid stage; `None` (the solid is rigid or absent): no solid cost.
+    solid: Option<solid::SolidStage<D>>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -293,6 +296,7 @@ impl<const D: usize> Simulation<D> {
             list_builds: 0,
             list_pos: Vec::new(),
             solute: None,
+            solid: None,
         };
         sim.evaluate();
         sim.totals = fluid_totals(&sim.fluid, sim.mass, sim.config.density, sim.vol0, &mut sim.totals_buf);
@@ -311,8 +315,9 @@ impl<const D: usize> Simulation<D> {
 
     /// Gives the walls their solid surface: the viscous term then uses Morris's mirror at that
     /// surface ([`crate::wall_surface`]) instead of the Adami extrapolated velocity (pressure
-    /// and density stay Adami's), for every solid wall particle; mirror particles keep their
-    /// reflected velocity. Lists and forces are rebuilt at once. No effect without walls.
+    /// and density stay Adami's), for every fixed wall particle; mirror particles keep their
+    /// reflected velocity; an elastic solid's particles are not covered (Adami velocity, β = 1).
+    /// Lists and forces are rebuilt at once. No effect without walls.
     pub fn with_wall_surface(mut self, surface: Arc<dyn WallSurface<D>>) -> Self {
         if let Some(ws) = self.walls.as_mut() {
             ws.surface = Some(surface);
@@ -320,6 +325,16 @@ impl<const D: usize> Simulation<D> {
             self.evaluate();
         }
         self
+    }
+
+    /// The wall particles `0..n` that Morris's mirror covers: every fixed wall particle when the
+    /// scene gives its wall surface, none without one; an elastic solid's particles (appended
+    /// after the fixed walls) keep the Adami velocity and β = 1.
+    fn morris_walls(&self) -> usize {
+        match &self.walls {
+            Some(ws) if ws.surface.is_some() => self.solid.as_ref().map_or(ws.walls.pos.len(), |s| s.first),
+            _ => 0,
+        }
     }
 
     /// Stage 4 of the step: neighbour lists (rebuilt only when needed), density, walls, forces
@@ -339,8 +354,8 @@ impl<const D: usize> Simulation<D> {
             mass,
             self.eos,
         );
+        let morris_walls = self.morris_walls();
         if let Some(ws) = self.walls.as_mut() {
-            let mirror_no_slip = ws.surface.is_some();
             extrapolate(
                 &mut ws.walls,
                 &ws.nwf,
@@ -349,7 +364,7 @@ impl<const D: usize> Simulation<D> {
                 &self.space,
                 &self.forces.body,
                 self.eos,
-                mirror_no_slip,
+                morris_walls,
             );
         }
         let f = &self.fluid;
@@ -368,6 +383,7 @@ impl<const D: usize> Simulation<D> {
             &self.space,
             &self.forces,
         );
+        self.solid_reactions();
     }
 
     /// Verlet-list test: the lists hold every pair within support·(1 + skin) at the last
@@ -383,6 +399,7 @@ impl<const D: usize> Simulation<D> {
         let image = self.space.min_image();
         use rayon::prelude::*;
         self.fluid.pos.par_iter().zip(self.list_pos.par_iter()).any(|(x, x0)| norm2(&image.delta(x, x0)) >= limit2)
+            || self.solid_moved(limit)
     }
 
     /// Cell list, Morton re-sort (when `resort_interval` steps have passed), and the
@@ -400,8 +417,10 @@ impl<const D: usize> Simulation<D> {
             self.last_resort = self.evaluations;
         }
         self.list_builds += 1;
+        self.solid_rebuild_cells(radius);
         let cut = Cutoff::Uniform(radius);
         self.nff.build(&self.fluid.pos, &self.fluid.pos, &self.cells, &self.space, cut, true);
+        let morris_walls = self.morris_walls();
         if let Some(ws) = self.walls.as_mut() {
             ws.nfw.build(&self.fluid.pos, &ws.walls.pos, &ws.cells, &self.space, cut, false);
             ws.nwf.build(&ws.walls.pos, &self.fluid.pos, &self.cells, &self.space, cut, false);
@@ -410,7 +429,7 @@ impl<const D: usize> Simulation<D> {
                 let image = self.space.min_image();
                 let (fluid, walls, mirror) = (&self.fluid.pos, &ws.walls.pos, ws.walls.mirror.as_deref());
                 ws.beta = Some(ws.nfw.pair_values(|i, j| {
-                    if mirror.is_some_and(|m| m[j] != 0) {
+                    if j >= morris_walls || mirror.is_some_and(|m| m[j] != 0) {
                         return 1.0;
                     }
                     let d = image.delta(&walls[j], &fluid[i]);
@@ -467,6 +486,7 @@ impl<const D: usize> Simulation<D> {
             which = DtLimit::EndTime;
         }
         let half = 0.5 * dt;
+        self.solid_begin_step(dt)?;
         let space = self.space;
         let t0 = self.time;
         if let Some(s) = self.solute.as_mut() {
@@ -531,6 +551,7 @@ impl<const D: usize> Simulation<D> {
                 }
             });
         }
+        self.solid_end_step(dt);
         self.totals = fluid_totals(&self.fluid, self.mass, self.config.density, self.vol0, &mut self.totals_buf);
         check(&self.totals, &self.fluid, self.steps, self.time, self.config.density_error, self.sound_speed)?;
         let t = &self.totals;

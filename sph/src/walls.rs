@@ -2,7 +2,8 @@
 //!
 //! For each wall particle w, from its fluid neighbours f (r_wf = r_w − r_f):
 //! - pressure (eq. 27): p_w = [Σ_f p_f W_wf + (g − a_w)·Σ_f ρ_f r_wf W_wf] / Σ_f W_wf, with g the
-//!   body force per unit mass and a_w = 0 (walls do not accelerate);
+//!   body force per unit mass and a_w the wall's acceleration (0 for fixed walls; an elastic
+//!   solid's particles set theirs, see `Walls::acc`);
 //! - density from the inverse equation of state, ρ_w = ρ0 + p_w/c²;
 //! - no-slip velocity (eqs. 22–23): u_w = 2 u_wall − ũ, ũ = Σ_f v_f W_wf / Σ_f W_wf (Shepard);
 //! - a mirror particle (beyond a symmetry plane, standing for the reflected fluid) is the exact
@@ -23,8 +24,9 @@ use crate::particles::{Fluid, Walls};
 use crate::space::{norm2, Space};
 
 /// Updates wall pressure, density and extrapolated velocity from the fluid (uses the fluid's
-/// `vel_eval`, the velocity at the force-evaluation time). With `mirror_no_slip` the solid wall
-/// particles carry their surface velocity instead, for Morris's mirror in the force pass.
+/// `vel_eval`, the velocity at the force-evaluation time). The solid wall particles
+/// `0..morris_walls` carry their surface velocity instead, for Morris's mirror in the force pass
+/// (0: none; an elastic solid's particles, appended after the fixed walls, stay Adami's).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn extrapolate<const D: usize>(
     walls: &mut Walls<D>,
@@ -34,9 +36,9 @@ pub(crate) fn extrapolate<const D: usize>(
     space: &Space<D>,
     body: &[f64; D],
     eos: Eos,
-    mirror_no_slip: bool,
+    morris_walls: usize,
 ) {
-    with_shape!(kernel, |shape| extrapolate_with(shape, walls, nwf, fluid, space, body, eos, mirror_no_slip))
+    with_shape!(kernel, |shape| extrapolate_with(shape, walls, nwf, fluid, space, body, eos, morris_walls))
 }
 
 /// [`extrapolate`] for one kernel shape.
@@ -49,13 +51,14 @@ fn extrapolate_with<S: Shape, const D: usize>(
     space: &Space<D>,
     body: &[f64; D],
     eos: Eos,
-    mirror_no_slip: bool,
+    morris_walls: usize,
 ) {
     let image = space.min_image();
-    let Walls { pos, surface_vel, mirror, partner, vel, rho, p } = walls;
+    let Walls { pos, surface_vel, mirror, partner, acc, vel, rho, p } = walls;
     let surface_vel = surface_vel.as_deref();
     let mirror = mirror.as_deref();
     let partner = partner.as_deref();
+    let acc = acc.as_deref();
     vel.par_iter_mut().zip(rho.par_iter_mut()).zip(p.par_iter_mut()).enumerate().for_each(|(w, ((u, rw), pw))| {
         let xw = &pos[w];
         let mut sw = 0.0;
@@ -85,7 +88,8 @@ fn extrapolate_with<S: Shape, const D: usize>(
                 u[k] = flip * fluid.vel_eval[f][k];
             }
         } else if sw > 0.0 {
-            let g_dot: f64 = (0..D).map(|k| body[k] * srr[k]).sum();
+            let aw = acc.map_or([0.0; D], |a| a[w]);
+            let g_dot: f64 = (0..D).map(|k| (body[k] - aw[k]) * srr[k]).sum();
             *pw = (sp + g_dot) / sw;
             if axes != 0 {
                 // A mirror particle whose image found no fluid particle: the reflected average.
@@ -93,7 +97,7 @@ fn extrapolate_with<S: Shape, const D: usize>(
                     let flip = if axes & (1 << k) != 0 { -1.0 } else { 1.0 };
                     u[k] = flip * sv[k] / sw;
                 }
-            } else if mirror_no_slip {
+            } else if w < morris_walls {
                 *u = uw;
             } else {
                 for k in 0..D {

@@ -13,6 +13,7 @@ mod progress;
 mod segment;
 mod sph;
 mod sph_image;
+mod sph_solid;
 mod transport;
 
 use clap::{Parser, Subcommand};

@@ -13,6 +13,7 @@ use poresph_sph::scene::bench::{error_vs_time_slope, observed_order, run_case, B
 use poresph_sph::scene::cases::{BenchCase, CASE_NAMES};
 use poresph_sph::scene::simulate::stop_rule;
 use poresph_sph::scene::{prepare, SceneSpec};
+use poresph_sph::solid::bench::{SolidCase, SOLID_CASE_NAMES};
 use poresph_sph::solute::bench::{run_solute_case, SoluteBenchRun};
 use poresph_sph::solute::cases::{SoluteCase, SOLUTE_CASE_NAMES};
 use poresph_sph::Simulation;
@@ -56,7 +57,8 @@ struct RunArgs {
 #[derive(clap::Args, Debug)]
 struct BenchArgs {
     /// Case: poiseuille-2d, poiseuille-3d, tube-3d, cylinders-square-2d, spheres-sc-3d, couette;
-    /// solute: diffusion-gaussian, ogata-banks, taylor-aris-plates, taylor-aris-tube.
+    /// solute: diffusion-gaussian, ogata-banks, taylor-aris-plates, taylor-aris-tube;
+    /// elastic solid: oscillating-plate, compression, lame-cylinder, turek-hron-csm3.
     case: String,
     /// Particles across the characteristic length (repeatable or comma-separated; default: the
     /// case's own list).
@@ -250,12 +252,21 @@ fn bench(args: BenchArgs, global: &Global) -> anyhow::Result<()> {
     if let Some(case) = SoluteCase::parse(&args.case) {
         return solute_bench(case, &args, global);
     }
+    if let Some(case) = SolidCase::parse(&args.case) {
+        anyhow::ensure!(
+            args.solid_fraction.is_none(),
+            "--solid-fraction does not apply to the solid case {}",
+            case.name()
+        );
+        return super::sph_solid::bench(case, &args.resolution, args.json.as_deref(), global);
+    }
     let case = BenchCase::parse(&args.case, args.solid_fraction).with_context(|| {
         format!(
-            "unknown bench case '{}'; known: {}, {}",
+            "unknown bench case '{}'; known: {}, {}, {}",
             args.case,
             CASE_NAMES.join(", "),
-            SOLUTE_CASE_NAMES.join(", ")
+            SOLUTE_CASE_NAMES.join(", "),
+            SOLID_CASE_NAMES.join(", ")
         )
     })?;
     let arrays = matches!(case, BenchCase::CylindersSquare2d { .. } | BenchCase::SpheresSc3d { .. });

@@ -10,13 +10,13 @@
 use std::io::{self, Write};
 use std::path::Path;
 
-/// A named data array attached to points or cells. `components` is 1 (scalar) or 3 (vector);
-/// invariant: `values.len() == components * n` for n points or cells.
+/// A named data array attached to points or cells. `components` is 1 (scalar), 3 (vector) or
+/// 9 (tensor, row-major); invariant: `values.len() == components * n` for n points or cells.
 #[derive(Clone, Debug)]
 pub struct DataArray {
     /// Array name shown in ParaView (include the unit, e.g. `radius_m`).
     pub name: String,
-    /// 1 for scalars, 3 for vectors.
+    /// 1 for scalars, 3 for vectors, 9 for tensors.
     pub components: usize,
     /// Values, component-interleaved.
     pub values: Vec<f64>,
@@ -30,6 +30,11 @@ impl DataArray {
     /// Vector array from 3-vectors.
     pub fn vector(name: impl Into<String>, values: &[[f64; 3]]) -> Self {
         DataArray { name: name.into(), components: 3, values: values.iter().flatten().copied().collect() }
+    }
+    /// Tensor array from 3 × 3 tensors, row-major (ParaView shows a 9-component array as a
+    /// tensor).
+    pub fn tensor(name: impl Into<String>, values: &[[f64; 9]]) -> Self {
+        DataArray { name: name.into(), components: 9, values: values.iter().flatten().copied().collect() }
     }
 }
 

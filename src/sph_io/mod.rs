@@ -6,6 +6,7 @@ pub mod run_report;
 pub mod scene_file;
 pub mod scene_load;
 pub mod snapshot;
+pub mod solid_snapshot;
 pub mod time_series;
 
 pub use image_scene::{is_image_scene, parse_image_scene, ImageScene};
@@ -13,4 +14,5 @@ pub use run_report::{RunReport, RunTiming, M2_PER_MILLIDARCY};
 pub use scene_file::{parse_scene, SceneFileError};
 pub use scene_load::{load_scene_file, SceneFile};
 pub use snapshot::{particles_polydata, ParticleView};
+pub use solid_snapshot::solid_polydata;
 pub use time_series::{SeriesRow, TimeSeries};
