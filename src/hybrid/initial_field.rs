@@ -99,6 +99,8 @@ impl FaceFluxes {
         let w = poiseuille_profile(fluid, &unknown, n as usize, &params)?;
         let kappa = |i: usize| w[unknown[i] as usize];
         let harmonic = |i: usize, j: usize| 2.0 * kappa(i) * kappa(j) / (kappa(i) + kappa(j));
+        // Faces between fluid voxels: (i, j = i + stride along d, d), and the graph's edges.
+        let mut faces = Vec::new();
         let mut edges = Vec::new();
         let (mut g_in, mut g_out) = (vec![0.0; n as usize], vec![0.0; n as usize]);
         for i in 0..dims.len() {
@@ -112,6 +114,7 @@ impl FaceFluxes {
                 if c[d] + 1 < extents[d] {
                     let j = i + strides[d];
                     if unknown[j] != u32::MAX {
+                        faces.push((i, j, d));
                         edges.push((u, unknown[j], harmonic(i, j)));
                     }
                 }
@@ -128,24 +131,16 @@ impl FaceFluxes {
         let p = |i: usize| sol.pressure[unknown[i] as usize];
         let mut low = vec![[0.0; 3]; dims.len()];
         let mut outlet = vec![0.0; dims.len()];
-        for i in 0..dims.len() {
-            if unknown[i] == u32::MAX {
-                continue;
-            }
+        for &(i, j, d) in &faces {
+            low[j][d] = scale * harmonic(i, j) * (p(i) - p(j));
+        }
+        for i in (0..dims.len()).filter(|&i| unknown[i] != u32::MAX) {
             let (z, y, x) = dims.coords(i);
-            let c = [x, y, z];
-            for d in 0..3 {
-                if c[d] + 1 < extents[d] {
-                    let j = i + strides[d];
-                    if unknown[j] != u32::MAX {
-                        low[j][d] = scale * harmonic(i, j) * (p(i) - p(j));
-                    }
-                }
-            }
-            if c[a] == 0 {
+            let s = [x, y, z][a];
+            if s == 0 {
                 low[i][a] = scale * 2.0 * kappa(i) * (1.0 - p(i));
             }
-            if c[a] == last {
+            if s == last {
                 outlet[i] = scale * 2.0 * kappa(i) * p(i);
             }
         }
