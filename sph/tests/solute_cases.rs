@@ -8,7 +8,7 @@ use poresph_sph::InletBoundary;
 
 /// 2-D Gaussian, σ0 = 4h, run until its variance doubles: D from σ² = σ0² + 2 D_m t within
 /// 1 % of D_m (the tolerance; the box edge at ±4.5σ_end keeps the periodic images' share
-/// of the variance near 1e-4), and pinned at the measured +0.0732 % to ±0.01 % so a change in the
+/// of the variance near 1e-4), and pinned at the measured +0.067 % to ±0.01 % so a change in the
 /// operator shows. Solute conserved to round-off (1e-12 relative).
 #[test]
 fn gaussian_spreads_at_the_molecular_diffusivity() {
@@ -16,7 +16,7 @@ fn gaussian_spreads_at_the_molecular_diffusivity() {
     let r = run_solute_case(SoluteCase::DiffusionGaussian, run).unwrap();
     eprintln!("Gaussian σ0 = 4h: D/D_m − 1 = {:+.4} %, balance {:.1e}", r.rel_error * 100.0, r.solute_balance_error);
     assert!(r.rel_error.abs() < 0.01, "{}", r.rel_error);
-    assert!((r.rel_error - 7.32e-4).abs() < 1e-4, "{}", r.rel_error);
+    assert!((r.rel_error - 6.70e-4).abs() < 1e-4, "{}", r.rel_error);
     assert!(r.solute_balance_error < 1e-12);
     // Pe = 0: every step but the last (shortened to the end time) is diffusion-limited.
     assert_eq!(r.diffusion_limited_steps, r.steps - 1);

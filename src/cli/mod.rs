@@ -11,6 +11,7 @@ mod network;
 mod pores;
 mod progress;
 mod segment;
+mod solute_args;
 mod sph;
 mod sph_image;
 mod sph_solid;

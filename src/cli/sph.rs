@@ -4,7 +4,9 @@
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
+use crate::breakthrough::LengthScale;
 use crate::export::vtk::PolyData;
+use crate::sph_io::solute_run::{run_solute_stage, SoluteOutcome};
 use crate::sph_io::{
     load_scene_file, particles_polydata, ParticleView, RunReport, RunTiming, SceneFile, SeriesRow, TimeSeries,
 };
@@ -16,6 +18,7 @@ use poresph_sph::scene::{prepare, SceneSpec};
 use poresph_sph::solid::bench::{SolidCase, SOLID_CASE_NAMES};
 use poresph_sph::solute::bench::{run_solute_case, SoluteBenchRun};
 use poresph_sph::solute::cases::{SoluteCase, SOLUTE_CASE_NAMES};
+use poresph_sph::solute::SoluteSpec;
 use poresph_sph::Simulation;
 use std::io::Write;
 use std::ops::ControlFlow;
@@ -52,6 +55,8 @@ struct RunArgs {
     /// Write the time series CSV to PATH (default DIR/series.csv with --vtk).
     #[arg(long, value_name = "PATH")]
     csv: Option<PathBuf>,
+    #[command(flatten)]
+    solute: super::solute_args::SoluteArgs,
 }
 
 #[derive(clap::Args, Debug)]
@@ -82,6 +87,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
 }
 
 fn run_scene(args: RunArgs, global: &Global) -> anyhow::Result<()> {
+    let solute = args.solute.spec()?;
     let spec = match load_scene_file(&args.scene)? {
         SceneFile::Analytic(spec) => spec,
         SceneFile::Image(scene) => {
@@ -90,7 +96,7 @@ fn run_scene(args: RunArgs, global: &Global) -> anyhow::Result<()> {
                 "{}: --csv is for analytic scenes; an image scene writes its report with --json",
                 args.scene.display()
             );
-            let outputs = super::sph_image::Outputs { json: args.json, vtk: args.vtk };
+            let outputs = super::sph_image::Outputs { json: args.json, vtk: args.vtk, solute: args.solute };
             let input = super::common::InputArgs::default();
             return super::sph_image::run_on(
                 &scene.image,
@@ -107,10 +113,14 @@ fn run_scene(args: RunArgs, global: &Global) -> anyhow::Result<()> {
     if let Some(dir) = &args.vtk {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
-    let (report, series) = match spec.dimension {
-        2 => run_dim::<2>(&spec, &origin, args.vtk.as_deref(), global)?,
-        _ => run_dim::<3>(&spec, &origin, args.vtk.as_deref(), global)?,
+    let ((mut report, solute_out), series) = match spec.dimension {
+        2 => run_dim::<2>(&spec, &origin, args.vtk.as_deref(), solute.as_ref(), global)?,
+        _ => run_dim::<3>(&spec, &origin, args.vtk.as_deref(), solute.as_ref(), global)?,
     };
+    if let Some(out) = solute_out {
+        args.solute.write_outputs(&out, args.vtk.as_deref(), &origin)?;
+        report.solute = Some(out.report);
+    }
     if let Some(path) = &csv {
         series.write(path).with_context(|| format!("writing {}", path.display()))?;
     }
@@ -161,8 +171,9 @@ fn run_dim<const D: usize>(
     spec: &SceneSpec,
     origin: &str,
     vtk: Option<&Path>,
+    solute: Option<&SoluteSpec>,
     global: &Global,
-) -> anyhow::Result<(RunReport, TimeSeries)> {
+) -> anyhow::Result<((RunReport, Option<SoluteOutcome>), TimeSeries)> {
     let setup = std::time::Instant::now();
     let mut prepared = prepare::<D>(spec).with_context(|| format!("{origin}: setting up the scene"))?;
     let setup_s = setup.elapsed().as_secs_f64();
@@ -221,7 +232,24 @@ fn run_dim<const D: usize>(
     }
     let frames = snapshots.map_or(0, |s| s.frames);
     let report = RunReport::new(origin, spec, layout, &summary, RunTiming { setup_s, wall_s }, frames);
-    Ok((report, series))
+    let solute = match solute {
+        Some(request) => {
+            let bar = Spinner::start(global, "solute stage");
+            let scale = LengthScale {
+                value_m: spec.characteristic_length(),
+                definition: "the scene's characteristic length (plates: the gap, tube: the diameter, duct: the smaller side, arrays: the cell)".into(),
+            };
+            let out = run_solute_stage(sim, request, 0, scale, |st| {
+                if st.step % every == 0 {
+                    bar.stage(format!("solute stage: step {} t = {:.4e} s", st.step, st.time));
+                }
+            })
+            .with_context(|| format!("{origin}: solute stage"))?;
+            Some(out)
+        }
+        None => None,
+    };
+    Ok(((report, solute), series))
 }
 
 fn print_run(r: &RunReport) {
@@ -245,6 +273,9 @@ fn print_run(r: &RunReport) {
     }
     if let (Some(k), Some(e)) = (o.reference_m2, o.rel_error) {
         println!("  reference {k:.6e} m² ({}), relative error {:+.3} %", o.reference_source.unwrap_or(""), e * 100.0);
+    }
+    if let Some(s) = &r.solute {
+        print!("{}", super::solute_args::summary_text(s));
     }
 }
 

@@ -5,10 +5,12 @@ use super::common::InputArgs;
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
+use crate::breakthrough::LengthScale;
 use crate::export::vtk::{DataArray, ImageData};
 use crate::hybrid::crop::Crop;
 use crate::hybrid::fluid::DeadEnds;
 use crate::hybrid::{run_image, ImageRun, ImageRunOutput, ImageRunParams, Progress, Seed, WallModel};
+use crate::sph_io::solute_run::{run_solute_stage, SphSolute};
 use crate::sph_io::{particles_polydata, ParticleView};
 use anyhow::Context;
 use poresph_network::grid::Axis;
@@ -54,6 +56,8 @@ pub struct Args {
     /// field) for ParaView.
     #[arg(long, value_name = "DIR")]
     pub vtk: Option<PathBuf>,
+    #[command(flatten)]
+    pub solute: super::solute_args::SoluteArgs,
 }
 
 /// Runs `poresph sph image`.
@@ -68,7 +72,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         max_steps: args.max_steps,
         ..ImageRunParams::default()
     };
-    let outputs = Outputs { json: args.json, vtk: args.vtk };
+    let outputs = Outputs { json: args.json, vtk: args.vtk, solute: args.solute };
     run_on(&args.image, &args.input, args.crop.as_ref(), &params, &outputs, global)
 }
 
@@ -78,6 +82,8 @@ pub struct Outputs {
     pub json: Option<String>,
     /// VTK folder.
     pub vtk: Option<PathBuf>,
+    /// The solute stage after the steady flow, and its files.
+    pub solute: super::solute_args::SoluteArgs,
 }
 
 /// Runs `params` on the image at `path` (read with `input`, cut to `crop`), prints the summary
@@ -100,9 +106,10 @@ pub fn run_on(
         Some(c) => c.apply(&image).with_context(|| format!("{}: --crop", path.display()))?,
         None => image,
     };
+    let solute = outputs.solute.spec()?;
     let axis = params.axis;
     let bar = Spinner::start(global, "starting");
-    let out = run_image(&pore, h, params, &mut |p| match p {
+    let mut out = run_image(&pore, h, params, &mut |p| match p {
         Progress::Stage(s) => bar.stage(s),
         Progress::Step(st) if st.step % 50 == 0 => bar.stage(format!(
             "step {} t = {:.4e} s, ū = {:.4e} m/s, Mach {:.1e}",
@@ -114,14 +121,31 @@ pub fn run_on(
         Progress::Step(_) => {}
     })
     .with_context(|| format!("{}", path.display()))?;
+    let origin = path.display().to_string();
+    let solute = match &solute {
+        Some(request) => {
+            let scale = LengthScale {
+                value_m: out.report.driving.reference_length_m,
+                definition: "twice the largest pore radius of the network (the driving's reference length)".into(),
+            };
+            let s = run_solute_stage(&mut out.simulation, request, axis.xyz_index(), scale, |st| {
+                if st.step % 50 == 0 {
+                    bar.stage(format!("solute stage: step {} t = {:.4e} s", st.step, st.time));
+                }
+            })
+            .with_context(|| format!("{origin}: solute stage"))?;
+            outputs.solute.write_outputs(&s, outputs.vtk.as_deref(), &origin)?;
+            Some(s.report)
+        }
+        None => None,
+    };
     drop(bar);
     if let Some(dir) = &outputs.vtk {
         write_vtk(dir, &out, h, [pore.dims().nx, pore.dims().ny, pore.dims().nz])
             .with_context(|| format!("writing VTK into {}", dir.display()))?;
     }
-    let origin = path.display().to_string();
     let crop = crop.map(|c| c.to_string());
-    let report = Report { image: origin, crop, voxel_size_m: h, dims: pore.dims().zyx(), run: &out.report };
+    let report = Report { image: origin, crop, voxel_size_m: h, dims: pore.dims().zyx(), run: &out.report, solute };
     if outputs.json.as_deref() != Some("-") && !global.quiet {
         print_run(&report);
     }
@@ -141,6 +165,9 @@ struct Report<'a> {
     dims: [usize; 3],
     #[serde(flatten)]
     run: &'a ImageRun,
+    /// The solute stage after the steady flow (`--solute`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    solute: Option<SphSolute>,
 }
 
 fn write_vtk(dir: &Path, out: &ImageRunOutput, h: f64, cells: [usize; 3]) -> anyhow::Result<()> {
@@ -169,6 +196,13 @@ fn write_vtk(dir: &Path, out: &ImageRunOutput, h: f64, cells: [usize; 3]) -> any
 
 fn print_run(r: &Report) {
     let o = r.run;
+    print_flow(r, o);
+    if let Some(s) = &r.solute {
+        print!("{}", super::solute_args::summary_text(s));
+    }
+}
+
+fn print_flow(r: &Report, o: &ImageRun) {
     let [nz, ny, nx] = r.dims;
     println!(
         "{}: {nz}x{ny}x{nx} voxels (z,y,x){}, voxel {:.4e} m, flow along {}",

@@ -7,6 +7,7 @@ pub mod scene_file;
 pub mod scene_load;
 pub mod snapshot;
 pub mod solid_snapshot;
+pub mod solute_run;
 pub mod time_series;
 
 pub use image_scene::{is_image_scene, parse_image_scene, ImageScene};

@@ -10,7 +10,7 @@ use serde::Serialize;
 pub const M2_PER_MILLIDARCY: f64 = poresph_network::permeability::DARCY_M2 * 1e-3;
 
 /// Summary of a scene run (SI units; the JSON keys are the field names).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, Serialize)]
 pub struct RunReport {
     /// Where the scene came from (the file as given).
     pub scene: String,
@@ -40,6 +40,9 @@ pub struct RunReport {
     pub snapshots: usize,
     /// (fluid + wall particles) × steps / wall_s.
     pub particle_steps_per_s: f64,
+    /// The solute stage after the flow (`--solute`); absent without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solute: Option<crate::sph_io::solute_run::SphSolute>,
 }
 
 /// Wall-clock cost of a run (s).
@@ -76,6 +79,7 @@ impl RunReport {
             snapshots,
             particle_steps_per_s: outcome.particle_steps_per(timing.wall_s),
             outcome,
+            solute: None,
         }
     }
 }
