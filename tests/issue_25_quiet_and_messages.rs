@@ -126,4 +126,7 @@ fn every_subcommand_names_a_missing_or_bad_file() {
     fails(&["generate", "tube", "--dims", "8,8,8", "--radius", "3", "-o", &raw], &["gen.raw"]);
     fails(&["network", s(&img), "--json", &json], &["out.json"]);
     fails(&["sph", "bench", "poiseuille-2d", "--resolution", "8", "--json", &json], &["out.json"]);
+    let plot = d.join("plot");
+    let transport = ["transport", s(&img), "--diffusivity", "1e-9", "--peclet", "1", "--png", s(&plot)];
+    fails(&transport, &["plot", "must end in .png"]);
 }

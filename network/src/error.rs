@@ -3,6 +3,41 @@
 use crate::grid::Axis;
 use crate::solve::SolveFailure;
 
+/// Why nothing flows through a sample along an axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum NoFlowPath {
+    /// The image (or crop) has no pore voxel.
+    #[error("the image has no pore space")]
+    NoPoreSpace,
+    /// No 26-connected pore component touches both faces normal to the axis.
+    #[error("none of the {pore_voxels} pore voxels is in a 26-connected component spanning the {axis} axis")]
+    NoSpanningComponent {
+        /// Flow axis.
+        axis: Axis,
+        /// Pore voxels in the image.
+        pore_voxels: u64,
+    },
+    /// No cluster of network pores joins the two faces (components may still span through
+    /// edge or corner contacts, which carry no flow).
+    #[error(
+        "no cluster of pores connects the {axis}- face to the {axis}+ face ({clusters} clusters, none spanning; \
+         pore voxels that meet only at an edge or a corner carry no flow)"
+    )]
+    NoSpanningCluster {
+        /// Flow axis.
+        axis: Axis,
+        /// Pore clusters of the network.
+        clusters: usize,
+    },
+}
+
+/// Written to JSON reports as its sentence.
+impl serde::Serialize for NoFlowPath {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
+    }
+}
+
 /// Why extraction or a solve could not produce a result.
 #[derive(Debug, thiserror::Error)]
 pub enum NetworkError {
@@ -29,7 +64,7 @@ pub enum NetworkError {
         /// Flow axis.
         axis: Axis,
         /// Why.
-        reason: String,
+        reason: NoFlowPath,
     },
     /// A physical or numerical input out of range.
     #[error("{name} must be {must}, got {value}")]

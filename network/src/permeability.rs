@@ -13,7 +13,7 @@
 //! electrical conductance ∝ area/length per segment on the same conduits.
 
 use crate::conductance::{contact_conductance, throat_conductances, ConductanceModel, Transport};
-use crate::error::NetworkError;
+use crate::error::{NetworkError, NoFlowPath};
 use crate::extract::Network;
 use crate::grid::Axis;
 use crate::solve::{solve_flow, SolveFailure, SolveMethod, SolveParams};
@@ -49,7 +49,7 @@ pub struct AxisResult {
     /// Whether a pore path connects the two faces.
     pub percolating: bool,
     /// Why not, when not percolating.
-    pub reason: Option<String>,
+    pub reason: Option<NoFlowPath>,
     /// Permeability (m²); 0 when not percolating.
     pub m2: f64,
     /// Permeability (mD).
@@ -116,12 +116,9 @@ pub fn permeability(net: &Network, axis: Axis, params: &FlowParams) -> Result<Ax
     };
     if out.trimmed.pores_kept == 0 {
         out.reason = Some(if net.pores.is_empty() {
-            "the image has no pore space".into()
+            NoFlowPath::NoPoreSpace
         } else {
-            format!(
-                "no cluster of pores connects the {axis}- face to the {axis}+ face ({} clusters, none spanning; pore voxels that meet only at an edge or a corner carry no flow)",
-                out.trimmed.clusters
-            )
+            NoFlowPath::NoSpanningCluster { axis, clusters: out.trimmed.clusters }
         });
         return Ok(out);
     }

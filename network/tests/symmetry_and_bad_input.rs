@@ -3,7 +3,7 @@
 mod common;
 use common::*;
 use poresph_network::conductance::ConductanceModel;
-use poresph_network::error::NetworkError;
+use poresph_network::error::{NetworkError, NoFlowPath};
 use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::{permeability, FlowParams};
 use poresph_network::pipeline::{extract_network, LayerResistances};
@@ -107,6 +107,11 @@ fn pore_voxels_meeting_only_at_edges_or_corners_carry_no_flow() {
         assert_eq!(label(&m, Connectivity::TwentySix).count, 1, "{name}: one 26-connected component");
         let r = k_voxel(&m, Axis::X, ConductanceModel::default());
         assert!(!r.percolating && r.m2 == 0.0, "{name}: {r:?}");
-        assert!(r.reason.as_deref().unwrap().contains("edge or a corner"), "{name}: {:?}", r.reason);
+        assert!(
+            matches!(r.reason, Some(NoFlowPath::NoSpanningCluster { axis: Axis::X, .. })),
+            "{name}: {:?}",
+            r.reason
+        );
+        assert!(r.reason.unwrap().to_string().contains("edge or a corner"), "{name}: {:?}", r.reason);
     }
 }

@@ -2,7 +2,7 @@
 //! it), then a tracer's advection–diffusion between pores and its breakthrough at the outlet
 //! face; print a summary, write JSON / CSV / PNG / Markdown.
 
-use super::common::{ConductanceParser, InputArgs};
+use super::common::{check_output_ending, ConductanceParser, InputArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -123,6 +123,9 @@ impl Args {
     fn check(&self) -> anyhow::Result<(Axis, Injection, Drive)> {
         let axis: Axis = self.axis.trim().parse().map_err(anyhow::Error::msg).context("--axis")?;
         let injection: Injection = self.inject.parse().map_err(anyhow::Error::msg).context("--inject")?;
+        if let Some(p) = &self.png {
+            check_output_ending(p, &[".png"], "the --png breakthrough plot")?;
+        }
         anyhow::ensure!(
             self.diffusivity.is_finite() && self.diffusivity >= 0.0,
             "--diffusivity must be a molecular diffusivity ≥ 0 in m²/s, got {}",

@@ -131,7 +131,7 @@ pub fn compare_axis(
     let (net_result, network) = network_run(pore, h, axis, params.sph.viscosity, params.conductance.clone())
         .map_err(|source| ComparisonError::Network { axis, source })?;
     if !network.result.percolating {
-        let reason = network.result.reason.clone();
+        let reason = network.result.reason;
         let entry = CompareAxis { percolating: false, reason, reference: None, models: ModelsOnAxis::default() };
         return Ok(AxisComparison { axis: entry, caveats: Vec::new(), tables: Vec::new() });
     }

@@ -11,7 +11,7 @@ use super::scene::{Boundary, ImageScene, BOUNDARY};
 use super::throat_check::{check, ThroatCheck};
 use super::voxel_field::VoxelSampler;
 use poresph_network::conductance::ConductanceModel;
-use poresph_network::error::NetworkError;
+use poresph_network::error::{NetworkError, NoFlowPath};
 use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::millidarcy;
 use poresph_sph::scene::bench::process_cpu_seconds;
@@ -102,7 +102,7 @@ pub enum ImageRunError {
         /// Flow axis.
         axis: Axis,
         /// What the classification or the network found.
-        reason: String,
+        reason: NoFlowPath,
     },
     /// `per_voxel` is 0.
     #[error("--per-voxel must be at least 1, got {0}")]
@@ -254,10 +254,7 @@ pub fn run_image(
     if selection.counts.fluid_voxels == 0 {
         return Err(ImageRunError::NoPath {
             axis,
-            reason: format!(
-                "none of the {} pore voxels is in a 26-connected component spanning the axis",
-                selection.counts.pore_voxels
-            ),
+            reason: NoFlowPath::NoSpanningComponent { axis, pore_voxels: selection.counts.pore_voxels },
         });
     }
     progress(Progress::Stage("pore network: extraction and flow"));
@@ -265,7 +262,10 @@ pub fn run_image(
     if !network.result.percolating {
         return Err(ImageRunError::NoPath {
             axis,
-            reason: network.result.reason.clone().unwrap_or_else(|| "the network does not percolate".into()),
+            reason: network
+                .result
+                .reason
+                .unwrap_or(NoFlowPath::NoSpanningCluster { axis, clusters: network.result.trimmed.clusters }),
         });
     }
     let porosity = selection.counts.fluid_voxels as f64 / pore.dims().len() as f64;

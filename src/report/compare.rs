@@ -9,9 +9,10 @@ use crate::comparison::reference::Reference;
 use crate::comparison::Model;
 use crate::hybrid::scene::Boundary;
 use crate::hybrid::throat_check::ThroatCheck;
-use crate::report::plots::{log_log_png, Series};
+use crate::report::plots::{log_log_png, ratio_log_log_png, Series};
 use poresph_lbm::study::extrapolate;
 use poresph_network::direct_check::{Conduit, ConduitCheck, SizeClass};
+use poresph_network::error::NoFlowPath;
 use poresph_network::grid::Axis;
 use poresph_network::permeability::millidarcy;
 use serde::Serialize;
@@ -194,7 +195,7 @@ pub struct CompareAxis {
     /// Whether a pore path joins the two faces (the network's, face-connected).
     pub percolating: bool,
     /// Why not, when not.
-    pub reason: Option<String>,
+    pub reason: Option<NoFlowPath>,
     /// The best reference available.
     pub reference: Option<Reference>,
     /// The models run.
@@ -275,7 +276,11 @@ impl CompareReport {
         let _ = writeln!(s, "boundary: flow axis {}; lateral {}", self.boundary.flow_axis, self.boundary.lateral);
         for (axis, a) in &self.axes {
             if !a.percolating {
-                let _ = writeln!(s, "{axis}: not percolating (k = 0 m²): {}", a.reason.as_deref().unwrap_or(""));
+                let _ = writeln!(
+                    s,
+                    "{axis}: not percolating (k = 0 m²): {}",
+                    a.reason.map(|r| r.to_string()).unwrap_or_default()
+                );
                 continue;
             }
             match &a.reference {
@@ -445,7 +450,10 @@ impl CompareReport {
         for (m, r) in a.models.present() {
             for l in &r.levels {
                 if let Some(e) = l.error {
-                    points.push((resolution_label(m, l.resolution), vec![(l.wall_s, e.abs())]));
+                    let label = resolution_label(m, l.resolution);
+                    // The reference level itself has error 0, which a log axis cannot place.
+                    let label = if e == 0.0 { format!("{label} (the reference: error 0, not drawn)") } else { label };
+                    points.push((label, vec![(l.wall_s, e.abs())]));
                 }
             }
             if !r.history.is_empty() {
@@ -463,7 +471,7 @@ impl CompareReport {
             path,
             &format!("Error against run time, flow along {axis} (reference: {source})"),
             "wall time (s)",
-            "|k / k_reference − 1|",
+            "|k / k_reference − 1| (–)",
             &series,
         )
     }
@@ -513,7 +521,7 @@ pub fn write_throat_table(
 }
 
 /// The scatter plot of network / direct conductance against the size ratio, throats and face
-/// contacts, with the line of agreement.
+/// contacts, with the line of agreement (ratio 1) across the plot.
 pub fn conductance_png(
     path: &Path,
     title: &str,
@@ -527,15 +535,12 @@ pub fn conductance_png(
             .collect()
     };
     let (inner, faces) = (ratio(false), ratio(true));
-    let (lo, hi) = inner.iter().chain(&faces).fold((1.0f64, 1.0f64), |(a, b), p| (a.min(p.0), b.max(p.0)));
-    let agreement = [(lo, 1.0), (hi, 1.0)];
-    log_log_png(
+    ratio_log_log_png(
         path,
         title,
         "size ratio √(A_throat / A_pore) (–)",
         "g_network / g_direct (–)",
         &[
-            Series { label: "agreement (ratio 1)", points: &agreement, line: true },
             Series { label: "throats", points: &inner, line: false },
             Series { label: "face contacts", points: &faces, line: false },
         ],

@@ -160,7 +160,11 @@ impl NetworkReport {
                     r.trimmed.pores_kept
                 );
             } else {
-                let _ = writeln!(s, "k_{axis} = 0 m² (not percolating: {})", r.reason.as_deref().unwrap_or("?"));
+                let _ = writeln!(
+                    s,
+                    "k_{axis} = 0 m² (not percolating: {})",
+                    r.reason.map(|r| r.to_string()).unwrap_or_default()
+                );
             }
         }
         for c in &self.caveats {

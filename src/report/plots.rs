@@ -184,7 +184,7 @@ fn log_log(
         .margin(15)
         .x_label_area_size(50)
         .y_label_area_size(70)
-        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+        .build_cartesian_2d(log_axis(x0, x1), log_axis(y0, y1))
         .map_err(|e| err(&e))?;
     chart
         .configure_mesh()
@@ -222,6 +222,47 @@ fn log_log(
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+/// A log axis over [lo, hi] labelled at [`log_ticks`], light mesh lines at 1 … 9 × 10ⁿ.
+fn log_axis(lo: f64, hi: f64) -> plotters::coord::combinators::WithKeyPoints<LogCoord<f64>> {
+    let light = (lo.log10().floor() as i32..=hi.log10().ceil() as i32)
+        .flat_map(|n| (1..10).map(move |m| times_power_of_ten(m as f64, n)))
+        .filter(|v| (lo..=hi).contains(v));
+    (lo..hi).log_scale().with_key_points(log_ticks(lo, hi)).with_light_points(light)
+}
+
+/// Labelled ticks of a log axis over [lo, hi] (0 < lo < hi): 1, 2, 3, 5 and 7 × 10ⁿ while the
+/// range spans under a decade (powers of ten alone would leave one label or none), 1, 2 and 5 × 10ⁿ
+/// under two decades, else the powers of ten, every k-th so that there are at most [`TICKS`]; the
+/// ends themselves where that leaves fewer than two.
+pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let (first, last) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let (mantissas, every): (&[f64], i32) = if hi / lo < 10.0 {
+        (&[1.0, 2.0, 3.0, 5.0, 7.0], 1)
+    } else if hi / lo < 100.0 {
+        (&[1.0, 2.0, 5.0], 1)
+    } else {
+        (&[1.0], (((last - first) as f64) / TICKS as f64).ceil().max(1.0) as i32)
+    };
+    let ticks: Vec<f64> = (first..=last)
+        .filter(|n| n.rem_euclid(every) == 0)
+        .flat_map(|n| mantissas.iter().map(move |&m| times_power_of_ten(m, n)))
+        .filter(|v| (lo..=hi).contains(v))
+        .collect();
+    if ticks.len() < 2 {
+        return vec![lo, hi];
+    }
+    ticks
+}
+
+/// m × 10ⁿ rounded once (dividing by 10⁻ⁿ for n < 0, so that 3 × 10⁻¹ is the double nearest 0.3).
+fn times_power_of_ten(m: f64, n: i32) -> f64 {
+    if n < 0 {
+        m / 10f64.powi(-n)
+    } else {
+        m * 10f64.powi(n)
+    }
 }
 
 /// Decimals that tell ticks `step` apart on a linear axis (a "nice" plotters step is
@@ -320,6 +361,18 @@ mod tests {
         for (v, want) in cases {
             assert_eq!(tick_label(v), want, "{v}");
         }
+    }
+
+    /// Under a decade (a size ratio 0.15 … 1.2) there are labels between the powers of ten;
+    /// over twenty decades at most `TICKS` + 1 of them.
+    #[test]
+    fn log_ticks_label_narrow_and_wide_ranges() {
+        assert_eq!(log_ticks(0.13, 1.8), vec![0.2, 0.5, 1.0]);
+        assert_eq!(log_ticks(0.19, 1.3), vec![0.2, 0.3, 0.5, 0.7, 1.0]);
+        assert_eq!(log_ticks(0.5, 30.0), vec![0.5, 1.0, 2.0, 5.0, 10.0, 20.0]);
+        assert_eq!(log_ticks(2.1, 4.9), vec![2.1, 4.9]);
+        let wide = log_ticks(1e-18, 1e3);
+        assert!(wide.len() >= 2 && wide.len() <= TICKS + 1, "{wide:?}");
     }
 
     #[test]

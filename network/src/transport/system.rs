@@ -13,7 +13,7 @@
 //! dead end is reached by diffusion only and not by a round-off current.
 
 use crate::conductance::{contact_conductance, throat_conductances, Transport};
-use crate::error::NetworkError;
+use crate::error::{NetworkError, NoFlowPath};
 use crate::extract::Network;
 use crate::grid::Axis;
 use crate::permeability::{AxisResult, FlowParams};
@@ -105,7 +105,7 @@ impl TransportSystem {
         if !flow.percolating {
             return Err(NetworkError::NotPercolating {
                 axis,
-                reason: flow.reason.clone().unwrap_or_else(|| "no spanning cluster".into()),
+                reason: flow.reason.unwrap_or(NoFlowPath::NoSpanningCluster { axis, clusters: flow.trimmed.clusters }),
             });
         }
         if !(dp_pa.is_finite() && dp_pa > 0.0) {
