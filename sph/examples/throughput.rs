@@ -1,6 +1,7 @@
 //! SPH core throughput: `cargo run --release -p poresph-sph --example throughput -- [n] [steps]
-//! [solute]` times an n³ periodic box (default 40³ = 64 000 particles, 50 steps), Wendland C2
-//! at h = 1.3 Δx, on 1 and on 2 threads, and prints particle-steps/s. With `solute` the box
+//! [solute] [quintic]` times an n³ periodic box (default 40³ = 64 000 particles, 50 steps),
+//! Wendland C2 at h = 1.3 Δx (with `quintic`: the quintic spline at h = Δx, the scenes' and
+//! image runs' default), on 1 and on 2 threads, and prints particle-steps/s. With `solute` the box
 //! carries a passive solute (D_m = 1e-9 m²/s, water's order: the diffusive limit does not bind,
 //! so the steps are the same) with a step injected through the x face, every solute stage on.
 
@@ -24,14 +25,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let n: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(40);
     let steps: u64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(50);
-    let solute = args.next().is_some_and(|a| a == "solute");
+    let words: Vec<String> = args.collect();
+    let solute = words.iter().any(|a| a == "solute");
+    let (kernel, h_over_dx) =
+        if words.iter().any(|a| a == "quintic") { (KernelKind::QuinticSpline, 1.0) } else { (KernelKind::WendlandC2, 1.3) };
     let max_threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut base = None;
     for threads in [1, 2].into_iter().filter(|&t| t <= max_threads) {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
         let mut cpu0 = 0.0;
         let r = pool.install(|| -> Result<_, poresph_sph::SphError> {
-            let mut sim = periodic_box(n, KernelKind::WendlandC2, 1.3)?;
+            let mut sim = periodic_box(n, kernel, h_over_dx)?;
             if solute {
                 let cfg = SoluteConfig { injection: Some(Injection::Step), ..SoluteConfig::new(1e-9, 1e-3) };
                 let l = n as f64 * 1e-5;
