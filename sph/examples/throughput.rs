@@ -27,8 +27,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let steps: u64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(50);
     let words: Vec<String> = args.collect();
     let solute = words.iter().any(|a| a == "solute");
-    let (kernel, h_over_dx) =
-        if words.iter().any(|a| a == "quintic") { (KernelKind::QuinticSpline, 1.0) } else { (KernelKind::WendlandC2, 1.3) };
+    let (kernel, h_over_dx) = if words.iter().any(|a| a == "quintic") {
+        (KernelKind::QuinticSpline, 1.0)
+    } else {
+        (KernelKind::WendlandC2, 1.3)
+    };
     let max_threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut base = None;
     for threads in [1, 2].into_iter().filter(|&t| t <= max_threads) {
