@@ -30,6 +30,25 @@
 //! Electrical (formation factor) conductance per unit length is the segment area A
 //! (unit fluid conductivity).
 //!
+//! Oblique conduits. Every section is cut normal to a voxel axis, the throat's (the axis most
+//! of its interface faces are normal to), but a conduit runs along the line between its pore
+//! centroids, at an angle with cosine c to that axis. The axis-normal cut of a straight duct
+//! along that line is its own section stretched by 1/c: for a circular duct of radius r an
+//! ellipse of semi-axes r/c and r, whose ∫w dA is 2/(c(1 + c²)) times the duct's
+//! (∫w dA = π a³b³/(4(a² + b²)) on an ellipse), and whose area is 1/c times the duct's. So a
+//! segment whose length is measured along the conduit (a neck, from the pore centroid to the
+//! interface) carries c(1 + c²)/2 (hydraulic) or c (electrical) of its oblique section's
+//! conductance per unit length, with c its own side's cosine; a segment measured along the axis
+//! (the throat's voxel layer, the layers of the floor) carries c times that again, its path
+//! along the duct being 1/c per unit along the axis, with c the whole conduit's. The pore
+//! bodies, and an open conduit's lubrication (its pores' own layers), are left as they are: a
+//! pore is not a duct, and the line between two wide pores' centroids says nothing of how the
+//! flow crosses the window between them. Both factors are 1 on
+//! a conduit along a voxel axis (channels, sphere and cylinder lattices). Without them the
+//! network's formation factor is 0.49–0.55 of a direct solve of the voxels on the Ketton and
+//! Finney crops and its k 2.5–3× their converged direct solves, and conduit by conduit against
+//! the direct solve the excess grows as c falls (bench/archive/2026-12-23-network-rock-accuracy.md).
+//!
 //! [`ConductanceModel::VoxelStokesFloor`] caps each hydraulic conduit at the lubrication
 //! floor of its pores' voxel layers ([`layers`](crate::extract::layers)), where the cone neck
 //! above is too short for a gap that opens slowly. The default,
@@ -357,6 +376,30 @@ fn neck_factor(rho: f64, kind: Transport) -> f64 {
     }
 }
 
+/// |cos| of the angle between the line from `a` to `b` ([x, y, z], voxels) and axis `k`; 1
+/// for points less than a voxel apart (no direction to speak of).
+fn axis_cosine(a: [f64; 3], b: [f64; 3], k: usize) -> f64 {
+    let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    if n < 1.0 {
+        1.0
+    } else {
+        d[k].abs() / n
+    }
+}
+
+/// Conductance per unit length of a straight duct along a direction at cosine `c` to a section
+/// plane's normal, in units of that plane's oblique section's (module docs, "Oblique
+/// conduits"): c(1 + c²)/2 hydraulic (exact for a circular duct, whose oblique section is an
+/// ellipse of semi-axes r/c and r), c electrical (the normal section's area is c times the
+/// oblique one's).
+fn oblique_section(c: f64, kind: Transport) -> f64 {
+    match kind {
+        Transport::Hydraulic => c * (1.0 + c * c) / 2.0,
+        Transport::Electrical => c,
+    }
+}
+
 /// Conductance of every throat conduit (voxel units: voxel³ hydraulic for μ = 1, voxel electrical).
 pub fn throat_conductances(net: &Network, model: &ConductanceModel, kind: Transport) -> Vec<f64> {
     let t = &net.throats;
@@ -365,14 +408,24 @@ pub fn throat_conductances(net: &Network, model: &ConductanceModel, kind: Transp
             let [p1, p2] = t.conns[i];
             let sec = (t.area[i], t.perimeter[i], t.stokes[i], t.xi[i]);
             let [l1, lt, l2] = t.conduit_lengths[i];
-            let [b1, n1] = pore_side(net, p1 as usize, t.axis[i], l1, sec, SideEnd::Throat, kind);
-            let [b2, n2] = pore_side(net, p2 as usize, t.axis[i], l2, sec, SideEnd::Throat, kind);
-            let g = series(model, kind, &[b1, n1, (lt, sec.0, sec.1, sec.2, sec.3), n2, b2]);
+            let [b1, mut n1] = pore_side(net, p1 as usize, t.axis[i], l1, sec, SideEnd::Throat, kind);
+            let [b2, mut n2] = pore_side(net, p2 as usize, t.axis[i], l2, sec, SideEnd::Throat, kind);
+            // The conduit's tilt against the section normal (module docs, "Oblique conduits"):
+            // the whole conduit's for the throat layer and the floor's layers, each side's own
+            // for its neck, whose length is already taken along the side. An open conduit's
+            // lubrication is its pores' own layers, pore body, not duct: left as it is.
+            let k = t.axis[i].xyz_index();
+            let (c1, c2) = [p1, p2].map(|p| net.pores.centroid[p as usize]).into();
+            let whole = axis_cosine(c1, c2, k);
+            n1.0 /= oblique_section(axis_cosine(c1, t.centroid[i], k), kind);
+            n2.0 /= oblique_section(axis_cosine(t.centroid[i], c2, k), kind);
+            let layer = whole * oblique_section(whole, kind);
+            let g = series(model, kind, &[b1, n1, (lt / layer, sec.0, sec.1, sec.2, sec.3), n2, b2]);
             let at = |v: &Vec<f64>, none: f64| v.get(i).copied().unwrap_or(none);
             layered(
                 g,
                 LayerTerms {
-                    floor: at(&t.layer_resistance, 0.0),
+                    floor: at(&t.layer_resistance, 0.0) / layer,
                     open: at(&t.open_lubrication, 0.0),
                     penalty: at(&t.neck_penalty, 1.0),
                 },

@@ -97,7 +97,8 @@ pub struct Throats {
     pub centroid: Vec<[f64; 3]>,
     /// Largest distance-map value on the interface voxels (voxels).
     pub inscribed_radius: Vec<f64>,
-    /// Cross-section area: the interface projected on its dominant plane (voxel²).
+    /// Cross-section area: the interface's faces normal to its axis, the ones flow along the
+    /// axis crosses (voxel²).
     pub area: Vec<f64>,
     /// Wetted perimeter of that section (voxels).
     pub perimeter: Vec<f64>,

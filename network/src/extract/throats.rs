@@ -62,15 +62,12 @@ pub(super) fn measure(
             let p1 = (g[0].key >> 32) as usize;
             let p2 = (g[0].key & 0xffff_ffff) as usize;
             let mut count = [0usize; 3];
-            let mut voxels = Vec::with_capacity(2 * g.len());
             let mut csum = [0.0f64; 3];
             let mut rmax = 0.0f32;
             for f in g.iter() {
                 let k = f.axis as usize;
                 count[k] += 1;
                 let j = f.i + stride[k];
-                voxels.push(f.i);
-                voxels.push(j);
                 rmax = rmax.max(dtv[f.i]).max(dtv[j]);
                 let (z, y, x) = d.coords(f.i);
                 let mut c = [x as f64, y as f64, z as f64];
@@ -82,8 +79,12 @@ pub(super) fn measure(
             // Dominant axis; ties go to x, then y, then z.
             let k = (0..3).fold(0, |best, k| if count[k] > count[best] { k } else { best });
             let axis = Axis::ALL[k];
-            voxels.sort_unstable();
-            voxels.dedup();
+            // The section is what flow along the axis crosses: the interface's faces normal to
+            // it (both voxels of such a face project onto one cell). A face normal to another
+            // axis is crossed sideways; projecting its two voxels would add cells that flow
+            // along the axis does not pass through the interface at.
+            let voxels: Vec<usize> =
+                g.iter().filter(|f| f.axis as usize == k).flat_map(|f| [f.i, f.i + stride[k]]).collect();
             let sec = project_section(mask, axis, &voxels);
             let nf = g.len() as f64;
             let centroid = csum.map(|s| s / nf);
