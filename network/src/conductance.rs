@@ -40,14 +40,20 @@
 //! interface) carries c(1 + c²)/2 (hydraulic) or c (electrical) of its oblique section's
 //! conductance per unit length, with c its own side's cosine; a segment measured along the axis
 //! (the throat's voxel layer, the layers of the floor) carries c times that again, its path
-//! along the duct being 1/c per unit along the axis, with c the whole conduit's. The pore
-//! bodies, and an open conduit's lubrication (its pores' own layers), are left as they are: a
-//! pore is not a duct, and the line between two wide pores' centroids says nothing of how the
-//! flow crosses the window between them. Both factors are 1 on
-//! a conduit along a voxel axis (channels, sphere and cylinder lattices). Without them the
-//! network's formation factor is 0.49–0.55 of a direct solve of the voxels on the Ketton and
-//! Finney crops and its k 2.5–3× their converged direct solves, and conduit by conduit against
-//! the direct solve the excess grows as c falls (bench/archive/2026-12-23-network-rock-accuracy.md).
+//! along the duct being 1/c per unit along the axis, with c the whole conduit's.
+//!
+//! The section says how oblique a duct through it can be: stretched by 1/c along the tilt, its
+//! aspect across / along the line's direction in the plane, √(I_across / I_along) from its
+//! second moments, is c. So c is the larger of the line's cosine and that aspect (at most 1):
+//! both are c on a tilted circular duct, where the factors are exact; a window as wide along
+//! the line as across it gets 1. That is the window beside a wide pore, whose centroid lies
+//! off to the side, almost in the window's plane (line cosines down to 0.005 on Leopard 100³):
+//! the flow crosses such a window normally and turns inside the pore, and charging it as a duct
+//! along the line would cost it up to 200 times its conductance. The pore bodies, and an open
+//! conduit's lubrication (its pores' own layers), are left as they are: a pore is not a duct.
+//! Every factor is 1 on a conduit along a voxel axis (channels, sphere and cylinder lattices).
+//! Against a direct voxel solve of the formation factor and the converged direct solves of
+//! k on rock crops: bench/archive/2026-12-24-network-rock.md.
 //!
 //! [`ConductanceModel::VoxelStokesFloor`] caps each hydraulic conduit at the lubrication
 //! floor of its pores' voxel layers ([`layers`](crate::extract::layers)), where the cone neck
@@ -57,7 +63,8 @@
 //! narrow, by its layers alone: the series model above charges such a conduit as a duct with
 //! walls where its pores have none.
 
-use crate::extract::{FaceContact, Network, SeriesConductances};
+use crate::extract::{in_plane, FaceContact, Network, SeriesConductances};
+use crate::grid::Axis;
 use std::sync::Arc;
 
 /// How a segment's hydraulic conductance per unit length follows from its section.
@@ -352,7 +359,7 @@ enum SideEnd {
 fn pore_side(
     net: &Network,
     pore: usize,
-    axis: crate::grid::Axis,
+    axis: Axis,
     l: f64,
     sec: SectionProps,
     end: SideEnd,
@@ -376,16 +383,30 @@ fn neck_factor(rho: f64, kind: Transport) -> f64 {
     }
 }
 
-/// |cos| of the angle between the line from `a` to `b` ([x, y, z], voxels) and axis `k`; 1
-/// for points less than a voxel apart (no direction to speak of).
-fn axis_cosine(a: [f64; 3], b: [f64; 3], k: usize) -> f64 {
+/// Cosine c of the tilt of a straight duct from `a` to `b` ([x, y, z], voxels) against the
+/// normal of a section it crosses, normal to `axis`, with second moments `moments` (module
+/// docs, "Oblique conduits"): the larger of the line's cosine to the axis and the section's
+/// aspect √(I_across / I_along) across and along the line's direction in the plane, at most 1.
+/// A circular duct's oblique section is an ellipse stretched by 1/c along the tilt, so a duct
+/// the section holds is tilted no further than that aspect allows: both are c for such a
+/// duct, and a section as wide along the line as across it (a window the flow crosses
+/// normally, whatever the pores' centroids do) gets 1. Also 1 for points less than a voxel
+/// apart (no direction to speak of).
+fn tilt_cosine(a: [f64; 3], b: [f64; 3], axis: Axis, moments: [f64; 3]) -> f64 {
     let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
     let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
     if n < 1.0 {
-        1.0
-    } else {
-        d[k].abs() / n
+        return 1.0;
     }
+    let line = d[axis.xyz_index()].abs() / n;
+    let [wu, wv] = in_plane(axis, d);
+    let [iuu, ivv, iuv] = moments;
+    let along = wu * wu * iuu + 2.0 * wu * wv * iuv + wv * wv * ivv;
+    let across = wv * wv * iuu - 2.0 * wu * wv * iuv + wu * wu * ivv;
+    if along <= 0.0 {
+        return 1.0;
+    }
+    line.max((across / along).sqrt().min(1.0))
 }
 
 /// Conductance per unit length of a straight duct along a direction at cosine `c` to a section
@@ -410,15 +431,16 @@ pub fn throat_conductances(net: &Network, model: &ConductanceModel, kind: Transp
             let [l1, lt, l2] = t.conduit_lengths[i];
             let [b1, mut n1] = pore_side(net, p1 as usize, t.axis[i], l1, sec, SideEnd::Throat, kind);
             let [b2, mut n2] = pore_side(net, p2 as usize, t.axis[i], l2, sec, SideEnd::Throat, kind);
-            // The conduit's tilt against the section normal (module docs, "Oblique conduits"):
-            // the whole conduit's for the throat layer and the floor's layers, each side's own
-            // for its neck, whose length is already taken along the side. An open conduit's
-            // lubrication is its pores' own layers, pore body, not duct: left as it is.
-            let k = t.axis[i].xyz_index();
+            // The conduit's tilt against the section normal, as far as the section's shape
+            // allows it (module docs, "Oblique conduits"): the whole conduit's for the throat
+            // layer and the floor's layers, each side's own for its neck, whose length is
+            // already taken along the side. An open conduit's lubrication is its pores' own
+            // layers, pore body, not duct: left as it is.
+            let (ax, m) = (t.axis[i], t.moments[i]);
             let (c1, c2) = [p1, p2].map(|p| net.pores.centroid[p as usize]).into();
-            let whole = axis_cosine(c1, c2, k);
-            n1.0 /= oblique_section(axis_cosine(c1, t.centroid[i], k), kind);
-            n2.0 /= oblique_section(axis_cosine(t.centroid[i], c2, k), kind);
+            let whole = tilt_cosine(c1, c2, ax, m);
+            n1.0 /= oblique_section(tilt_cosine(c1, t.centroid[i], ax, m), kind);
+            n2.0 /= oblique_section(tilt_cosine(t.centroid[i], c2, ax, m), kind);
             let layer = whole * oblique_section(whole, kind);
             let g = series(model, kind, &[b1, n1, (lt / layer, sec.0, sec.1, sec.2, sec.3), n2, b2]);
             let at = |v: &Vec<f64>, none: f64| v.get(i).copied().unwrap_or(none);
@@ -555,6 +577,33 @@ mod tests {
             assert!((neck_factor(rho, Transport::Hydraulic) / hyd - 1.0).abs() < 1e-8, "ρ = {rho}");
             assert!((neck_factor(rho, Transport::Electrical) / el - 1.0).abs() < 1e-8, "ρ = {rho}");
         }
+    }
+
+    #[test]
+    fn tilt_is_the_ducts_on_its_own_oblique_section_and_none_on_a_window() {
+        use std::f64::consts::PI;
+        let r: f64 = 4.0;
+        for c in [1.0f64, 0.9, 0.6, 0.3] {
+            let sn = (1.0 - c * c).sqrt();
+            // A circular duct along (c, sn, 0) cut normal to x: an ellipse of semi-axes r/c
+            // along y (the line's direction in the plane, in-plane v) and r along z (u).
+            let (a, b) = (r / c, r);
+            let ellipse = [PI * a * b.powi(3) / 4.0, PI * a.powi(3) * b / 4.0, 0.0];
+            let got = tilt_cosine([0.0; 3], [10.0 * c, 10.0 * sn, 0.0], Axis::X, ellipse);
+            assert!((got - c).abs() < 1e-12, "c = {c}: {got}");
+            // The same duct turned by 45° about x: the ellipse's axes and the line turn with it.
+            let (cu, cv) = (PI * a * b.powi(3) / 4.0, PI * a.powi(3) * b / 4.0);
+            let turned = [(cu + cv) / 2.0, (cu + cv) / 2.0, (cv - cu) / 2.0];
+            let h = sn / 2f64.sqrt();
+            let got = tilt_cosine([0.0; 3], [10.0 * c, 10.0 * h, 10.0 * h], Axis::X, turned);
+            assert!((got - c).abs() < 1e-12, "turned, c = {c}: {got}");
+            // A round window: the line's tilt says nothing of the flow through it.
+            let disc = [PI * r.powi(4) / 4.0, PI * r.powi(4) / 4.0, 0.0];
+            assert_eq!(tilt_cosine([0.0; 3], [10.0 * c, 10.0 * sn, 0.0], Axis::X, disc), 1.0);
+        }
+        // Points less than a voxel apart, and an empty section: no tilt.
+        assert_eq!(tilt_cosine([0.0; 3], [0.1, 0.5, 0.0], Axis::X, [1.0, 9.0, 0.0]), 1.0);
+        assert_eq!(tilt_cosine([0.0; 3], [1.0, 5.0, 0.0], Axis::X, [0.0; 3]), 1.0);
     }
 
     #[test]

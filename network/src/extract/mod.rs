@@ -102,6 +102,10 @@ pub struct Throats {
     pub area: Vec<f64>,
     /// Wetted perimeter of that section (voxels).
     pub perimeter: Vec<f64>,
+    /// Second moments of area of that section about its centroid, `[I_uu, I_vv, I_uv]`
+    /// (voxel⁴; [`Section::second_moments`], in-plane axes as [`in_plane`] orders them): how
+    /// far the section stretches in each direction of its plane.
+    pub moments: Vec<[f64; 3]>,
     /// Shape factor G = A/P².
     pub shape_factor: Vec<f64>,
     /// Axis most interface faces are normal to (the section plane's normal).
@@ -321,6 +325,16 @@ fn plane_extent(d: Dims, axis: Axis) -> (i32, i32) {
         Axis::X => (nz, ny),
         Axis::Y => (nz, nx),
         Axis::Z => (ny, nx),
+    }
+}
+
+/// The in-plane components `(u, v)` of a vector `[x, y, z]` for a section normal to `axis`
+/// (the order of [`to_plane`]).
+pub fn in_plane(axis: Axis, d: [f64; 3]) -> [f64; 2] {
+    match axis {
+        Axis::X => [d[2], d[1]],
+        Axis::Y => [d[2], d[0]],
+        Axis::Z => [d[1], d[0]],
     }
 }
 

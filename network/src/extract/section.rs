@@ -68,6 +68,26 @@ impl Section {
         self.cells.len() as f64
     }
 
+    /// Second moments of area about the centroid, `[I_uu, I_vv, I_uv]` (voxel⁴): Σ over the
+    /// cells of (u − ū)², (v − v̄)², (u − ū)(v − v̄), each cell a unit square (its own 1/12 on
+    /// the diagonal, by the parallel-axis theorem; positive definite). Zero for an empty section.
+    pub fn second_moments(&self) -> [f64; 3] {
+        let n = self.cells.len() as f64;
+        if n == 0.0 {
+            return [0.0; 3];
+        }
+        let (su, sv) = self.cells.iter().fold((0.0, 0.0), |(a, b), &(u, v)| (a + u as f64, b + v as f64));
+        let (mu, mv) = (su / n, sv / n);
+        let mut m = [n / 12.0, n / 12.0, 0.0];
+        for &(u, v) in &self.cells {
+            let (du, dv) = (u as f64 - mu, v as f64 - mv);
+            m[0] += du * du;
+            m[1] += dv * dv;
+            m[2] += du * dv;
+        }
+        m
+    }
+
     /// Wetted perimeter (wall edges) in voxels; the whole outline if no edge is a wall.
     pub fn perimeter(&self) -> f64 {
         let walls = self.wall_edges();

@@ -44,21 +44,10 @@ pub fn convexity(s: &Section) -> f64 {
 
 /// Elongation γ = √(λ₁/λ₂) ≥ 1 of the principal second moments of area; 1 for an empty section.
 pub fn elongation(s: &Section) -> f64 {
-    let n = s.cells.len() as f64;
-    if n == 0.0 {
+    if s.cells.is_empty() {
         return 1.0;
     }
-    let centre = |c: i32| c as f64 + 0.5;
-    let mu = s.cells.iter().map(|&(u, _)| centre(u)).sum::<f64>() / n;
-    let mv = s.cells.iter().map(|&(_, v)| centre(v)).sum::<f64>() / n;
-    // A unit square adds 1/12 about its own centre on each axis (parallel-axis theorem).
-    let (mut iuu, mut ivv, mut iuv) = (n / 12.0, n / 12.0, 0.0);
-    for &(u, v) in &s.cells {
-        let (du, dv) = (centre(u) - mu, centre(v) - mv);
-        iuu += du * du;
-        ivv += dv * dv;
-        iuv += du * dv;
-    }
+    let [iuu, ivv, iuv] = s.second_moments();
     let mean = 0.5 * (iuu + ivv);
     let half_gap = (0.25 * (iuu - ivv).powi(2) + iuv * iuv).sqrt();
     // λ₂ ≥ n/12 > 0: the 1/12 terms keep the tensor positive definite.

@@ -97,6 +97,7 @@ pub(super) fn measure(
             let area = sec.area();
             let perimeter = sec.perimeter();
             Row {
+                moments: sec.second_moments(),
                 conn: [p1 as u32, p2 as u32],
                 centroid,
                 rmax: rmax as f64,
@@ -117,6 +118,7 @@ pub(super) fn measure(
         t.inscribed_radius.push(r.rmax);
         t.area.push(r.area);
         t.perimeter.push(r.perimeter);
+        t.moments.push(r.moments);
         t.shape_factor.push(r.area / (r.perimeter * r.perimeter));
         t.axis.push(r.axis);
         t.direct_length.push(r.direct);
@@ -133,6 +135,7 @@ struct Row {
     rmax: f64,
     area: f64,
     perimeter: f64,
+    moments: [f64; 3],
     axis: Axis,
     direct: f64,
     lengths: [f64; 3],
