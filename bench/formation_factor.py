@@ -4,21 +4,33 @@
 Finite-volume Laplace solve of the pore voxels (unit conductance per open voxel face, insulated
 solid, half a voxel from the face layer to each isobaric face), optionally with every voxel split
 N x N x N (the same staircase, solved finer): F = A / (I L) for unit potential drop, A and L the
-image's cross-section and length. The reference the network's formation factor is checked against
-in bench/archive/2026-12-23-network-rock-accuracy.md (it moves by -6 ... -10 % from N = 1 to 2).
+image's cross-section and length. Only the face-connected clusters that touch both faces carry
+current; the others are dropped. Solved with pyamg (smoothed aggregation + CG, residual 1e-11)
+where it is installed, else with a sparse direct solve (fine to ~1e5 unknowns). The reference the
+network's formation factor is checked against in bench/archive/2026-12-24-network-rock.md (it
+moves by -6 ... -10 % from N = 1 to 2).
 Usage: formation_factor.py IMAGE.raw NZ,NY,NX [N]   (uint8, nonzero = pore; needs numpy, scipy,
-e.g. ~/venv-pnm/bin/python). Prints F along x, y, z.
+optionally pyamg, e.g. ~/venv-pnm/bin/python). Prints F along x, y, z.
 """
 import sys
 
 import numpy as np
+import scipy.ndimage as ndi
 import scipy.sparse as sp
 import scipy.sparse.linalg as spl
+
+try:
+    import pyamg
+except ImportError:
+    pyamg = None
 
 
 def formation_factor(pore, axis):
     """F along `axis` (0 = z, 1 = y, 2 = x of the [z, y, x] array)."""
     m = np.moveaxis(pore, axis, 0)
+    labels, _ = ndi.label(m)
+    spanning = np.intersect1d(np.unique(labels[0]), np.unique(labels[-1]))
+    m = np.isin(labels, spanning[spanning > 0])
     idx = -np.ones(m.shape, np.int64)
     idx[m] = np.arange(m.sum())
     n = int(m.sum())
@@ -41,13 +53,14 @@ def formation_factor(pore, axis):
     np.add.at(diag, inlet, 2.0)
     rhs[inlet] += 2.0
     np.add.at(diag, outlet, 2.0)
-    # Clusters touching neither face are singular blocks; a tiny shift pins them at 0.
-    diag += 1e-9
     a = sp.csr_matrix(
         (np.concatenate(vals + [diag]), (np.concatenate(rows + [np.arange(n)]), np.concatenate(cols + [np.arange(n)]))),
         shape=(n, n),
     )
-    phi = spl.spsolve(a.tocsc(), rhs)
+    if pyamg is not None:
+        phi = pyamg.smoothed_aggregation_solver(a).solve(rhs, tol=1e-11, accel="cg")
+    else:
+        phi = spl.spsolve(a.tocsc(), rhs)
     current = (2.0 * (1.0 - phi[inlet])).sum()
     return m.shape[1] * m.shape[2] / (current * m.shape[0])
 
