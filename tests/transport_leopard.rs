@@ -77,7 +77,8 @@ fn mean_arrival_is_pore_volume_over_flow_rate_in_every_regime() {
     // (label, drive, params, injection, check the walk)
     let cases: Vec<(&str, Drive, TransportParams, Injection)> = vec![
         ("Pe 10, ADE and walk", Drive::Peclet(10.0), both.clone(), Injection::Step),
-        ("Pe 1e4", Drive::Peclet(1e4), both.clone(), Injection::Step),
+        // The dead ends fill by diffusion over more than 1e4 V/Q at Pe = 1e4: 4e4 pore volumes.
+        ("Pe 1e4", Drive::Peclet(1e4), TransportParams { max_pore_volumes: 4e4, ..both.clone() }, Injection::Step),
         (
             "Pe 1e-3",
             Drive::Peclet(1e-3),
