@@ -9,11 +9,13 @@ use crate::breakthrough::LengthScale;
 use crate::export::vtk::{DataArray, ImageData};
 use crate::hybrid::crop::Crop;
 use crate::hybrid::fluid::DeadEnds;
+use crate::hybrid::solid::SolidParams;
 use crate::hybrid::{run_image, ImageRun, ImageRunOutput, ImageRunParams, Progress, Seed, WallModel};
 use crate::sph_io::solute_run::{run_solute_stage, SphSolute};
 use crate::sph_io::{particles_polydata, ParticleView};
 use anyhow::Context;
 use poresph_network::grid::Axis;
+use poresph_sph::solid::{ElasticMaterial, ModelRequest};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `poresph sph image`.
@@ -49,6 +51,23 @@ pub struct Args {
     /// Step limit.
     #[arg(long, default_value_t = ImageRunParams::default().max_steps)]
     pub max_steps: u64,
+    /// Pressure drop across the sample along the axis (Pa): drives the run and is the pore
+    /// pressure the solid choice weighs [default: the network's creeping-flow driving].
+    #[arg(long, value_name = "PA")]
+    pub pressure_drop: Option<f64>,
+    /// Solid model: rigid walls, an elastic SPH solid coupled to the fluid, or auto (rigid where
+    /// the expected strain Δp/E is below 1e-6).
+    #[arg(long, value_enum, default_value_t = SolidArg::Auto)]
+    pub solid: SolidArg,
+    /// Grain Young's modulus E (Pa) [default: quartz, 94.5e9].
+    #[arg(long, value_name = "PA")]
+    pub grain_modulus: Option<f64>,
+    /// Grain Poisson's ratio ν [default: quartz, 0.0742].
+    #[arg(allow_hyphen_values = true, long, value_name = "NU")]
+    pub grain_poisson: Option<f64>,
+    /// Grain density (kg/m³) [default: quartz, 2650].
+    #[arg(long, value_name = "KG_PER_M3")]
+    pub grain_density: Option<f64>,
     /// Write the JSON report to PATH, or to stdout with `-`.
     #[arg(long, value_name = "PATH|-")]
     pub json: Option<String>,
@@ -60,8 +79,46 @@ pub struct Args {
     pub solute: super::solute_args::SoluteArgs,
 }
 
+/// `--solid`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SolidArg {
+    /// Rigid where the expected strain is below 1e-6, elastic above.
+    Auto,
+    /// Fixed walls.
+    Rigid,
+    /// An elastic solid whatever the strain.
+    Elastic,
+}
+
+impl From<SolidArg> for ModelRequest {
+    fn from(a: SolidArg) -> Self {
+        match a {
+            SolidArg::Auto => ModelRequest::Auto,
+            SolidArg::Rigid => ModelRequest::Rigid,
+            SolidArg::Elastic => ModelRequest::Elastic,
+        }
+    }
+}
+
+/// The solid flags, checked.
+fn solid_params(args: &Args) -> anyhow::Result<SolidParams> {
+    let d = SolidParams::default();
+    let material = ElasticMaterial::new(
+        args.grain_modulus.unwrap_or(d.material.youngs_modulus),
+        args.grain_poisson.unwrap_or(d.material.poisson_ratio),
+    )
+    .context("--grain-modulus / --grain-poisson")?;
+    let density = args.grain_density.unwrap_or(d.density);
+    anyhow::ensure!(density.is_finite() && density > 0.0, "--grain-density must be a finite number > 0, got {density}");
+    Ok(SolidParams { request: args.solid.into(), material, density })
+}
+
 /// Runs `poresph sph image`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
+    if let Some(dp) = args.pressure_drop {
+        anyhow::ensure!(dp.is_finite() && dp > 0.0, "--pressure-drop must be a finite number > 0 Pa, got {dp}");
+    }
+    let solid = solid_params(&args)?;
     let params = ImageRunParams {
         axis: args.axis,
         per_voxel: args.per_voxel,
@@ -70,6 +127,8 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         walls: args.walls,
         steady_tolerance: args.tolerance,
         max_steps: args.max_steps,
+        pressure_drop: args.pressure_drop,
+        solid,
         ..ImageRunParams::default()
     };
     let outputs = Outputs { json: args.json, vtk: args.vtk, solute: args.solute };
@@ -223,8 +282,13 @@ fn print_flow(r: &Report, o: &ImageRun) {
     println!("  boundary: flow axis {}; lateral {}", o.boundary.flow_axis, o.boundary.lateral);
     let d = &o.driving;
     println!(
-        "  driving (from the network): G = {:.4e} Pa/m (f = {:.4e} m/s²), peak velocity {:.4e} m/s, L = {:.4e} m, Re {:.1e}",
-        d.gradient_pa_per_m, d.body_force_m_per_s2, d.peak_velocity_m_per_s, d.reference_length_m, d.reynolds
+        "  driving ({}): G = {:.4e} Pa/m (f = {:.4e} m/s²), peak velocity {:.4e} m/s, L = {:.4e} m, Re {:.1e}",
+        o.pressure_drop_pa.map_or("from the network".into(), |p| format!("pressure drop {p:.4e} Pa")),
+        d.gradient_pa_per_m,
+        d.body_force_m_per_s2,
+        d.peak_velocity_m_per_s,
+        d.reference_length_m,
+        d.reynolds
     );
     println!(
         "  {} steps to t = {:.4e} s ({}; seed {}), dt {:.4e} s, sound speed {:.4e} m/s, max density deviation {:.2e}",
@@ -236,6 +300,7 @@ fn print_flow(r: &Report, o: &ImageRun) {
         o.sound_speed_m_per_s,
         o.max_density_deviation
     );
+    print_solid(&o.solid);
     println!(
         "  wall time {:.2} s (+ {:.2} s set-up), {:.3e} particle-steps/s",
         o.wall_s, o.setup_s, o.particle_steps_per_s
@@ -279,6 +344,22 @@ fn print_flow(r: &Report, o: &ImageRun) {
             "warning: {:.0} % of the flow runs through throats fewer than 8 particles across at K = {}; {at}",
             a.unresolved_flow_share * 100.0,
             a.per_voxel
+        );
+    }
+}
+
+fn print_solid(s: &crate::hybrid::solid::SolidRun) {
+    println!("  {}", s.choice.explain());
+    if let Some(e) = &s.elastic {
+        let c = &e.counts;
+        println!(
+            "  elastic solid: {} particles in {} grains ({} floating), {} clamped, {} left out; c_p {:.4e} m/s, {} sub-steps per fluid step",
+            c.particles, c.grains, c.floating_grains, c.clamped, c.left_out, e.wave_speed_m_per_s, e.substeps_per_fluid_step
+        );
+        println!(
+            "  grains: largest displacement {:.4e} m, mean effective stress {}",
+            e.max_displacement_m,
+            e.mean_effective_stress_pa.map_or("- (no wetted grain)".into(), |p| format!("{p:.4e} Pa"))
         );
     }
 }

@@ -36,6 +36,22 @@ pub struct Driving {
     pub network_flow_rate_m3_per_s: f64,
 }
 
+impl Driving {
+    /// The same scales driven by the gradient `gradient` (Pa/m) instead: in creeping flow the
+    /// velocity, the Reynolds number and the flow rate scale with G (fluid density `rho` kg/m³).
+    pub fn at_gradient(self, gradient: f64, rho: f64) -> Driving {
+        let s = gradient / self.gradient_pa_per_m;
+        Driving {
+            gradient_pa_per_m: gradient,
+            body_force_m_per_s2: gradient / rho,
+            peak_velocity_m_per_s: self.peak_velocity_m_per_s * s,
+            reference_length_m: self.reference_length_m,
+            reynolds: self.reynolds * s,
+            network_flow_rate_m3_per_s: self.network_flow_rate_m3_per_s * s,
+        }
+    }
+}
+
 /// Chooses the driving for `network` (voxel edge `h` m, fluid fraction `porosity` of the box,
 /// density `rho` kg/m³, viscosity `mu` Pa·s).
 pub fn choose(network: &NetworkFlow, h: f64, porosity: f64, rho: f64, mu: f64) -> Driving {

@@ -5,7 +5,8 @@
 //! [`network_flow`] (the network on the same voxels and boundary conditions) → [`driving`]
 //! (body force, peak velocity and lengths chosen from it) → [`scene`] (particles on a K³
 //! sub-lattice per voxel, mirror-periodic along the flow, symmetry planes laterally) →
-//! [`initial_field`] (the network's flow mapped onto the particles) → the solver →
+//! [`initial_field`] (the network's flow mapped onto the particles) → [`solid`] (rigid, or an
+//! elastic solid coupled to the fluid, chosen from the expected strain) → the solver →
 //! [`voxel_field`] (the particles' steady flow on the voxels) → [`throat_check`] (throat by
 //! throat against the network) and [`advisor`] (is K enough for the throats that carry the flow).
 
@@ -17,6 +18,7 @@ pub mod initial_field;
 pub mod network_flow;
 pub mod run;
 pub mod scene;
+pub mod solid;
 pub mod throat_check;
 pub mod voxel_field;
 

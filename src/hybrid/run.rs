@@ -8,6 +8,8 @@ use super::fluid::{select_fluid, DeadEnds, FluidCounts};
 use super::initial_field::{FaceFluxes, FieldError};
 use super::network_flow::NetworkFlow;
 use super::scene::{Boundary, ImageScene, BOUNDARY};
+use super::solid::choose as choose_solid;
+use super::solid::{elastic_setup, SolidParams, SolidRun};
 use super::throat_check::{check, ThroatCheck};
 use super::voxel_field::VoxelSampler;
 use poresph_network::conductance::ConductanceModel;
@@ -16,6 +18,7 @@ use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::millidarcy;
 use poresph_sph::scene::bench::process_cpu_seconds;
 use poresph_sph::scene::SeedError;
+use poresph_sph::solid::SolidModel;
 use poresph_sph::{SimConfig, Simulation, SoundSpeed, SphError, SteadyRule, StepStats, StopRule, WallParticles};
 use serde::Serialize;
 use std::ops::ControlFlow;
@@ -75,6 +78,12 @@ pub struct ImageRunParams {
     pub density: f64,
     /// Dynamic viscosity μ (Pa·s); default 1.0e-3, the network's.
     pub viscosity: f64,
+    /// Pressure drop across the sample along the axis (Pa): drives the run (G = Δp / L) and is
+    /// the pore pressure the solid choice weighs. `None` (default): the network's creeping-flow
+    /// driving ([`super::driving`]).
+    pub pressure_drop: Option<f64>,
+    /// Rigid or elastic solid, and the grains' material.
+    pub solid: SolidParams,
 }
 
 impl Default for ImageRunParams {
@@ -89,6 +98,8 @@ impl Default for ImageRunParams {
             max_steps: 200_000,
             density: 1000.0,
             viscosity: 1.0e-3,
+            pressure_drop: None,
+            solid: SolidParams::default(),
         }
     }
 }
@@ -126,7 +137,8 @@ pub enum ImageRunError {
 pub struct Particles {
     /// Fluid particles.
     pub fluid: usize,
-    /// Wall particles (solid and mirror).
+    /// Wall particles (solid and mirror; with an elastic solid, its particles and the fixed
+    /// walls left beyond the lateral planes).
     pub wall: usize,
     /// Of the wall particles, mirror particles beyond the lateral symmetry planes.
     pub mirror: usize,
@@ -184,7 +196,9 @@ pub struct ImageRun {
     pub fluid_selection: FluidCounts,
     /// Particle counts.
     pub particles: Particles,
-    /// Driving and scales from the network.
+    /// The pressure drop the run was given (Pa); `None`: the network's driving.
+    pub pressure_drop_pa: Option<f64>,
+    /// Driving and scales from the network (at the given pressure drop, when there is one).
     pub driving: Driving,
     /// Sound speed (m/s).
     pub sound_speed_m_per_s: f64,
@@ -216,6 +230,8 @@ pub struct ImageRun {
     pub throats: Option<ThroatCheck>,
     /// Resolution advice after the run.
     pub advice: Advice,
+    /// The solid: rigid or elastic, why, and the elastic solid's displacement and stresses.
+    pub solid: SolidRun,
 }
 
 /// A finished run: its report, the solver at its final state (particles for VTK), and the
@@ -270,6 +286,13 @@ pub fn run_image(
     }
     let porosity = selection.counts.fluid_voxels as f64 / pore.dims().len() as f64;
     let driving = choose(&network, h, porosity, params.density, params.viscosity);
+    let length = pore.dims().extent(axis) as f64 * h;
+    let driving = match params.pressure_drop {
+        Some(dp) => driving.at_gradient(dp / length, params.density),
+        None => driving,
+    };
+    let choice = choose_solid(&params.solid, driving.gradient_pa_per_m, length);
+    progress(Progress::Stage(&choice.explain()));
     progress(Progress::Stage("seeding particles"));
     // The solver's default kernel (quintic spline, h = Δx: 1 % at 20 particles across a channel).
     let support = poresph_sph::config::DEFAULT_KERNEL.support_radius(poresph_sph::config::DEFAULT_H_OVER_DX);
@@ -317,13 +340,27 @@ pub fn run_image(
         velocities: None,
         mirror: scene.seeding.wall_mirror.clone(),
     });
-    let particles = Particles {
+    let mut particles = Particles {
         fluid: scene.seeding.fluid.len(),
         wall: scene.seeding.walls.as_ref().map_or(0, Vec::len),
         mirror: scene.mirror_particles(),
         spacing_m: scene.spacing(),
     };
-    let mut sim = Simulation::<3>::with_velocities(config, scene.seeding.fluid.clone(), velocities, walls)?;
+    let (mut sim, counts) = if choice.model == SolidModel::Elastic {
+        progress(Progress::Stage("elastic solid: grains, clamps and reference bonds"));
+        let elastic = elastic_setup(&scene, &params.solid, driving.gradient_pa_per_m, length)?;
+        let sim = Simulation::<3>::with_solid(
+            config,
+            scene.seeding.fluid.clone(),
+            velocities,
+            elastic.fixed_walls,
+            elastic.setup,
+        )?;
+        particles.wall = elastic.counts.fixed_walls + elastic.counts.particles;
+        (sim, Some(elastic.counts))
+    } else {
+        (Simulation::<3>::with_velocities(config, scene.seeding.fluid.clone(), velocities, walls)?, None)
+    };
     if params.walls == WallModel::Morris {
         sim = sim.with_wall_surface(std::sync::Arc::new(scene.surface()));
     }
@@ -379,6 +416,7 @@ pub fn run_image(
         viscosity_pa_s: params.viscosity,
         fluid_selection: selection.counts,
         particles,
+        pressure_drop_pa: params.pressure_drop,
         driving,
         sound_speed_m_per_s: summary.sound_speed,
         dt_s: dt,
@@ -395,6 +433,7 @@ pub fn run_image(
         network_difference: k / network.k_m2() - 1.0,
         throats,
         advice,
+        solid: SolidRun::new(choice, &params.solid, counts, &sim),
     };
     Ok(ImageRunOutput { report, simulation: sim, voxel_field })
 }

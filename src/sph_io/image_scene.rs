@@ -13,6 +13,13 @@
 //! seed = "network"  # or "rest"
 //! keep_blind = false
 //! walls = "morris"  # or "adami"
+//! pressure_drop = 1000.0  # Pa across the sample; default the network's creeping-flow driving
+//!
+//! [solid]           # every key optional; default auto with quartz grains
+//! material = "auto" # "rigid", "elastic", or "auto": rigid where p/E < 1e-6
+//! youngs_modulus = 10.0e6  # Pa
+//! poisson_ratio = 0.3
+//! density = 2000.0         # kg/m³
 //!
 //! [fluid]
 //! density = 1000.0     # kg/m³
@@ -28,8 +35,10 @@
 use super::scene_file::SceneFileError;
 use crate::hybrid::crop::Crop;
 use crate::hybrid::fluid::DeadEnds;
+use crate::hybrid::solid::SolidParams;
 use crate::hybrid::{ImageRunParams, Seed, WallModel};
 use poresph_network::grid::Axis;
+use poresph_sph::solid::{ElasticMaterial, ModelRequest};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -54,6 +63,29 @@ struct File {
     fluid: Fluid,
     #[serde(default)]
     run: Run,
+    #[serde(default)]
+    solid: Solid,
+}
+
+#[derive(Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct Solid {
+    material: ModelRequest,
+    youngs_modulus: f64,
+    poisson_ratio: f64,
+    density: f64,
+}
+
+impl Default for Solid {
+    fn default() -> Self {
+        let d = SolidParams::default();
+        Solid {
+            material: d.request,
+            youngs_modulus: d.material.youngs_modulus,
+            poisson_ratio: d.material.poisson_ratio,
+            density: d.density,
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -79,12 +111,20 @@ struct Flow {
     seed: Seed,
     keep_blind: bool,
     walls: WallModel,
+    pressure_drop: Option<f64>,
 }
 
 impl Default for Flow {
     fn default() -> Self {
         let d = ImageRunParams::default();
-        Flow { axis: d.axis, per_voxel: d.per_voxel, seed: d.seed, keep_blind: false, walls: d.walls }
+        Flow {
+            axis: d.axis,
+            per_voxel: d.per_voxel,
+            seed: d.seed,
+            keep_blind: false,
+            walls: d.walls,
+            pressure_drop: d.pressure_drop,
+        }
     }
 }
 
@@ -139,6 +179,11 @@ pub fn parse_image_scene(text: &str, origin: &Path) -> Result<ImageScene, SceneF
     let (density, viscosity) =
         (positive("fluid.density", file.fluid.density)?, positive("fluid.viscosity", file.fluid.viscosity)?);
     let tolerance = positive("run.tolerance", file.run.tolerance)?;
+    let pressure_drop = file.flow.pressure_drop.map(|p| positive("flow.pressure_drop", p)).transpose()?;
+    let material = ElasticMaterial::new(file.solid.youngs_modulus, file.solid.poisson_ratio)
+        .map_err(|e| parse(format!("solid: {e}")))?;
+    let solid =
+        SolidParams { request: file.solid.material, material, density: positive("solid.density", file.solid.density)? };
     if file.flow.per_voxel == 0 {
         return Err(parse("flow.per_voxel must be at least 1".into()));
     }
@@ -160,6 +205,8 @@ pub fn parse_image_scene(text: &str, origin: &Path) -> Result<ImageScene, SceneF
         max_steps: file.run.max_steps,
         density,
         viscosity,
+        pressure_drop,
+        solid,
     };
     Ok(ImageScene { image, crop, params })
 }
@@ -200,5 +247,25 @@ seed = "rest"
         let crop = SCENE.replace("0:8,0:8,0:8", "0:8");
         assert!(parse_image_scene(&crop, Path::new("a.toml")).unwrap_err().to_string().contains("geometry.crop"));
         assert!(!is_image_scene("[geometry]\nkind = \"plates\"\n"));
+        let soft = format!("{SCENE}[solid]\nmaterial = \"elastic\"\npoisson_ratio = 0.5\n");
+        let e = parse_image_scene(&soft, Path::new("a.toml")).unwrap_err().to_string();
+        assert!(e.starts_with("a.toml: solid: invalid solid material: Poisson's ratio"), "{e}");
+        let bad = format!("{SCENE}[solid]\nmaterial = \"soft\"\n");
+        assert!(parse_image_scene(&bad, Path::new("a.toml")).unwrap_err().to_string().contains("soft"));
+    }
+
+    #[test]
+    fn reads_the_solid_section() {
+        let s = parse_image_scene(SCENE, Path::new("a.toml")).unwrap();
+        assert_eq!(s.params.solid, SolidParams::default());
+        let soft = format!(
+            "{SCENE}[solid]\nmaterial = \"elastic\"\nyoungs_modulus = 1e7\npoisson_ratio = 0.3\ndensity = 2000.0\n"
+        );
+        let p = parse_image_scene(&soft, Path::new("a.toml")).unwrap().params;
+        assert_eq!(p.solid.request, ModelRequest::Elastic);
+        assert_eq!(
+            (p.solid.material.youngs_modulus, p.solid.material.poisson_ratio, p.solid.density),
+            (1e7, 0.3, 2000.0)
+        );
     }
 }

@@ -2,7 +2,8 @@
 //!
 //! Stages, each a plain value passed to the next:
 //! [`spec`] (what the user wrote) → [`layout`]: [`domain`] (the box and its periodic axes) + [`geometry`] (where the solid is) →
-//! [`seeding`] (fluid and wall particles on a lattice) → the solver; [`poresph_analytic`] gives the
+//! [`seeding`] (fluid and wall particles on a lattice; [`solid_seed`] the elastic solid where a
+//! scene has one) → the solver; [`poresph_analytic`] gives the
 //! analytic or published permeability the run is scored against.
 
 pub mod bench;
@@ -12,6 +13,7 @@ pub mod layout;
 pub mod outcome;
 pub mod seeding;
 pub mod simulate;
+pub mod solid_seed;
 pub mod spec;
 
 pub use geometry::{Occupancy, PoreSpace};
@@ -19,4 +21,5 @@ pub use layout::{layout, Layout, Reference, SceneError};
 pub use outcome::RunOutcome;
 pub use seeding::{seed, SeedError, Seeding};
 pub use simulate::{prepare, sim_config, Prepared};
+pub use solid_seed::{seed_solid, SolidCounts, SolidSeeding};
 pub use spec::{FieldError, SceneSpec};

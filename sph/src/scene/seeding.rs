@@ -72,6 +72,12 @@ pub enum SeedError {
         /// Limit.
         limit: usize,
     },
+    /// No solid lattice node lies within reach of the fluid (an elastic solid needs one).
+    #[error("no solid particle within reach of the fluid at spacing {spacing} m: nothing to make elastic")]
+    NoSolid {
+        /// Δx (m).
+        spacing: f64,
+    },
     /// No lattice node lies in fluid.
     #[error("no fluid particle: the pore space is empty at spacing {spacing} m")]
     NoFluid {

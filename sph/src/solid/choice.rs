@@ -9,7 +9,7 @@
 //! its sub-steps (quartz at Δx = 1 µm: ~1000 per fluid step). So `auto` picks rigid there and
 //! elastic above; the result says which and why.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::material::ElasticMaterial;
 
@@ -17,7 +17,7 @@ use super::material::ElasticMaterial;
 pub const DEFAULT_STRAIN_TOLERANCE: f64 = 1e-6;
 
 /// What the user asked for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ModelRequest {
     /// Fixed walls.

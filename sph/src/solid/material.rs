@@ -37,6 +37,14 @@ pub struct ElasticMaterial {
     pub poisson_ratio: f64,
 }
 
+/// Quartz from its bulk and shear moduli K = 37 GPa, μ = 44 GPa (Mavko, Mukerji & Dvorkin,
+/// *The Rock Physics Handbook*, table 7.1): E = 9Kμ/(3K + μ) = 94.5 GPa,
+/// ν = (3K − 2μ)/(2(3K + μ)) = 0.0742.
+pub const QUARTZ: ElasticMaterial = ElasticMaterial { youngs_modulus: 94.5e9, poisson_ratio: 0.0742 };
+
+/// Density of quartz (kg/m³), same source.
+pub const QUARTZ_DENSITY: f64 = 2650.0;
+
 impl ElasticMaterial {
     /// A validated material: E finite and > 0, −1 < ν < 0.5.
     pub fn new(youngs_modulus: f64, poisson_ratio: f64) -> Result<Self, SolidError> {

@@ -35,7 +35,7 @@ pub use choice::{choose_model, ChoiceReason, ModelChoice, ModelRequest, SolidMod
 pub use config::{Bonds, SolidConfig};
 pub use error::SolidError;
 pub use grains::{grain_report, GrainReport};
-pub use material::{ElasticMaterial, Material};
+pub use material::{ElasticMaterial, Material, QUARTZ, QUARTZ_DENSITY};
 pub use particles::SolidParticles;
 
 #[cfg(test)]

@@ -1,0 +1,335 @@
+//! The elastic solid of a scene on the fluid's lattice: which solid nodes become elastic SPH
+//! particles, their grains, which of them the frame holds, and which stay fixed walls.
+//!
+//! Input: the pore space and the fluid's seeding ([`super::seed`]; `L` = its `wall_layers`,
+//! the kernel support in whole layers). On the same lattice nodes (j + ½) Δx, extended L + 1
+//! nodes beyond walled faces:
+//! - **depth** of a solid node: its chessboard distance, in nodes, to the nearest fluid node
+//!   (minimum image on periodic axes). Every node the fluid's kernel reaches has depth ≤ L.
+//! - **grains**: the connected components of the solid nodes over the 3^D − 1 lattice
+//!   neighbours (the solid's bonds at h = Δx), deep solid included, so two grains joined only
+//!   behind the surface are one.
+//! - a grain that reaches beyond the box (a walled or a mirror face) is part of the **frame**:
+//!   the rock around the sample holds it. Its nodes at depth ≤ L are free elastic particles,
+//!   those at depth L + 1 are clamped (they tie the elastic skin to the frame), deeper ones are
+//!   left out (no particle: they would carry no load the fluid sees). Its in-box nodes next to a
+//!   mirror face are clamped too, so a frame grain thinner than L + 1 at the face is still held.
+//! - every other grain **floats**: a free body, all its nodes elastic, nothing clamped (never
+//!   glued to the frame).
+//! - nodes beyond a mirror face stand for the reflection of the sample's solid and fluid: they
+//!   stay the fixed wall (and mirror) particles of the seeding.
+//!
+//! Cost O(nodes · 3^D · (L + 2)), memory a few bytes per node; deterministic (lattice order).
+
+use super::geometry::PoreSpace;
+use super::seeding::{SeedError, Seeding, MAX_NODES};
+use crate::solid::SolidParticles;
+use crate::WallParticles;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// What [`seed_solid`] made of the scene's solid.
+#[derive(Clone, Debug)]
+pub struct SolidSeeding<const D: usize> {
+    /// The elastic particles (lattice order): grain, clamp, density ρ(x), volume Δx^D.
+    pub particles: SolidParticles<D>,
+    /// The fixed walls that remain: the seeding's particles beyond mirror faces (`None`: none).
+    pub fixed_walls: Option<WallParticles<D>>,
+    /// Counts for the report.
+    pub counts: SolidCounts,
+}
+
+/// Counts of a [`SolidSeeding`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct SolidCounts {
+    /// Grains with at least one elastic particle.
+    pub grains: usize,
+    /// Of which floating (free bodies).
+    pub floating_grains: usize,
+    /// Elastic particles.
+    pub particles: usize,
+    /// Of which clamped to the frame.
+    pub clamped: usize,
+    /// Frame solid deeper than L + 1 nodes: left out.
+    pub left_out: usize,
+    /// Fixed wall particles kept beyond mirror faces.
+    pub fixed_walls: usize,
+}
+
+/// The padded lattice: index ↔ node, neighbours with periodic wrap.
+struct Lattice<const D: usize> {
+    dims: [usize; D],
+    pad: [usize; D],
+    strides: [usize; D],
+    periodic: [bool; D],
+}
+
+impl<const D: usize> Lattice<D> {
+    fn coords(&self, mut index: usize) -> [usize; D] {
+        std::array::from_fn(|i| {
+            let c = index % self.dims[i];
+            index /= self.dims[i];
+            c
+        })
+    }
+
+    /// Index of the node at `c + off`, wrapped on periodic axes; `None` off the lattice.
+    fn offset(&self, c: &[usize; D], off: &[isize; D]) -> Option<usize> {
+        let mut index = 0;
+        for i in 0..D {
+            let mut x = c[i] as isize + off[i];
+            if self.periodic[i] {
+                x = x.rem_euclid(self.dims[i] as isize);
+            } else if x < 0 || x >= self.dims[i] as isize {
+                return None;
+            }
+            index += x as usize * self.strides[i];
+        }
+        Some(index)
+    }
+
+    /// Whether the node lies beyond the box on some walled or mirror axis.
+    fn outside(&self, c: &[usize; D]) -> bool {
+        (0..D).any(|i| c[i] < self.pad[i] || c[i] >= self.dims[i] - self.pad[i])
+    }
+}
+
+/// The 3^D − 1 neighbour offsets.
+fn neighbours<const D: usize>() -> Vec<[isize; D]> {
+    (0..3usize.pow(D as u32))
+        .map(|mut k| {
+            std::array::from_fn(|_| {
+                let o = (k % 3) as isize - 1;
+                k /= 3;
+                o
+            })
+        })
+        .filter(|o: &[isize; D]| o.iter().any(|&x| x != 0))
+        .collect()
+}
+
+/// Union–find root with path halving.
+fn root(parent: &mut [u32], mut i: u32) -> u32 {
+    while parent[i as usize] != i {
+        parent[i as usize] = parent[parent[i as usize] as usize];
+        i = parent[i as usize];
+    }
+    i
+}
+
+/// The elastic solid of `space` seeded as `seeding` (module docs), with density `density(x)`
+/// (kg/m³) at each particle's reference position x (m).
+///
+/// Errors: [`SeedError::TooMany`] for a lattice past [`MAX_NODES`]; [`SeedError::NoSolid`]
+/// when no solid node lies within L + 1 nodes of the fluid.
+pub fn seed_solid<const D: usize>(
+    space: &PoreSpace<'_, D>,
+    seeding: &Seeding<D>,
+    density: &(dyn Fn([f64; D]) -> f64 + Sync),
+) -> Result<SolidSeeding<D>, SeedError> {
+    let (dx, layers) = (seeding.spacing, seeding.wall_layers);
+    let domain = &space.domain;
+    let reach = layers + 1;
+    let periodic: [bool; D] = std::array::from_fn(|i| domain.periodic[i]);
+    let pad: [usize; D] = std::array::from_fn(|i| if periodic[i] { 0 } else { reach });
+    let dims: [usize; D] = std::array::from_fn(|i| (domain.size(i) / dx).round() as usize + 2 * pad[i]);
+    let nodes: u128 = dims.iter().map(|&n| n as u128).product();
+    if nodes > MAX_NODES as u128 {
+        return Err(SeedError::TooMany { nodes, limit: MAX_NODES });
+    }
+    let nodes = nodes as usize;
+    let strides = std::array::from_fn(|i| dims[..i].iter().product());
+    let lattice = Lattice { dims, pad, strides, periodic };
+    let position = |c: [usize; D]| -> [f64; D] {
+        std::array::from_fn(|i| domain.min[i] + (c[i] as f64 - pad[i] as f64 + 0.5) * dx)
+    };
+    let solid: Vec<bool> = (0..nodes).into_par_iter().map(|k| space.is_solid(position(lattice.coords(k)))).collect();
+    let stencil = neighbours::<D>();
+
+    // Depth by levels: a node gets level d when a neighbour has d − 1 (fluid: 0).
+    const DEEP: u8 = u8::MAX;
+    let mut depth: Vec<u8> = (0..nodes)
+        .into_par_iter()
+        .map(|k| {
+            let c = lattice.coords(k);
+            if !solid[k] && !lattice.outside(&c) {
+                0
+            } else {
+                DEEP
+            }
+        })
+        .collect();
+    for level in 1..=reach as u8 {
+        let next: Vec<u8> = (0..nodes)
+            .into_par_iter()
+            .map(|k| {
+                if depth[k] != DEEP || !solid[k] {
+                    return depth[k];
+                }
+                let c = lattice.coords(k);
+                let near = stencil.iter().any(|o| lattice.offset(&c, o).is_some_and(|j| depth[j] == level - 1));
+                if near {
+                    level
+                } else {
+                    DEEP
+                }
+            })
+            .collect();
+        depth = next;
+    }
+
+    // Grains: components of the solid nodes (forward half of the stencil suffices).
+    let mut parent: Vec<u32> = (0..nodes as u32).collect();
+    let forward: Vec<[isize; D]> =
+        stencil.iter().copied().filter(|o| o.iter().rev().find(|&&x| x != 0).is_some_and(|&x| x > 0)).collect();
+    for k in 0..nodes {
+        if !solid[k] {
+            continue;
+        }
+        let c = lattice.coords(k);
+        for o in &forward {
+            if let Some(j) = lattice.offset(&c, o).filter(|&j| solid[j]) {
+                let (a, b) = (root(&mut parent, k as u32), root(&mut parent, j as u32));
+                if a != b {
+                    parent[a.max(b) as usize] = a.min(b);
+                }
+            }
+        }
+    }
+    let mut frame = vec![false; nodes];
+    for k in 0..nodes {
+        if solid[k] && lattice.outside(&lattice.coords(k)) {
+            let r = root(&mut parent, k as u32) as usize;
+            frame[r] = true;
+        }
+    }
+
+    // The particles, in lattice order; grain ids compacted in order of first appearance.
+    let beyond_mirror = |p: [f64; D]| space.reflect(p).1 != 0;
+    let next_to_mirror = |c: &[usize; D]| {
+        (0..D).any(|i| space.mirror[i] && !periodic[i] && (c[i] == pad[i] || c[i] + 1 == dims[i] - pad[i]))
+    };
+    let mut grain_id = std::collections::HashMap::<u32, (u32, bool)>::new();
+    let mut particles = SolidParticles::<D>::default();
+    let mut left_out = 0;
+    let volume = dx.powi(D as i32);
+    for k in 0..nodes {
+        if !solid[k] {
+            continue;
+        }
+        let c = lattice.coords(k);
+        let p = position(c);
+        if beyond_mirror(p) {
+            continue;
+        }
+        let r = root(&mut parent, k as u32);
+        let is_frame = frame[r as usize];
+        let d = depth[k];
+        if is_frame && d as usize > reach {
+            left_out += 1;
+            continue;
+        }
+        let n = grain_id.len() as u32;
+        let (g, _) = *grain_id.entry(r).or_insert((n, is_frame));
+        particles.positions.push(p);
+        particles.density.push(density(p));
+        particles.volume.push(volume);
+        particles.grain.push(g);
+        particles.clamped.push(is_frame && (d as usize == reach || next_to_mirror(&c)));
+    }
+    if particles.is_empty() {
+        return Err(SeedError::NoSolid { spacing: dx });
+    }
+    let floating_grains = grain_id.values().filter(|(_, f)| !f).count();
+    let fixed_walls = seeding.walls.as_ref().and_then(|w| {
+        let keep: Vec<usize> = (0..w.len()).filter(|&i| beyond_mirror(w[i])).collect();
+        (!keep.is_empty()).then(|| WallParticles {
+            positions: keep.iter().map(|&i| w[i]).collect(),
+            velocities: None,
+            mirror: seeding.wall_mirror.as_ref().map(|m| keep.iter().map(|&i| m[i]).collect()),
+        })
+    });
+    let counts = SolidCounts {
+        grains: grain_id.len(),
+        floating_grains,
+        particles: particles.len(),
+        clamped: particles.clamped.iter().filter(|&&c| c).count(),
+        left_out,
+        fixed_walls: fixed_walls.as_ref().map_or(0, |w| w.positions.len()),
+    };
+    Ok(SolidSeeding { particles, fixed_walls, counts })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::geometry::Occupancy;
+    use crate::scene::seed;
+    use crate::Domain;
+
+    /// Solid below `floor` (m) and inside a disk of `radius` at `centre` (m).
+    struct FloorAndDisk {
+        floor: f64,
+        centre: [f64; 2],
+        radius: f64,
+    }
+
+    impl Occupancy<2> for FloorAndDisk {
+        fn is_solid(&self, p: [f64; 2]) -> bool {
+            let r2 = (p[0] - self.centre[0]).powi(2) + (p[1] - self.centre[1]).powi(2);
+            p[1] < self.floor || r2 < self.radius * self.radius
+        }
+    }
+
+    fn solid_of(g: &FloorAndDisk) -> SolidSeeding<2> {
+        // 1 m × 1 m, periodic in x, walled in y; Δx = 0.1 m, support 0.3 m: L = 3 layers.
+        let space = PoreSpace::new(Domain::new([1.0, 1.0], [true, false]).unwrap(), g);
+        let seeding = seed(&space, 0.1, 0.3).unwrap();
+        assert_eq!(seeding.wall_layers, 3);
+        seed_solid(&space, &seeding, &|p| 2000.0 + p[1]).unwrap()
+    }
+
+    #[test]
+    fn walls_are_clamped_at_depth_l_plus_1_and_a_disk_floats_whole() {
+        // Disk of radius 0.2 m at the centre: the nodes (i + ½) 0.1 within it, all kept.
+        let g = FloorAndDisk { floor: 0.0, centre: [0.5, 0.5], radius: 0.2 };
+        let s = solid_of(&g);
+        let disk =
+            (0..100).filter(|k| g.is_solid([(k % 10) as f64 * 0.1 + 0.05, (k / 10) as f64 * 0.1 + 0.05])).count();
+        assert_eq!(disk, 12);
+        // Two walls of 4 rows × 10 columns beyond the faces (depths 1–4), the 4th row clamped.
+        assert_eq!(
+            s.counts,
+            SolidCounts {
+                grains: 3,
+                floating_grains: 1,
+                particles: 80 + disk,
+                clamped: 20,
+                left_out: 0,
+                fixed_walls: 0
+            }
+        );
+        let p = &s.particles;
+        let in_disk: Vec<usize> = (0..p.len()).filter(|&i| (0.0..1.0).contains(&p.positions[i][1])).collect();
+        assert_eq!(in_disk.len(), disk);
+        let g0 = p.grain[in_disk[0]];
+        assert!(in_disk.iter().all(|&i| p.grain[i] == g0 && !p.clamped[i]), "the disk is one free grain");
+        for i in 0..p.len() {
+            let y = p.positions[i][1];
+            let deepest = y < -0.3 || y > 1.3;
+            assert_eq!(p.clamped[i], deepest, "particle at y = {y}");
+            assert!((p.density[i] - (2000.0 + y)).abs() < 1e-12 && (p.volume[i] - 0.01).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn thick_frame_solid_is_left_out_beyond_l_plus_1() {
+        // Solid below y = 0.5 joins the bottom wall: depths 1–4 kept (4th clamped), the 5th
+        // in-box row and the 4 rows beyond the face left out.
+        let s = solid_of(&FloorAndDisk { floor: 0.5, centre: [0.5, 0.5], radius: 0.0 });
+        assert_eq!(
+            s.counts,
+            SolidCounts { grains: 2, floating_grains: 0, particles: 80, clamped: 20, left_out: 50, fixed_walls: 0 }
+        );
+    }
+}
