@@ -39,7 +39,7 @@ enum Command {
     Bench(BenchArgs),
     /// Run on a segmented image: fluid in the pores that percolate along the axis, walls from
     /// the solid, driving and initial field from the pore network, checked against it.
-    Image(super::sph_image::Args),
+    Image(Box<super::sph_image::Args>),
 }
 
 #[derive(clap::Args, Debug)]
@@ -82,7 +82,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     match args.command {
         Command::Run(a) => run_scene(a, global),
         Command::Bench(a) => bench(a, global),
-        Command::Image(a) => super::sph_image::run(a, global),
+        Command::Image(a) => super::sph_image::run(*a, global),
     }
 }
 

@@ -316,7 +316,7 @@ mod tests {
         assert!(in_disk.iter().all(|&i| p.grain[i] == g0 && !p.clamped[i]), "the disk is one free grain");
         for i in 0..p.len() {
             let y = p.positions[i][1];
-            let deepest = y < -0.3 || y > 1.3;
+            let deepest = !(-0.3..=1.3).contains(&y);
             assert_eq!(p.clamped[i], deepest, "particle at y = {y}");
             assert!((p.density[i] - (2000.0 + y)).abs() < 1e-12 && (p.volume[i] - 0.01).abs() < 1e-15);
         }
