@@ -12,6 +12,7 @@ use poresph::hybrid::solid::SolidParams;
 use poresph::hybrid::{run_image, ImageRunParams};
 use poresph_network::grid::{Dims, Grid};
 use poresph_sph::solid::{ChoiceReason, ElasticMaterial, ModelRequest, SolidModel};
+use std::sync::Arc;
 
 const H: f64 = 1e-6;
 
@@ -28,9 +29,22 @@ fn params(request: ModelRequest, material: ElasticMaterial, density: f64, steps:
     ImageRunParams {
         pressure_drop: Some(100.0),
         max_steps: steps,
-        solid: SolidParams { request, material, density },
+        solid: SolidParams { request, material, density, density_field: None },
         ..ImageRunParams::default()
     }
+}
+
+/// Per-voxel densities as a CT calibration gives them: 2600 kg/m³ in the floating grain,
+/// 1800 kg/m³ in the frame (pore voxels carry the water's, unused).
+fn densities(pore: &Grid<bool>) -> Grid<f64> {
+    Grid::from_fn(pore.dims(), |z, y, x| {
+        let grain = (2..4).contains(&z) && (2..4).contains(&y) && (2..4).contains(&x);
+        match (grain, *pore.get(z, y, x)) {
+            (true, _) => 2600.0,
+            (false, true) => 998.2,
+            (false, false) => 1800.0,
+        }
+    })
 }
 
 #[test]
@@ -46,7 +60,9 @@ fn quartz_is_rigid_without_solid_arrays_and_clay_elastic_and_stable() {
     assert!(out.simulation.solid().is_none() && s.elastic.is_none(), "rigid: no solid arrays");
 
     let clay = ElasticMaterial::new(10e6, 0.3).unwrap();
-    let out = run_image(&pore, H, &params(ModelRequest::Auto, clay, 2000.0, 60), &mut |_| {}).unwrap();
+    let mut p = params(ModelRequest::Auto, clay, 2000.0, 60);
+    p.solid.density_field = Some(Arc::new(densities(&pore)));
+    let out = run_image(&pore, H, &p, &mut |_| {}).unwrap();
     let s = &out.report.solid;
     assert_eq!((s.choice.model, s.choice.reason), (SolidModel::Elastic, ChoiceReason::StrainAboveTolerance));
     let e = s.elastic.as_ref().expect("elastic report");
@@ -58,6 +74,16 @@ fn quartz_is_rigid_without_solid_arrays_and_clay_elastic_and_stable() {
     let floating = e.grains.iter().find(|g| g.clamped_particles == 0).expect("a free grain");
     assert_eq!(floating.particles, 64);
     assert!(e.grains.iter().any(|g| g.clamped_particles > 0), "the frame is held");
+    // Masses ρ Δx³ from each particle's voxel (Δx = H / 2), grain by grain.
+    let dx3 = (0.5 * H).powi(3);
+    for (i, &m) in solid.masses().iter().enumerate() {
+        let free = e.grains.iter().any(|g| g.grain == solid.grains()[i] && g.clamped_particles == 0);
+        let rho = if free { 2600.0 } else { 1800.0 };
+        assert!((m / (rho * dx3) - 1.0).abs() < 1e-12, "particle {i}: {m:e} kg");
+    }
+    // 120 frame voxels and 8 grain voxels.
+    let [lo, mean, hi] = s.density_kg_per_m3;
+    assert!(lo == 1800.0 && hi == 2600.0 && (mean - (1800.0 * 120.0 + 2600.0 * 8.0) / 128.0).abs() < 1e-9);
     // Stable: finite, small displacements (a free grain dragged for 60 steps moves well under
     // a voxel), and the fluid's force on the grain points down the flow.
     assert!(e.max_displacement_m.is_finite() && e.max_displacement_m > 0.0 && e.max_displacement_m < 0.1 * H);

@@ -47,6 +47,7 @@ fn fluid_and_free_grain_conserve_total_momentum() {
         particles: SolidParticles::uniform(solid, dx, 2000.0),
         material: ElasticMaterial::new(1e4, 0.3).unwrap(),
         config: SolidConfig { dx, ..Default::default() },
+        load: None,
     };
     let mut sim = Simulation::<2>::with_solid(config(n, dx), fluid, vel, None, setup).unwrap();
     let p0 = sim.total_momentum();
@@ -97,6 +98,7 @@ fn stiff_grains_are_stable_or_refused_by_name() {
             particles,
             material: ElasticMaterial::new(e, nu).unwrap(),
             config: SolidConfig { dx, max_substeps: budget, ..Default::default() },
+            load: None,
         };
         let mut sim = Simulation::<2>::with_solid(cfg.clone(), fluid.clone(), vel.clone(), None, setup).unwrap();
         match sim.run(StopRule { max_steps: Some(3), end_time: None, steady: None }, |_| {}) {

@@ -103,6 +103,7 @@ fn run_scene(args: RunArgs, global: &Global) -> anyhow::Result<()> {
                 &input,
                 scene.crop.as_ref(),
                 &scene.params,
+                scene.grey.as_ref(),
                 &outputs,
                 global,
             );

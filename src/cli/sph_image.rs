@@ -11,8 +11,9 @@ use crate::hybrid::crop::Crop;
 use crate::hybrid::fluid::DeadEnds;
 use crate::hybrid::solid::SolidParams;
 use crate::hybrid::{run_image, ImageRun, ImageRunOutput, ImageRunParams, Progress, Seed, WallModel};
+use crate::segment::calibration::DensityCalibration;
 use crate::sph_io::solute_run::{run_solute_stage, SphSolute};
-use crate::sph_io::{particles_polydata, ParticleView};
+use crate::sph_io::{density_field, particles_polydata, GreyDensity, ParticleView};
 use anyhow::Context;
 use poresph_network::grid::Axis;
 use poresph_sph::solid::{ElasticMaterial, ModelRequest};
@@ -66,8 +67,16 @@ pub struct Args {
     #[arg(allow_hyphen_values = true, long, value_name = "NU")]
     pub grain_poisson: Option<f64>,
     /// Grain density (kg/m³) [default: quartz, 2650].
-    #[arg(long, value_name = "KG_PER_M3")]
+    #[arg(long, value_name = "KG_PER_M3", conflicts_with = "grey")]
     pub grain_density: Option<f64>,
+    /// Grey volume of the same scan (same dims as IMAGE, read with its sidecar): grain
+    /// densities per voxel through --density-calibration.
+    #[arg(long, value_name = "PATH", requires = "density_calibration")]
+    pub grey: Option<PathBuf>,
+    /// Intensity → density line through two points: pore intensity, its density (kg/m³),
+    /// mineral intensity, its density (kg/m³).
+    #[arg(long, value_delimiter = ',', num_args = 4, value_name = "IP,RHO_P,IM,RHO_M", requires = "grey")]
+    pub density_calibration: Option<Vec<f64>>,
     /// Write the JSON report to PATH, or to stdout with `-`.
     #[arg(long, value_name = "PATH|-")]
     pub json: Option<String>,
@@ -110,7 +119,7 @@ fn solid_params(args: &Args) -> anyhow::Result<SolidParams> {
     .context("--grain-modulus / --grain-poisson")?;
     let density = args.grain_density.unwrap_or(d.density);
     anyhow::ensure!(density.is_finite() && density > 0.0, "--grain-density must be a finite number > 0, got {density}");
-    Ok(SolidParams { request: args.solid.into(), material, density })
+    Ok(SolidParams { request: args.solid.into(), material, density, density_field: None })
 }
 
 /// Runs `poresph sph image`.
@@ -131,8 +140,15 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         solid,
         ..ImageRunParams::default()
     };
+    let grey = match (args.grey, args.density_calibration.as_deref()) {
+        (Some(grey), Some(&[ip, rp, im, rm])) => Some(GreyDensity {
+            grey,
+            calibration: DensityCalibration::new(ip, rp, im, rm).context("--density-calibration")?,
+        }),
+        _ => None,
+    };
     let outputs = Outputs { json: args.json, vtk: args.vtk, solute: args.solute };
-    run_on(&args.image, &args.input, args.crop.as_ref(), &params, &outputs, global)
+    run_on(&args.image, &args.input, args.crop.as_ref(), &params, grey.as_ref(), &outputs, global)
 }
 
 /// Where an image run's report and fields go.
@@ -145,13 +161,15 @@ pub struct Outputs {
     pub solute: super::solute_args::SoluteArgs,
 }
 
-/// Runs `params` on the image at `path` (read with `input`, cut to `crop`), prints the summary
-/// and writes `outputs`; `poresph sph run` calls it for an image scene file.
+/// Runs `params` on the image at `path` (read with `input`, cut to `crop`; grain densities
+/// from `grey` when given), prints the summary and writes `outputs`; `poresph sph run` calls it
+/// for an image scene file.
 pub fn run_on(
     path: &Path,
     input: &InputArgs,
     crop: Option<&Crop>,
     params: &ImageRunParams,
+    grey: Option<&GreyDensity>,
     outputs: &Outputs,
     global: &Global,
 ) -> anyhow::Result<()> {
@@ -166,9 +184,14 @@ pub fn run_on(
         None => image,
     };
     let solute = outputs.solute.spec()?;
+    let mut params = params.clone();
+    if let Some(g) = grey {
+        let field = density_field(g, crop, pore.dims()).context("--grey")?;
+        params.solid.density_field = Some(std::sync::Arc::new(field));
+    }
     let axis = params.axis;
     let bar = Spinner::start(global, "starting");
-    let mut out = run_image(&pore, h, params, &mut |p| match p {
+    let mut out = run_image(&pore, h, &params, &mut |p| match p {
         Progress::Stage(s) => bar.stage(s),
         Progress::Step(st) if st.step % 50 == 0 => bar.stage(format!(
             "step {} t = {:.4e} s, ū = {:.4e} m/s, Mach {:.1e}",
@@ -350,6 +373,16 @@ fn print_flow(r: &Report, o: &ImageRun) {
 
 fn print_solid(s: &crate::hybrid::solid::SolidRun) {
     println!("  {}", s.choice.explain());
+    let [lo, mean, hi] = s.density_kg_per_m3;
+    println!(
+        "  grains: E {:.4e} Pa, ν {:.4}, density {mean:.1} kg/m³ ({}; {lo:.1} to {hi:.1} kg/m³)",
+        s.youngs_modulus_pa,
+        s.poisson_ratio,
+        match s.density_source {
+            crate::hybrid::solid::DensitySource::Uniform => "uniform",
+            crate::hybrid::solid::DensitySource::CtCalibration => "per voxel from the grey scan",
+        }
+    );
     if let Some(e) = &s.elastic {
         let c = &e.counts;
         println!(

@@ -118,6 +118,14 @@ pub enum ImageRunError {
     /// `per_voxel` is 0.
     #[error("--per-voxel must be at least 1, got {0}")]
     PerVoxel(usize),
+    /// The per-voxel grain densities do not cover the image.
+    #[error("the grain density field is {field:?} voxels (z, y, x), the image {image:?}")]
+    DensityField {
+        /// The field's `[nz, ny, nx]`.
+        field: [usize; 3],
+        /// The image's.
+        image: [usize; 3],
+    },
     /// The network failed.
     #[error(transparent)]
     Network(#[from] NetworkError),
@@ -264,6 +272,9 @@ pub fn run_image(
     let axis = params.axis;
     if params.per_voxel == 0 {
         return Err(ImageRunError::PerVoxel(0));
+    }
+    if let Some(f) = params.solid.density_field.as_ref().filter(|f| f.dims() != pore.dims()) {
+        return Err(ImageRunError::DensityField { field: f.dims().zyx(), image: pore.dims().zyx() });
     }
     progress(Progress::Stage("selecting the fluid: 26-connected pore components"));
     let selection = select_fluid(pore, axis, params.dead_ends);
@@ -433,7 +444,7 @@ pub fn run_image(
         network_difference: k / network.k_m2() - 1.0,
         throats,
         advice,
-        solid: SolidRun::new(choice, &params.solid, counts, &sim),
+        solid: SolidRun::new(choice, &params.solid, pore, counts, &sim),
     };
     Ok(ImageRunOutput { report, simulation: sim, voxel_field })
 }

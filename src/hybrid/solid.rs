@@ -6,7 +6,9 @@
 //!   axis, G L (G the run's mean gradient, L the crop's length). Rigid: no solid array exists.
 //! - **Particles** ([`elastic_setup`]): [`seed_solid`] on the scene's lattice (frame grains
 //!   clamped behind their elastic skin, floating grains free, deep solid left out; the solid
-//!   beyond the lateral symmetry planes stays fixed wall), one density for every grain.
+//!   beyond the lateral symmetry planes stays fixed wall), each particle with the density of
+//!   its voxel where the scene has a per-voxel density (the CT calibration,
+//!   [`crate::sph_io::grain_density`]), else one density for every grain.
 //! - **Loads**: the body force stands for the mean pressure gradient G, which acts on every
 //!   volume of the sample, so the solid gets the same force per unit volume (G/ρ_s per unit
 //!   mass) besides the fluid's pressure and viscous traction. The solid is relaxed towards its
@@ -15,6 +17,7 @@
 //!   decays at least at the rate π c_p /(2L), far faster than the flow settles.
 
 use super::scene::ImageScene;
+use poresph_network::grid::Grid;
 use poresph_sph::scene::{seed_solid, PoreSpace, SeedError, SolidCounts};
 use poresph_sph::solid::choice::{pore_pressure_scale, DEFAULT_STRAIN_TOLERANCE};
 use poresph_sph::solid::{
@@ -23,22 +26,53 @@ use poresph_sph::solid::{
 };
 use poresph_sph::{Simulation, WallParticles};
 use serde::Serialize;
+use std::sync::Arc;
 
 /// What the user says about the solid (SI).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SolidParams {
     /// Rigid, elastic, or `auto` (default): rigid where the expected strain is below 1e-6.
     pub request: ModelRequest,
     /// Young's modulus and Poisson's ratio of the grains (default [`QUARTZ`]).
     pub material: ElasticMaterial,
-    /// Grain density ρ_s (kg/m³; default 2650, quartz).
+    /// Grain density ρ_s (kg/m³; default 2650, quartz) where there is no `density_field`.
     pub density: f64,
+    /// Density of every voxel of the crop (kg/m³, the crop's dims), from the CT intensity →
+    /// density calibration; `None`: `density` everywhere.
+    pub density_field: Option<Arc<Grid<f64>>>,
 }
 
 impl Default for SolidParams {
     fn default() -> Self {
-        SolidParams { request: ModelRequest::Auto, material: QUARTZ, density: QUARTZ_DENSITY }
+        SolidParams { request: ModelRequest::Auto, material: QUARTZ, density: QUARTZ_DENSITY, density_field: None }
     }
+}
+
+impl SolidParams {
+    /// Smallest, volume-mean and largest grain density over the solid voxels of `pore`
+    /// (`true` = pore) (kg/m³).
+    pub fn density_range(&self, pore: &Grid<bool>) -> [f64; 3] {
+        let Some(field) = &self.density_field else { return [self.density; 3] };
+        let solid = field.as_slice().iter().zip(pore.as_slice()).filter(|(_, &p)| !p).map(|(r, _)| *r);
+        let (mut lo, mut hi, mut sum, mut n) = (f64::INFINITY, 0.0f64, 0.0, 0usize);
+        for r in solid {
+            (lo, hi, sum, n) = (lo.min(r), hi.max(r), sum + r, n + 1);
+        }
+        if n == 0 {
+            return [self.density; 3];
+        }
+        [lo, sum / n as f64, hi]
+    }
+}
+
+/// Where the grain densities came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DensitySource {
+    /// One density for every grain.
+    Uniform,
+    /// Per voxel, from the CT intensity → density calibration.
+    CtCalibration,
 }
 
 /// The model for a sample of length `length` (m) along the flow driven by a mean gradient
@@ -68,17 +102,25 @@ pub fn elastic_setup(
     length: f64,
 ) -> Result<ElasticScene, SeedError> {
     let space = PoreSpace::new(scene.domain.clone(), &scene.mask).with_mirror_faces(scene.mirror);
-    let rho = params.density;
-    let seeded = seed_solid(&space, &scene.seeding, &|_| rho)?;
-    let mut body = vec![0.0; 3];
-    body[scene.axis.xyz_index()] = gradient / rho;
+    let seeded = match &params.density_field {
+        Some(field) => seed_solid(&space, &scene.seeding, &|p| voxel_density(scene, field, p))?,
+        None => seed_solid(&space, &scene.seeding, &|_| params.density)?,
+    };
+    let particles = seeded.particles;
+    // The driving gradient acts per unit volume: a constant load G V on every particle
+    // (whatever its density), not a body force per unit mass.
+    let axis = scene.axis.xyz_index();
+    let volume = scene.spacing().powi(3);
+    let rho_min = particles.density.iter().copied().fold(f64::INFINITY, f64::min);
     let config = SolidConfig {
         dx: scene.spacing(),
-        damping: std::f64::consts::PI * params.material.p_wave_speed(rho) / length,
-        body_force: Some(body),
+        damping: std::f64::consts::PI * params.material.p_wave_speed(rho_min) / length,
         ..SolidConfig::default()
     };
-    let setup = SolidSetup { particles: seeded.particles, material: params.material, config };
+    let mut per_particle = [0.0; 3];
+    per_particle[axis] = gradient * volume;
+    let load = vec![per_particle; particles.len()];
+    let setup = SolidSetup { particles, material: params.material, config, load: Some(load) };
     Ok(ElasticScene { setup, fixed_walls: seeded.fixed_walls, counts: seeded.counts })
 }
 
@@ -91,8 +133,10 @@ pub struct SolidRun {
     pub youngs_modulus_pa: f64,
     /// Grain Poisson's ratio ν.
     pub poisson_ratio: f64,
-    /// Grain density ρ_s (kg/m³).
-    pub density_kg_per_m3: f64,
+    /// Where the grain densities come from.
+    pub density_source: DensitySource,
+    /// Smallest, mean and largest grain density over the crop's solid voxels (kg/m³).
+    pub density_kg_per_m3: [f64; 3],
     /// The elastic solid's numbers; `None` when rigid.
     pub elastic: Option<ElasticRun>,
 }
@@ -120,8 +164,15 @@ pub struct ElasticRun {
 }
 
 impl SolidRun {
-    /// The report of `choice` for `params`, with the elastic solid of `sim` when there is one.
-    pub fn new(choice: ModelChoice, params: &SolidParams, counts: Option<SolidCounts>, sim: &Simulation<3>) -> Self {
+    /// The report of `choice` for `params` on `pore`, with the elastic solid of `sim` when
+    /// there is one.
+    pub fn new(
+        choice: ModelChoice,
+        params: &SolidParams,
+        pore: &Grid<bool>,
+        counts: Option<SolidCounts>,
+        sim: &Simulation<3>,
+    ) -> Self {
         let elastic = sim.solid().zip(sim.grain_report()).zip(counts).map(|((s, grains), counts)| {
             let wetted: Vec<&GrainReport> = grains.iter().filter(|g| g.effective_stress_pa.is_some()).collect();
             let vol: f64 = wetted.iter().map(|g| g.volume_m3).sum();
@@ -141,8 +192,30 @@ impl SolidRun {
             choice,
             youngs_modulus_pa: params.material.youngs_modulus,
             poisson_ratio: params.material.poisson_ratio,
-            density_kg_per_m3: params.density,
+            density_source: match params.density_field {
+                Some(_) => DensitySource::CtCalibration,
+                None => DensitySource::Uniform,
+            },
+            density_kg_per_m3: params.density_range(pore),
             elastic,
         }
     }
+}
+
+/// The density of the voxel holding `p` (m, SPH axes x, y, z) in the scene's mirror-doubled box:
+/// along the flow axis the second copy folds back onto the image.
+fn voxel_density(scene: &ImageScene, field: &Grid<f64>, p: [f64; 3]) -> f64 {
+    let d = field.dims();
+    let n = [d.nx, d.ny, d.nz];
+    let a = scene.axis.xyz_index();
+    let c: [usize; 3] = std::array::from_fn(|k| {
+        let extent = if k == a { 2 * n[k] } else { n[k] };
+        let i = ((p[k] / scene.voxel_size_m).floor().max(0.0) as usize).min(extent - 1);
+        if k == a && i >= n[k] {
+            2 * n[k] - 1 - i
+        } else {
+            i
+        }
+    });
+    *field.get(c[2], c[1], c[0])
 }

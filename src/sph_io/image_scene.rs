@@ -19,7 +19,9 @@
 //! material = "auto" # "rigid", "elastic", or "auto": rigid where p/E < 1e-6
 //! youngs_modulus = 10.0e6  # Pa
 //! poisson_ratio = 0.3
-//! density = 2000.0         # kg/m³
+//! density = 2000.0         # kg/m³, or per voxel from the grey scan:
+//! grey = "scan_gray.raw"   # same dims as the segmented image, relative to the scene file
+//! calibration = [40.0, 998.2, 200.0, 2650.0]  # pore intensity, kg/m³, mineral intensity, kg/m³
 //!
 //! [fluid]
 //! density = 1000.0     # kg/m³
@@ -32,11 +34,13 @@
 //!
 //! The image must describe itself (raw with its JSON sidecar, or a TIFF with a voxel size).
 
+use super::grain_density::{resolve, GreyDensity};
 use super::scene_file::SceneFileError;
 use crate::hybrid::crop::Crop;
 use crate::hybrid::fluid::DeadEnds;
 use crate::hybrid::solid::SolidParams;
 use crate::hybrid::{ImageRunParams, Seed, WallModel};
+use crate::segment::calibration::DensityCalibration;
 use poresph_network::grid::Axis;
 use poresph_sph::solid::{ElasticMaterial, ModelRequest};
 use serde::Deserialize;
@@ -51,6 +55,8 @@ pub struct ImageScene {
     pub crop: Option<Crop>,
     /// The run's parameters.
     pub params: ImageRunParams,
+    /// Grain densities from the grey scan, when the scene gives one.
+    pub grey: Option<GreyDensity>,
 }
 
 #[derive(Deserialize)]
@@ -74,6 +80,8 @@ struct Solid {
     youngs_modulus: f64,
     poisson_ratio: f64,
     density: f64,
+    grey: Option<PathBuf>,
+    calibration: Option<[f64; 4]>,
 }
 
 impl Default for Solid {
@@ -84,6 +92,8 @@ impl Default for Solid {
             youngs_modulus: d.material.youngs_modulus,
             poisson_ratio: d.material.poisson_ratio,
             density: d.density,
+            grey: None,
+            calibration: None,
         }
     }
 }
@@ -182,8 +192,21 @@ pub fn parse_image_scene(text: &str, origin: &Path) -> Result<ImageScene, SceneF
     let pressure_drop = file.flow.pressure_drop.map(|p| positive("flow.pressure_drop", p)).transpose()?;
     let material = ElasticMaterial::new(file.solid.youngs_modulus, file.solid.poisson_ratio)
         .map_err(|e| parse(format!("solid: {e}")))?;
-    let solid =
-        SolidParams { request: file.solid.material, material, density: positive("solid.density", file.solid.density)? };
+    let solid = SolidParams {
+        request: file.solid.material,
+        material,
+        density: positive("solid.density", file.solid.density)?,
+        density_field: None,
+    };
+    let grey = match (&file.solid.grey, file.solid.calibration) {
+        (Some(g), Some([ip, rp, im, rm])) => Some(GreyDensity {
+            grey: resolve(g, origin),
+            calibration: DensityCalibration::new(ip, rp, im, rm)
+                .map_err(|e| parse(format!("solid.calibration: {e}")))?,
+        }),
+        (None, None) => None,
+        _ => return Err(parse("solid.grey and solid.calibration go together: give both or neither".into())),
+    };
     if file.flow.per_voxel == 0 {
         return Err(parse("flow.per_voxel must be at least 1".into()));
     }
@@ -191,10 +214,7 @@ pub fn parse_image_scene(text: &str, origin: &Path) -> Result<ImageScene, SceneF
         Some(c) => Some(c.parse::<Crop>().map_err(|e| parse(format!("geometry.crop: {e}")))?),
         None => None,
     };
-    let image = match origin.parent() {
-        Some(dir) if file.geometry.path.is_relative() => dir.join(&file.geometry.path),
-        _ => file.geometry.path.clone(),
-    };
+    let image = resolve(&file.geometry.path, origin);
     let params = ImageRunParams {
         axis: file.flow.axis,
         per_voxel: file.flow.per_voxel,
@@ -208,7 +228,7 @@ pub fn parse_image_scene(text: &str, origin: &Path) -> Result<ImageScene, SceneF
         pressure_drop,
         solid,
     };
-    Ok(ImageScene { image, crop, params })
+    Ok(ImageScene { image, crop, params, grey })
 }
 
 #[cfg(test)]

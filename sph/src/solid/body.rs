@@ -32,12 +32,19 @@ pub struct SolidSetup<const D: usize> {
     pub material: ElasticMaterial,
     /// Kernel, hourglass, time step, damping, body force, sub-step budget.
     pub config: SolidConfig,
+    /// Constant applied forces, one per particle (N; N/m in 2-D; [`ElasticSolid::set_load`]);
+    /// `None`: none.
+    pub load: Option<Vec<[f64; D]>>,
 }
 
 impl<const D: usize> SolidSetup<D> {
-    /// The solid in `space` ([`ElasticSolid::new`]).
+    /// The solid in `space` ([`ElasticSolid::new`]) with its loads.
     pub fn build(self, space: Space<D>) -> Result<ElasticSolid<D>, SolidError> {
-        ElasticSolid::new(self.particles, self.material, self.config, space)
+        let mut solid = ElasticSolid::new(self.particles, self.material, self.config, space)?;
+        if let Some(load) = self.load {
+            solid.set_load(load)?;
+        }
+        Ok(solid)
     }
 }
 
