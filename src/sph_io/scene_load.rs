@@ -12,7 +12,7 @@ pub enum SceneFile {
     /// A box scene with an analytic geometry.
     Analytic(Box<SceneSpec>),
     /// A segmented image and the run on it.
-    Image(ImageScene),
+    Image(Box<ImageScene>),
 }
 
 /// Reads, parses and validates the scene file at `path`, of either kind.
@@ -20,7 +20,7 @@ pub fn load_scene_file(path: &Path) -> Result<SceneFile, SceneFileError> {
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|error| SceneFileError::Read { path: origin.clone(), error })?;
     if is_image_scene(&text) {
-        Ok(SceneFile::Image(parse_image_scene(&text, path)?))
+        Ok(SceneFile::Image(Box::new(parse_image_scene(&text, path)?)))
     } else {
         Ok(SceneFile::Analytic(Box::new(parse_scene(&text, &origin)?)))
     }
