@@ -60,7 +60,7 @@ pub struct Args {
     pub input: InputArgs,
     /// Flow axis: x, y or z.
     #[arg(long, default_value = "x")]
-    pub axis: String,
+    pub axis: Axis,
     /// Molecular diffusivity D_m in m²/s (≥ 0; 0 is pure advection). Water solutes: ~1e-9.
     #[arg(allow_hyphen_values = true, long, value_name = "D_M")]
     pub diffusivity: f64,
@@ -72,8 +72,8 @@ pub struct Args {
     #[arg(allow_hyphen_values = true, long, value_name = "PA")]
     pub pressure_drop: Option<f64>,
     /// Injection at the inlet face: step, or pulse:SECONDS.
-    #[arg(long, default_value = "step")]
-    pub inject: String,
+    #[arg(long, default_value = "step", value_name = "step|pulse:SECONDS")]
+    pub inject: Injection,
     /// Conduit flux scheme.
     #[arg(long, value_enum, default_value = "exponential")]
     pub scheme: SchemeArg,
@@ -121,8 +121,7 @@ pub struct Args {
 impl Args {
     /// Checks the flags that need no file; Err names the flag.
     fn check(&self) -> anyhow::Result<(Axis, Injection, Drive)> {
-        let axis: Axis = self.axis.trim().parse().map_err(anyhow::Error::msg).context("--axis")?;
-        let injection: Injection = self.inject.parse().map_err(anyhow::Error::msg).context("--inject")?;
+        let (axis, injection) = (self.axis, self.inject);
         if let Some(p) = &self.png {
             check_output_ending(p, &[".png"], "the --png breakthrough plot")?;
         }

@@ -103,13 +103,7 @@ impl FaceFluxes {
         let mut faces = Vec::new();
         let mut edges = Vec::new();
         let (mut g_in, mut g_out) = (vec![0.0; n as usize], vec![0.0; n as usize]);
-        for i in 0..dims.len() {
-            let u = unknown[i];
-            if u == u32::MAX {
-                continue;
-            }
-            let (z, y, x) = dims.coords(i);
-            let c = [x, y, z];
+        for (i, u, c) in unknowns(dims, &unknown) {
             for d in 0..3 {
                 if c[d] + 1 < extents[d] {
                     let j = i + strides[d];
@@ -246,6 +240,15 @@ impl FaceFluxes {
     }
 }
 
+/// The fluid voxels that are unknowns of the voxel graph (`unknown[i] != u32::MAX`), in index
+/// order: (linear index, unknown, [x, y, z]).
+fn unknowns(dims: Dims, unknown: &[u32]) -> impl Iterator<Item = (usize, u32, [usize; 3])> + '_ {
+    unknown.iter().enumerate().filter(|&(_, &u)| u != u32::MAX).map(move |(i, &u)| {
+        let (z, y, x) = dims.coords(i);
+        (i, u, [x, y, z])
+    })
+}
+
 /// w of ∇²w = −1 (voxel units) on the fluid voxels numbered by `unknown` (`n` of them), w = 0 on
 /// the faces of solid voxels, nothing across the image faces (mirror planes). A cluster that
 /// touches no solid has no finite w; a weak absorption (1e-9 per voxel) keeps it finite and
@@ -261,13 +264,7 @@ fn poiseuille_profile(
     let extents = [dims.nx, dims.ny, dims.nz];
     let mut edges = Vec::new();
     let mut extra = vec![1e-9; n];
-    for i in 0..dims.len() {
-        let u = unknown[i];
-        if u == u32::MAX {
-            continue;
-        }
-        let (z, y, x) = dims.coords(i);
-        let c = [x, y, z];
+    for (i, u, c) in unknowns(dims, &unknown) {
         for d in 0..3 {
             for up in [false, true] {
                 let inside = if up { c[d] + 1 < extents[d] } else { c[d] > 0 };
