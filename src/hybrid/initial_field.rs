@@ -264,7 +264,7 @@ fn poiseuille_profile(
     let extents = [dims.nx, dims.ny, dims.nz];
     let mut edges = Vec::new();
     let mut extra = vec![1e-9; n];
-    for (i, u, c) in unknowns(dims, &unknown) {
+    for (i, u, c) in unknowns(dims, unknown) {
         for d in 0..3 {
             for up in [false, true] {
                 let inside = if up { c[d] + 1 < extents[d] } else { c[d] > 0 };
