@@ -9,6 +9,7 @@ use super::progress::Spinner;
 use super::Global;
 use crate::comparison::axis::{compare_axis, ComparisonEvent, ComparisonParams, ThroatTable};
 use crate::comparison::reference::analytic_per_axis;
+use crate::comparison::solute::SoluteParams;
 use crate::comparison::Model;
 use crate::hybrid::crop::Crop;
 use crate::hybrid::scene::BOUNDARY;
@@ -61,14 +62,41 @@ pub struct Args {
     #[arg(long, value_name = "PREFIX")]
     pub csv: Option<PathBuf>,
     /// Write a Markdown report with PNG plots next to it (error against run time; conductance
-    /// ratio against the size ratio).
+    /// ratio against the size ratio; with --solute the breakthrough curves).
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Also a step of solute of molecular diffusivity D_M (m²/s, > 0) through the network and,
+    /// when sph is among the models, SPH at the first --sph-per-voxel; needs --peclet.
+    #[arg(allow_hyphen_values = true, long, value_name = "D_M")]
+    pub solute: Option<f64>,
+    /// Péclet number U ℓ / D_m of the solute runs (ℓ the network's throat spacing).
+    #[arg(allow_hyphen_values = true, long, value_name = "PE")]
+    pub peclet: Option<f64>,
+    /// Peak Reynolds number of the solute's SPH run (a similar flow: its D_m is set for --peclet).
+    #[arg(allow_hyphen_values = true, long, value_name = "RE", default_value_t = SoluteParams::new(1.0, 1.0).sph_reynolds)]
+    pub solute_reynolds: f64,
+}
+
+impl Args {
+    /// The solute request, `None` without --solute; Err names the flag.
+    fn solute(&self) -> anyhow::Result<Option<SoluteParams>> {
+        let (d, pe) = match (self.solute, self.peclet) {
+            (None, None) => return Ok(None),
+            (Some(d), Some(pe)) => (d, pe),
+            _ => anyhow::bail!("--solute D_M and --peclet PE go together"),
+        };
+        anyhow::ensure!(d.is_finite() && d > 0.0, "--solute must be a molecular diffusivity > 0 in m²/s, got {d}");
+        anyhow::ensure!(pe.is_finite() && pe > 0.0, "--peclet must be a positive number, got {pe}");
+        let re = self.solute_reynolds;
+        anyhow::ensure!(re.is_finite() && re > 0.0, "--solute-reynolds must be a positive number, got {re}");
+        Ok(Some(SoluteParams { sph_reynolds: re, ..SoluteParams::new(d, pe) }))
+    }
 }
 
 /// Runs `poresph compare`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let axes = args.flow.axes()?;
+    let solute = args.solute()?;
     let refine = args.refine.levels()?;
     let per_voxel = &args.sph_per_voxel;
     anyhow::ensure!(
@@ -103,6 +131,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         sph: sph_params,
         refine,
         lbm: lbm_params,
+        solute,
     };
     let mut report_axes = BTreeMap::new();
     let mut caveats: Vec<String> = Vec::new();
@@ -117,6 +146,13 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
                 progress.stage(format!("SPH along {axis}, K = {k}: step {}, Mach {:.1e}", st.step, st.mach))
             }
             ComparisonEvent::Sph { .. } => {}
+            ComparisonEvent::Solute { progress: Progress::Stage(s) } => {
+                progress.stage(format!("solute along {axis}: {s}"))
+            }
+            ComparisonEvent::Solute { progress: Progress::Step(st) } if st.step % 50 == 0 => {
+                progress.stage(format!("solute along {axis}: SPH step {}, t = {:.4e} s", st.step, st.time))
+            }
+            ComparisonEvent::Solute { .. } => {}
             ComparisonEvent::Lbm { nodes_per_voxel: n, step, m2, change } => progress.stage(format!(
                 "lattice Boltzmann along {axis}, N = {n}: step {step}, k = {m2:.4e} m², change {change:.1e}"
             )),
@@ -196,5 +232,13 @@ fn write_markdown(path: &Path, report: &CompareReport, tables: &[ThroatTable]) -
         )?;
         plots.push((format!("throat conductance ratio against {m}, {axis}"), file));
     }
-    std::fs::write(path, report.markdown(&plots)).with_context(|| format!("writing {}", path.display()))
+    let mut solute_plots = BTreeMap::new();
+    for (axis, a) in &report.axes {
+        if let Some(s) = &a.solute {
+            let file = format!("{stem}_{axis}_breakthrough.png");
+            s.png(*axis, &dir.join(&file)).with_context(|| format!("writing {file}"))?;
+            solute_plots.insert(*axis, file);
+        }
+    }
+    std::fs::write(path, report.markdown(&plots, &solute_plots)).with_context(|| format!("writing {}", path.display()))
 }

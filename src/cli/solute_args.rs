@@ -1,7 +1,7 @@
 //! The solute flags of the SPH runs (`--solute D_M --inject step|pulse:SECONDS --paths N`), the
 //! files they write (breakthrough CSV + PNG, tracer paths as VTK lines) and the summary lines.
 
-use crate::report::breakthrough::{breakthrough_png, write_csv};
+use crate::report::breakthrough::{breakthrough_png, write_csv, TimeAxis};
 use crate::sph_io::solute_run::{SoluteOutcome, SphSolute};
 use anyhow::Context;
 use poresph_sph::solute::{Injection, SoluteSpec};
@@ -62,7 +62,7 @@ impl SoluteArgs {
             let csv = PathBuf::from(format!("{}.csv", prefix.display()));
             write_csv(&csv, b).with_context(|| format!("writing {}", csv.display()))?;
             let png = PathBuf::from(format!("{}.png", prefix.display()));
-            breakthrough_png(&png, &format!("SPH breakthrough, {origin}"), &[("SPH", b)])
+            breakthrough_png(&png, &format!("SPH breakthrough, {origin}"), &[("SPH", b)], TimeAxis::Seconds)
                 .with_context(|| format!("writing {}", png.display()))?;
         }
         if let (Some(dir), Some(paths)) = (vtk, &out.paths) {

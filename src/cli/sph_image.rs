@@ -77,6 +77,10 @@ pub struct Args {
     /// mineral intensity, its density (kg/m³).
     #[arg(long, value_delimiter = ',', num_args = 4, value_name = "IP,RHO_P,IM,RHO_M", requires = "grey")]
     pub density_calibration: Option<Vec<f64>>,
+    /// Peak Reynolds number of the driving (creeping flow by default; ≈ 1 makes a --solute
+    /// stage affordable: its steps per pore volume grow as 1/Re).
+    #[arg(allow_hyphen_values = true, long, default_value_t = ImageRunParams::default().reynolds)]
+    pub reynolds: f64,
     /// Write the JSON report to PATH, or to stdout with `-`.
     #[arg(long, value_name = "PATH|-")]
     pub json: Option<String>,
@@ -138,6 +142,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         max_steps: args.max_steps,
         pressure_drop: args.pressure_drop,
         solid,
+        reynolds: args.reynolds,
         ..ImageRunParams::default()
     };
     let grey = match (args.grey, args.density_calibration.as_deref()) {

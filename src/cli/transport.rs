@@ -7,7 +7,7 @@ use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
 use crate::breakthrough::{DispersionRelation, Injection};
-use crate::report::breakthrough::{breakthrough_png, write_csv};
+use crate::report::breakthrough::{breakthrough_png, write_csv, TimeAxis};
 use crate::report::network::ImageSummary;
 use crate::report::transport::{TransportContext, TransportReport};
 use anyhow::Context;
@@ -265,13 +265,13 @@ fn write_outputs(args: &Args, report: &TransportReport) -> anyhow::Result<()> {
         }
     }
     if let Some(p) = &args.png {
-        breakthrough_png(p, &title, &curves)?;
+        breakthrough_png(p, &title, &curves, TimeAxis::Seconds)?;
     }
     if let Some(p) = &args.report {
         let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "report".into());
         let dir = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
         let png = format!("{stem}_breakthrough.png");
-        breakthrough_png(&dir.join(&png), &title, &curves)?;
+        breakthrough_png(&dir.join(&png), &title, &curves, TimeAxis::Seconds)?;
         std::fs::write(p, report.markdown(Some(&png))).with_context(|| format!("writing {}", p.display()))?;
     }
     Ok(())

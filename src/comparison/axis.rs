@@ -1,11 +1,13 @@
 //! One axis of a comparison: the network, then each requested direct model on the same image
 //! and boundary conditions, the best reference ([`reference::best`]), every model's error
 //! against it, and the caveats that hold for the axis (a reference not shown converged, a
-//! direct model too coarse for the throats that carry the flow, [`crate::hybrid::advisor`]).
+//! direct model too coarse for the throats that carry the flow, [`crate::hybrid::advisor`]);
+//! with a solute, the breakthrough of the network and SPH ([`super::solute`]).
 
 use super::lbm_run::lbm_run;
 use super::network_run::network_run;
 use super::reference::{best, Candidate, ReferenceSource};
+use super::solute::{solute_on_axis, SoluteCompareError, SoluteParams};
 use super::sph_run::sph_run;
 use super::Model;
 use crate::hybrid::advisor::advise;
@@ -33,6 +35,9 @@ pub struct ComparisonParams {
     pub refine: Vec<usize>,
     /// Lattice Boltzmann settings (τ, tolerance, step limit; the boundary is the comparison's).
     pub lbm: LbmParams,
+    /// The solute's breakthrough through the network and (when SPH is among the models) SPH at
+    /// its first K; `None`: no solute.
+    pub solute: Option<SoluteParams>,
 }
 
 /// What a comparison reports as it runs.
@@ -43,6 +48,11 @@ pub enum ComparisonEvent<'a> {
     Sph {
         /// K.
         per_voxel: usize,
+        /// The run's report.
+        progress: Progress<'a>,
+    },
+    /// The solute's SPH run (its flow, then its stage).
+    Solute {
         /// The run's report.
         progress: Progress<'a>,
     },
@@ -104,6 +114,15 @@ pub enum ComparisonError {
         #[source]
         source: ImageRunError,
     },
+    /// The solute's breakthrough failed.
+    #[error("solute along {axis}")]
+    Solute {
+        /// Flow axis.
+        axis: Axis,
+        /// What failed.
+        #[source]
+        source: SoluteCompareError,
+    },
     /// The lattice Boltzmann solve failed.
     #[error("lattice Boltzmann along {axis}")]
     Lbm {
@@ -132,7 +151,8 @@ pub fn compare_axis(
         .map_err(|source| ComparisonError::Network { axis, source })?;
     if !network.result.percolating {
         let reason = network.result.reason;
-        let entry = CompareAxis { percolating: false, reason, reference: None, models: ModelsOnAxis::default() };
+        let entry =
+            CompareAxis { percolating: false, reason, reference: None, models: ModelsOnAxis::default(), solute: None };
         return Ok(AxisComparison { axis: entry, caveats: Vec::new(), tables: Vec::new() });
     }
     let mut caveats = poresph_network::validity::caveats(pore.fraction_true(), &network.network.throats.area);
@@ -189,7 +209,20 @@ pub fn compare_axis(
             ));
         }
     }
-    let entry = CompareAxis { percolating: true, reason: None, reference, models: on_axis };
+    let solute = match &params.solute {
+        Some(sp) => {
+            let sph = models
+                .contains(&Model::Sph)
+                .then(|| ImageRunParams { per_voxel: params.sph_per_voxel[0], ..params.sph.clone() });
+            let mut progress = |p: Progress| on_event(ComparisonEvent::Solute { progress: p });
+            Some(
+                solute_on_axis(pore, (h, params.sph.viscosity), axis, &network, sph.as_ref(), sp, &mut progress)
+                    .map_err(|source| ComparisonError::Solute { axis, source })?,
+            )
+        }
+        None => None,
+    };
+    let entry = CompareAxis { percolating: true, reason: None, reference, models: on_axis, solute };
     Ok(AxisComparison { axis: entry, caveats, tables })
 }
 

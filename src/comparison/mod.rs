@@ -12,11 +12,14 @@
 //! One function per model ([`network_run`], [`sph_run`], [`lbm_run`]), one per axis that runs
 //! the requested subset and scores it against the best reference ([`axis::compare_axis`]), and
 //! one report type that holds any subset of them ([`crate::report::compare::CompareAxis`]).
+//! With a solute ([`solute`]) each axis also carries the network's and SPH's breakthrough at
+//! one Péclet number.
 
 pub mod axis;
 pub mod lbm_run;
 pub mod network_run;
 pub mod reference;
+pub mod solute;
 pub mod sph_run;
 
 use serde::Serialize;

@@ -7,8 +7,10 @@
 //!   interstitial velocity k/(μ φ) (a network with no inner throat, e.g. one channel).
 //! - Length L: the diameter of the largest pore the flow passes (2 × its inscribed radius); the
 //!   slowest viscous mode of the pore space lives there.
-//! - Body force: the gradient G that makes the peak Reynolds number U L / ν equal
-//!   [`TARGET_REYNOLDS`] (creeping flow: k does not depend on it), f = G / ρ0.
+//! - Body force: the gradient G that makes the peak Reynolds number U L / ν equal the run's
+//!   target, by default [`TARGET_REYNOLDS`] (creeping flow: k does not depend on it),
+//!   f = G / ρ0. A solute stage asks for more (≈ 1): the steps per pore volume grow as 1/Re
+//!   while the step is viscous-limited, and the mean arrival V/Q holds for any steady flow.
 //!
 //! The solver's automatic sound speed then takes U and L (Morris's three bounds, raised to the
 //! value that keeps the step viscous-limited), and the steady window is 0.05 L²/ν.
@@ -16,7 +18,7 @@
 use super::network_flow::NetworkFlow;
 use serde::Serialize;
 
-/// Peak Reynolds number the driving aims at.
+/// Peak Reynolds number the driving aims at by default.
 pub const TARGET_REYNOLDS: f64 = 0.01;
 
 /// The driving of an image run.
@@ -53,14 +55,14 @@ impl Driving {
 }
 
 /// Chooses the driving for `network` (voxel edge `h` m, fluid fraction `porosity` of the box,
-/// density `rho` kg/m³, viscosity `mu` Pa·s).
-pub fn choose(network: &NetworkFlow, h: f64, porosity: f64, rho: f64, mu: f64) -> Driving {
+/// density `rho` kg/m³, viscosity `mu` Pa·s) at the peak Reynolds number `reynolds` (> 0).
+pub fn choose(network: &NetworkFlow, h: f64, porosity: f64, (rho, mu): (f64, f64), reynolds: f64) -> Driving {
     let k = network.k_m2();
     let nu = mu / rho;
     let per_gradient = 2.0 * network.max_throat_velocity_per_gradient(h).max(k / (mu * porosity.max(1e-12)));
     let r = network.largest_pore_radius().max(1.0);
     let length = 2.0 * r * h;
-    let peak = TARGET_REYNOLDS * nu / length;
+    let peak = reynolds * nu / length;
     let gradient = peak / per_gradient;
     let area = network.result.area_m2;
     Driving {
@@ -68,7 +70,7 @@ pub fn choose(network: &NetworkFlow, h: f64, porosity: f64, rho: f64, mu: f64) -
         body_force_m_per_s2: gradient / rho,
         peak_velocity_m_per_s: peak,
         reference_length_m: length,
-        reynolds: TARGET_REYNOLDS,
+        reynolds,
         network_flow_rate_m3_per_s: k * area * gradient / mu,
     }
 }

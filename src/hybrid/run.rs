@@ -84,6 +84,10 @@ pub struct ImageRunParams {
     pub pressure_drop: Option<f64>,
     /// Rigid or elastic solid, and the grains' material.
     pub solid: SolidParams,
+    /// Peak Reynolds number of the driving ([`super::driving`]); default
+    /// [`super::driving::TARGET_REYNOLDS`] (creeping flow). Larger runs a pore volume in
+    /// fewer steps (a solute stage), with inertia growing as Re.
+    pub reynolds: f64,
 }
 
 impl Default for ImageRunParams {
@@ -100,6 +104,7 @@ impl Default for ImageRunParams {
             viscosity: 1.0e-3,
             pressure_drop: None,
             solid: SolidParams::default(),
+            reynolds: super::driving::TARGET_REYNOLDS,
         }
     }
 }
@@ -126,6 +131,9 @@ pub enum ImageRunError {
         /// The image's.
         image: [usize; 3],
     },
+    /// The peak Reynolds number is not a finite number > 0.
+    #[error("--reynolds must be a finite peak Reynolds number > 0, got {0}")]
+    Reynolds(f64),
     /// The network failed.
     #[error(transparent)]
     Network(#[from] NetworkError),
@@ -276,6 +284,9 @@ pub fn run_image(
     if let Some(f) = params.solid.density_field.as_ref().filter(|f| f.dims() != pore.dims()) {
         return Err(ImageRunError::DensityField { field: f.dims().zyx(), image: pore.dims().zyx() });
     }
+    if !(params.reynolds.is_finite() && params.reynolds > 0.0) {
+        return Err(ImageRunError::Reynolds(params.reynolds));
+    }
     progress(Progress::Stage("selecting the fluid: 26-connected pore components"));
     let selection = select_fluid(pore, axis, params.dead_ends);
     if selection.counts.fluid_voxels == 0 {
@@ -296,7 +307,7 @@ pub fn run_image(
         });
     }
     let porosity = selection.counts.fluid_voxels as f64 / pore.dims().len() as f64;
-    let driving = choose(&network, h, porosity, params.density, params.viscosity);
+    let driving = choose(&network, h, porosity, (params.density, params.viscosity), params.reynolds);
     let length = pore.dims().extent(axis) as f64 * h;
     let driving = match params.pressure_drop {
         Some(dp) => driving.at_gradient(dp / length, params.density),

@@ -26,17 +26,39 @@ fn time_unit(t_max: f64) -> (f64, &'static str) {
     }
 }
 
-/// The curves `(label, breakthrough)` on one plot: C/C₀ against time, in the unit that suits
-/// the longest curve.
-pub fn breakthrough_png(path: &Path, title: &str, curves: &[(&str, &Breakthrough)]) -> Result<(), PlotError> {
+/// The time axis of a breakthrough plot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TimeAxis {
+    /// Seconds, in the unit that suits the longest curve.
+    Seconds,
+    /// Pore volumes t / (V/Q) of each curve's own sample: curves of models run at different
+    /// speeds (the same Pe) on one axis.
+    PoreVolumes,
+}
+
+/// The curves `(label, breakthrough)` on one plot: C/C₀ against `time`.
+pub fn breakthrough_png(
+    path: &Path,
+    title: &str,
+    curves: &[(&str, &Breakthrough)],
+    time: TimeAxis,
+) -> Result<(), PlotError> {
     let t_max = curves.iter().flat_map(|(_, b)| b.breakthrough.last().map(|p| p[0])).fold(0.0, f64::max);
     let (unit, name) = time_unit(t_max);
+    let scale = |b: &Breakthrough| match time {
+        TimeAxis::Seconds => unit,
+        TimeAxis::PoreVolumes => b.expected_arrival_s,
+    };
     let points: Vec<Vec<(f64, f64)>> =
-        curves.iter().map(|(_, b)| b.breakthrough.iter().map(|&[t, c]| (t / unit, c)).collect()).collect();
+        curves.iter().map(|(_, b)| b.breakthrough.iter().map(|&[t, c]| (t / scale(b), c)).collect()).collect();
+    let label = match time {
+        TimeAxis::Seconds => format!("time t ({name})"),
+        TimeAxis::PoreVolumes => "pore volumes t / (V/Q) (–)".to_string(),
+    };
     let series: Vec<Series> =
         curves.iter().zip(&points).map(|((label, _), pts)| Series { label, points: pts, line: true }).collect();
     let step = curves.iter().all(|(_, b)| b.injection == crate::breakthrough::Injection::Step);
-    lines_png(path, title, &format!("time t ({name})"), "outlet C/C0 (flux-weighted, –)", &series, step.then_some(1.05))
+    lines_png(path, title, &label, "outlet C/C0 (flux-weighted, –)", &series, step.then_some(1.05))
 }
 
 /// `x` in `{:.4e}` or "–" when absent.

@@ -200,6 +200,9 @@ pub struct CompareAxis {
     pub reference: Option<Reference>,
     /// The models run.
     pub models: ModelsOnAxis,
+    /// The solute's breakthrough (`--solute`), when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solute: Option<crate::report::compare_solute::SoluteOnAxis>,
 }
 
 /// The image compared.
@@ -360,14 +363,20 @@ impl CompareReport {
                 }
             }
         }
+        for (axis, a) in &self.axes {
+            if let Some(sol) = &a.solute {
+                s.push_str(&sol.summary_text(*axis));
+            }
+        }
         for c in &self.caveats {
             let _ = writeln!(s, "caveat: {c}");
         }
         s
     }
 
-    /// Markdown page; `plots` are (caption, PNG file name next to it).
-    pub fn markdown(&self, plots: &[(String, String)]) -> String {
+    /// Markdown page; `plots` are (caption, PNG file name next to it), `solute_plots` the
+    /// breakthrough PNG of each axis with a solute.
+    pub fn markdown(&self, plots: &[(String, String)], solute_plots: &BTreeMap<Axis, String>) -> String {
         let mut s = String::new();
         let im = &self.image;
         let _ = writeln!(s, "# Models side by side: {}\n", im.path);
@@ -426,6 +435,11 @@ impl CompareReport {
                         c.conductance_ratio
                     );
                 }
+            }
+        }
+        for (axis, a) in &self.axes {
+            if let Some(sol) = &a.solute {
+                s.push_str(&sol.markdown(*axis, solute_plots.get(axis).map(String::as_str)));
             }
         }
         if !self.caveats.is_empty() {

@@ -2,6 +2,7 @@
 
 pub mod breakthrough;
 pub mod compare;
+pub mod compare_solute;
 pub mod extrapolated;
 pub mod lbm;
 pub mod network;

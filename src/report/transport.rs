@@ -165,35 +165,37 @@ pub struct TransportContext {
     pub timing_s: BTreeMap<String, f64>,
 }
 
-/// The breakthrough of one network curve (`implicit_step_s` 0 for the walk).
+/// The breakthrough of one network curve for (injection, D_m in m²/s, moment relation)
+/// (`implicit_step_s` 0 for the walk).
 pub fn network_breakthrough(
     run: &NetworkTransport,
-    ctx: &TransportContext,
+    (injection, diffusivity_m2_s, relation): (Injection, f64, DispersionRelation),
     curve: Vec<[f64; 2]>,
     implicit_step_s: f64,
 ) -> Result<Breakthrough, BreakthroughError> {
     Breakthrough::analyse(BreakthroughInput {
         curve,
-        injection: ctx.injection,
+        injection,
         flow_rate_m3_s: run.flow_rate_m3_s,
         pore_volume_m3: run.reached_volume_m3,
         length_m: run.system.length_m,
-        diffusivity_m2_s: ctx.diffusivity_m2_s,
+        diffusivity_m2_s,
         length_scale: LengthScale { value_m: run.system.throat_spacing_m, definition: NETWORK_LENGTH_SCALE.into() },
         implicit_step_s,
-        relation: ctx.relation,
+        relation,
     })
 }
 
 impl TransportReport {
     /// The report of `run`.
     pub fn new(run: &NetworkTransport, ctx: TransportContext) -> Result<TransportReport, BreakthroughError> {
+        let setup = (ctx.injection, ctx.diffusivity_m2_s, ctx.relation);
         let ade = match &run.ade {
-            Some(a) => Some((a, network_breakthrough(run, &ctx, a.curve.clone(), a.time_step_s)?)),
+            Some(a) => Some((a, network_breakthrough(run, setup, a.curve.clone(), a.time_step_s)?)),
             None => None,
         };
         let walk = match &run.walk {
-            Some((w, curve)) => Some((w, network_breakthrough(run, &ctx, curve.clone(), 0.0)?)),
+            Some((w, curve)) => Some((w, network_breakthrough(run, setup, curve.clone(), 0.0)?)),
             None => None,
         };
         let agreement = match (&ade, &walk) {

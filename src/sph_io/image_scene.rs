@@ -227,6 +227,7 @@ pub fn parse_image_scene(text: &str, origin: &Path) -> Result<ImageScene, SceneF
         viscosity,
         pressure_drop,
         solid,
+        ..ImageRunParams::default()
     };
     Ok(ImageScene { image, crop, params, grey })
 }
