@@ -7,7 +7,7 @@
 mod common;
 
 use assert_cmd::Command;
-use common::write_sample;
+use common::{duct_2x2, write_sample};
 
 /// The hourglass of tests/network_vs_lbm.rs: radius 8 voxels at the faces, 3 at the middle,
 /// 48 voxels along x in a 20 × 20 box.
@@ -163,8 +163,7 @@ fn missing_voxel_size_is_refused() {
 #[test]
 fn refine_list_gives_every_model_an_error_against_the_extrapolated_reference() {
     let dir = tempfile::tempdir().unwrap();
-    let raw =
-        write_sample(dir.path(), "duct", [4, 4, 12], Some(1e-6), |z, y, _| (1..3).contains(&z) && (1..3).contains(&y));
+    let raw = duct_2x2(dir.path(), 12);
     let json = dir.path().join("cmp.json");
     let out = compare(&[
         raw.to_str().unwrap(),

@@ -5,7 +5,7 @@
 mod common;
 
 use assert_cmd::Command;
-use common::write_sample;
+use common::duct_2x2;
 
 fn compare(args: &[&str]) -> std::process::Output {
     Command::cargo_bin("poresph").unwrap().env("RAYON_NUM_THREADS", "2").arg("compare").args(args).output().unwrap()
@@ -22,8 +22,7 @@ fn compare(args: &[&str]) -> std::process::Output {
 #[test]
 fn duct_breakthrough_of_both_models_at_one_peclet_number() {
     let dir = tempfile::tempdir().unwrap();
-    let raw =
-        write_sample(dir.path(), "duct", [4, 4, 12], Some(1e-6), |z, y, _| (1..3).contains(&z) && (1..3).contains(&y));
+    let raw = duct_2x2(dir.path(), 12);
     let json = dir.path().join("cmp.json");
     let md = dir.path().join("cmp.md");
     let out = compare(&[
@@ -75,8 +74,7 @@ fn duct_breakthrough_of_both_models_at_one_peclet_number() {
 #[test]
 fn solute_without_peclet_is_one_line_exit_2() {
     let dir = tempfile::tempdir().unwrap();
-    let raw =
-        write_sample(dir.path(), "duct", [4, 4, 8], Some(1e-6), |z, y, _| (1..3).contains(&z) && (1..3).contains(&y));
+    let raw = duct_2x2(dir.path(), 8);
     let out = compare(&[raw.to_str().unwrap(), "--models", "network", "--solute", "1e-9"]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);

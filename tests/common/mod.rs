@@ -54,6 +54,12 @@ pub fn write_sample(
     raw
 }
 
+/// A duct 2 × 2 voxels across and `length` voxels long along x (a 4 × 4 × `length` image with a
+/// one-voxel solid frame), voxel 1 µm, written as `duct.raw` in `dir`: the thinnest channel.
+pub fn duct_2x2(dir: &Path, length: usize) -> PathBuf {
+    write_sample(dir, "duct", [4, 4, length], Some(1e-6), |z, y, _| (1..3).contains(&z) && (1..3).contains(&y))
+}
+
 /// Runs `poresph <args>` and checks: exit 2, one line `poresph: error: ...` on stderr that
 /// contains every string of `expect`, nothing that looks like a panic.
 pub fn fails(args: &[&str], expect: &[&str]) {
