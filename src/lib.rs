@@ -11,6 +11,7 @@ pub mod export;
 pub mod generate;
 pub mod hybrid;
 pub mod io;
+pub mod range;
 pub mod report;
 pub mod segment;
 pub mod volume;

@@ -8,7 +8,7 @@
 //! is far smaller (lattice-point discrepancy of a disc ≈ R, of a ball ≈ R^{3/2} at these sizes),
 //! so each curved case also checks a tighter band, stated where it is used.
 
-use poresph::generate::{blobs, ducts, lattices, measured, packs};
+use poresph::generate::{blobs, ducts, lattices, measured, packs, GenerateError, Range};
 use poresph_network::classify::classify;
 use poresph_network::grid::Axis;
 use poresph_network::labeling::{label, Connectivity};
@@ -50,8 +50,9 @@ fn tube_porosity_within_the_staircase_sandwich() {
 
 #[test]
 fn tube_that_does_not_fit_is_rejected() {
-    let e = ducts::tube(&ducts::Tube { dims: [4, 20, 20], radius: 8.0, axis: Axis::Z, offset: [3.0, 0.0] });
-    assert!(e.is_err());
+    let e = ducts::tube(&ducts::Tube { dims: [4, 20, 20], radius: 8.0, axis: Axis::Z, offset: [3.0, 0.0] }).err();
+    // A radius-8 tube offset by 3 leaves no wall in a 20 x 20 section.
+    assert_eq!(e, Some(GenerateError::TubeDoesNotFit { radius: 8.0, centre: [13.0, 10.0], section: [20, 20] }));
 }
 
 #[test]
@@ -60,13 +61,16 @@ fn duct_and_plates_porosity_exact() {
     assert_eq!(s.pore.count_true(), 5 * 16 * 16);
     let s = ducts::square_duct(&ducts::SquareDuct { dims: [21, 9, 4], side: 7, axis: Axis::X }).unwrap();
     assert_eq!(s.pore.count_true(), 4 * 7 * 7);
-    assert!(ducts::square_duct(&ducts::SquareDuct { dims: [5, 8, 8], side: 7, axis: Axis::Z }).is_err());
+    let e = ducts::square_duct(&ducts::SquareDuct { dims: [5, 8, 8], side: 7, axis: Axis::Z }).err();
+    assert_eq!(e, Some(GenerateError::DuctDoesNotFit { side: 7, section: [8, 8] }));
+    assert!(e.unwrap().to_string().contains("at least 9×9 voxels, got 8×8"));
 
     let s = ducts::plates(&ducts::Plates { dims: [7, 30, 11], gap: 3, period: 10, normal: Axis::Y }).unwrap();
     assert_eq!(s.pore.fraction_true(), 0.3);
     let k = s.analytic.unwrap();
     assert_eq!(k.per_axis_voxel2, [Some(27.0 / 120.0), Some(0.0), Some(27.0 / 120.0)]);
-    assert!(ducts::plates(&ducts::Plates { dims: [7, 31, 11], gap: 3, period: 10, normal: Axis::Y }).is_err());
+    let e = ducts::plates(&ducts::Plates { dims: [7, 31, 11], gap: 3, period: 10, normal: Axis::Y }).err();
+    assert_eq!(e, Some(GenerateError::PlatesDoNotTile { normal: Axis::Y, extent: 31, gap: 3, period: 10 }));
 }
 
 #[test]
@@ -90,13 +94,17 @@ fn sphere_arrays_porosity_near_one_minus_c() {
         }
     }
     let touching = lattices::SphereLattice::Sc.touching_fraction();
-    assert!(lattices::sphere_array(&lattices::SphereArray {
+    let e = lattices::sphere_array(&lattices::SphereArray {
         lattice: lattices::SphereLattice::Sc,
         solid_fraction: touching + 0.01,
         cells: 1,
-        cell_voxels: 8
+        cell_voxels: 8,
     })
-    .is_err());
+    .err();
+    assert!(
+        matches!(e, Some(GenerateError::OutOfRange { parameter: "solid fraction", range: Range::Interval { high, .. }, .. }) if high == touching),
+        "{e:?}"
+    );
 }
 
 /// The voxel masks are those of the sphere centres the generator used before the lattice basis

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::domain::Domain;
 use crate::error::SphError;
 use crate::kernel::KernelKind;
+use crate::problem::{finite_vector, require, ConfigError, ConfigProblem, Requirement};
 
 /// Viscous force model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -103,21 +104,15 @@ impl StopRule {
     /// run would never end).
     pub fn validate(&self) -> Result<(), SphError> {
         if self.end_time.is_none() && self.max_steps.is_none() && self.steady.is_none() {
-            return Err(SphError::config("stop", "no stopping rule: give end_time, max_steps or steady"));
+            return Err(SphError::config("stop", ConfigProblem::NoStopRule));
         }
-        let positive = |v: f64| v.is_finite() && v > 0.0;
-        if let Some(t) = self.end_time.filter(|&t| !positive(t)) {
-            return Err(SphError::config("stop.end_time", format!("must be a finite time > 0 s, got {t}")));
+        if let Some(t) = self.end_time {
+            positive("stop.end_time", t)?;
         }
         if let Some(s) = &self.steady {
-            if !positive(s.tolerance) {
-                return Err(SphError::config(
-                    "stop.steady.tolerance",
-                    format!("must be finite and > 0, got {}", s.tolerance),
-                ));
-            }
-            if let Some(w) = s.window.filter(|&w| !positive(w)) {
-                return Err(SphError::config("stop.steady.window", format!("must be a finite time > 0 s, got {w}")));
+            positive("stop.steady.tolerance", s.tolerance)?;
+            if let Some(w) = s.window {
+                positive("stop.steady.window", w)?;
             }
         }
         Ok(())
@@ -234,22 +229,8 @@ impl Default for SimConfig {
     }
 }
 
-fn positive(field: &'static str, v: f64) -> Result<(), SphError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(SphError::config(field, format!("must be finite and > 0, got {v}")))
-    }
-}
-
-fn finite_vec(field: &'static str, v: &[f64], dim: usize) -> Result<(), SphError> {
-    if v.len() != dim {
-        return Err(SphError::config(field, format!("needs {dim} components, got {}", v.len())));
-    }
-    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-        return Err(SphError::config(field, format!("component {x} is not finite")));
-    }
-    Ok(())
+fn positive(field: &'static str, v: f64) -> Result<(), ConfigError> {
+    require(field, v, Requirement::Positive)
 }
 
 impl SimConfig {
@@ -264,24 +245,17 @@ impl SimConfig {
         positive("viscosity", self.viscosity)?;
         positive("dx", self.dx)?;
         positive("h_over_dx", self.h_over_dx)?;
-        self.kernel.check_h_over_dx(self.h_over_dx).map_err(|reason| SphError::config("h_over_dx", reason))?;
+        self.kernel.check_h_over_dx(self.h_over_dx).map_err(|p| ConfigError::new("h_over_dx", p))?;
         positive("target_density_variation", self.target_density_variation)?;
         positive("cfl.acoustic", self.cfl.acoustic)?;
         positive("cfl.viscous", self.cfl.viscous)?;
         positive("cfl.force", self.cfl.force)?;
         positive("density_warning", self.density_warning)?;
         positive("density_error", self.density_error)?;
-        if !(self.neighbour_skin.is_finite() && self.neighbour_skin >= 0.0) {
-            return Err(SphError::config(
-                "neighbour_skin",
-                format!("must be finite and ≥ 0, got {}", self.neighbour_skin),
-            ));
-        }
-        if self.resort_interval == 0 {
-            return Err(SphError::config("resort_interval", "must be ≥ 1"));
-        }
+        require("neighbour_skin", self.neighbour_skin, Requirement::NonNegative)?;
+        require("resort_interval", self.resort_interval as f64, Requirement::AtLeastOne)?;
         if let Some(f) = &self.body_force {
-            finite_vec("body_force", f, dim)?;
+            finite_vector("body_force", f, dim)?;
         }
         if let Some(p) = self.background_pressure {
             positive("background_pressure", p)?;
@@ -312,7 +286,7 @@ mod tests {
     #[test]
     fn default_needs_dx_and_names_the_field() {
         let err = SimConfig::default().validate(3).unwrap_err();
-        assert!(matches!(err, SphError::Config { field: "dx", .. }), "{err}");
+        assert!(matches!(err, SphError::Config(crate::problem::ConfigError { field: "dx", .. })), "{err}");
         let ok = SimConfig { dx: 1e-5, ..Default::default() };
         ok.validate(3).unwrap();
     }
@@ -321,13 +295,19 @@ mod tests {
     fn nan_and_wrong_lengths_are_rejected_by_name() {
         let base = SimConfig { dx: 1e-5, ..Default::default() };
         let c = SimConfig { viscosity: f64::NAN, ..base.clone() };
-        assert!(matches!(c.validate(2), Err(SphError::Config { field: "viscosity", .. })));
+        assert!(matches!(c.validate(2), Err(SphError::Config(crate::problem::ConfigError { field: "viscosity", .. }))));
         let c = SimConfig { density: -1.0, ..base.clone() };
-        assert!(matches!(c.validate(2), Err(SphError::Config { field: "density", .. })));
+        assert!(matches!(c.validate(2), Err(SphError::Config(crate::problem::ConfigError { field: "density", .. }))));
         let c = SimConfig { body_force: Some(vec![1.0, 0.0, 0.0]), ..base.clone() };
-        assert!(matches!(c.validate(2), Err(SphError::Config { field: "body_force", .. })));
+        assert!(matches!(
+            c.validate(2),
+            Err(SphError::Config(crate::problem::ConfigError { field: "body_force", .. }))
+        ));
         let c = SimConfig { body_force: Some(vec![f64::NAN, 0.0]), ..base };
-        assert!(matches!(c.validate(2), Err(SphError::Config { field: "body_force", .. })));
+        assert!(matches!(
+            c.validate(2),
+            Err(SphError::Config(crate::problem::ConfigError { field: "body_force", .. }))
+        ));
     }
 
     #[test]

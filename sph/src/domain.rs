@@ -9,6 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::SphError;
+use crate::problem::{finite_vector, ConfigProblem};
 
 /// The box: lower and upper corners (m) and which axes wrap.
 ///
@@ -77,22 +78,14 @@ impl Domain {
 
     /// Checks a `dim`-dimensional box: `dim` finite corners and flags, max > min on every axis.
     pub fn validate(&self, dim: usize) -> Result<(), SphError> {
-        let corner = |field: &'static str, v: &[f64]| -> Result<(), SphError> {
-            if v.len() != dim {
-                return Err(SphError::config(field, format!("needs {dim} components, got {}", v.len())));
-            }
-            match v.iter().find(|x| !x.is_finite()) {
-                Some(x) => Err(SphError::config(field, format!("component {x} is not finite"))),
-                None => Ok(()),
-            }
-        };
-        corner("domain.min", &self.min)?;
-        corner("domain.max", &self.max)?;
+        finite_vector("domain.min", &self.min, dim)?;
+        finite_vector("domain.max", &self.max, dim)?;
         if self.periodic.len() != dim {
-            return Err(SphError::config("domain.periodic", format!("needs {dim} flags, got {}", self.periodic.len())));
+            let problem = ConfigProblem::Components { expected: dim, got: self.periodic.len() };
+            return Err(SphError::config("domain.periodic", problem));
         }
         if self.min.iter().zip(&self.max).any(|(a, b)| b <= a) {
-            return Err(SphError::config("domain", "max must exceed min on every axis"));
+            return Err(SphError::config("domain", ConfigProblem::EmptyBox));
         }
         Ok(())
     }
@@ -119,6 +112,9 @@ mod tests {
         assert_eq!(d.wrap([1.5, 1.75]), [-0.5, 2.75]);
         assert_eq!(d.volume(), 2.0);
         d.validate(2).unwrap();
-        assert!(matches!(d.validate(3), Err(SphError::Config { field: "domain.min", .. })));
+        assert!(matches!(
+            d.validate(3),
+            Err(SphError::Config(crate::problem::ConfigError { field: "domain.min", .. }))
+        ));
     }
 }

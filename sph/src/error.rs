@@ -1,5 +1,6 @@
 //! Errors of the SPH solver: bad configuration or input (before a run) and blow-up (during one).
 
+use crate::problem::{ConfigError, ConfigProblem};
 use std::fmt;
 
 /// A per-particle quantity that went non-finite or out of bounds.
@@ -37,13 +38,8 @@ impl fmt::Display for Quantity {
 #[derive(Debug, thiserror::Error)]
 pub enum SphError {
     /// A configuration field is out of range (NaN, non-positive, wrong length, ...).
-    #[error("invalid SPH config field `{field}`: {reason}")]
-    Config {
-        /// The `SimConfig` field (or derived quantity) at fault.
-        field: &'static str,
-        /// What is wrong with it.
-        reason: String,
-    },
+    #[error("invalid SPH config field {0}")]
+    Config(#[from] ConfigError),
     /// No fluid particle was given.
     #[error("invalid SPH particle input: no fluid particles")]
     NoFluid,
@@ -126,7 +122,7 @@ pub enum SphError {
 }
 
 impl SphError {
-    pub(crate) fn config(field: &'static str, reason: impl Into<String>) -> Self {
-        SphError::Config { field, reason: reason.into() }
+    pub(crate) fn config(field: &'static str, problem: ConfigProblem) -> Self {
+        SphError::Config(ConfigError::new(field, problem))
     }
 }

@@ -29,7 +29,7 @@
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-use crate::error::SphError;
+use crate::problem::{require, ConfigError, ConfigProblem, Requirement};
 
 pub(crate) mod shapes;
 use shapes::{Consts, Shape};
@@ -69,18 +69,13 @@ impl KernelKind {
 
     /// Checks a kernel length h/Δx: its support must span more than one particle spacing (at
     /// one spacing or less a particle has no neighbour inside its kernel and every sum sees
-    /// only itself) and at most [`MAX_SUPPORT_OVER_DX`] spacings. Err says what is wrong.
-    pub fn check_h_over_dx(self, h_over_dx: f64) -> Result<(), String> {
-        let f = self.support_factor();
-        let support = f * h_over_dx;
+    /// only itself) and at most [`MAX_SUPPORT_OVER_DX`] spacings.
+    pub fn check_h_over_dx(self, h_over_dx: f64) -> Result<(), ConfigProblem> {
+        let support = self.support_factor() * h_over_dx;
         if support > 1.0 && support <= MAX_SUPPORT_OVER_DX {
             return Ok(());
         }
-        Err(format!(
-            "{h_over_dx} gives the {self:?} kernel a support of {support:.3} particle spacings; it must be in (1, {MAX_SUPPORT_OVER_DX}], i.e. h/Δx in ({:.3}, {:.3}]",
-            1.0 / f,
-            MAX_SUPPORT_OVER_DX / f
-        ))
+        Err(ConfigProblem::KernelSupport { kernel: self, h_over_dx, support, max: MAX_SUPPORT_OVER_DX })
     }
 
     /// Distance (m) beyond which W ≡ 0, for the kernel's length `h` (m).
@@ -141,12 +136,10 @@ pub(crate) use with_shape;
 
 impl Kernel {
     /// A kernel of the given kind, length `h` (m, see module docs) and spatial dimension (2 or 3).
-    pub fn new(kind: KernelKind, h: f64, dim: usize) -> Result<Self, SphError> {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(SphError::config("h_over_dx", format!("kernel length h = {h} m must be finite and > 0")));
-        }
+    pub fn new(kind: KernelKind, h: f64, dim: usize) -> Result<Self, ConfigError> {
+        require("h", h, Requirement::Positive)?;
         if dim != 2 && dim != 3 {
-            return Err(SphError::config("dimension", format!("SPH runs in 2-D or 3-D, not {dim}-D")));
+            return Err(ConfigError::new("dimension", ConfigProblem::Dimension { dim }));
         }
         let sigma = match (kind, dim) {
             (KernelKind::Cosine, 2) => 1.0 / (h.powi(3) * (2.0 - 16.0 / (PI * PI))),

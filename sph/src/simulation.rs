@@ -26,6 +26,7 @@ use crate::kernel::Kernel;
 use crate::monitor::{check, fluid_totals, DtLimit, FluidTotals, StepStats};
 use crate::neighbours::{Cutoff, NeighbourList, PairValues};
 use crate::particles::{Fluid, WallParticles, Walls};
+use crate::problem::ConfigProblem;
 use crate::solute::paths::Tracers;
 use crate::solute::{plume_moments, PlumeMoments, Solute, SoluteConfig};
 use crate::sound_speed;
@@ -197,10 +198,7 @@ impl<const D: usize> Simulation<D> {
                 if d.periodic[k] && space.len[k] < 2.0 * support {
                     return Err(SphError::config(
                         "domain",
-                        format!(
-                            "periodic axis {k} is {:.4e} m long, shorter than two kernel supports (2 × {support:.4e} m)",
-                            space.len[k]
-                        ),
+                        ConfigProblem::PeriodicTooShort { axis: k, length_m: space.len[k], support_m: support },
                     ));
                 }
             }

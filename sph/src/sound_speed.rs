@@ -15,6 +15,7 @@
 
 use crate::config::{SimConfig, SoundSpeed};
 use crate::error::SphError;
+use crate::problem::ConfigProblem;
 
 /// The scales the automatic sound speed is derived from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,24 +57,17 @@ pub(crate) fn choose(cfg: &SimConfig, extent: f64, max_speed: f64, width: f64) -
     let length = length.unwrap_or(extent);
     let velocity = velocity.unwrap_or_else(|| (force * length * length / (8.0 * nu)).max(max_speed));
     if !(length.is_finite() && length > 0.0) {
-        return Err(SphError::config("sound_speed.reference_length", "cannot estimate a reference length: give one"));
+        return Err(SphError::config("sound_speed.reference_length", ConfigProblem::NoReferenceLength));
     }
     let c = morris_sound_speed(&FlowScales { length, velocity, force, nu }, cfg.target_density_variation);
     if !c.is_finite() {
         return Err(SphError::config(
             "sound_speed",
-            format!(
-                "the flow scales overflow (body force {force:e} m/s², ν = {nu:e} m²/s, L = {length:e} m give U = fL²/(8ν) = {velocity:e} m/s): \
-                 no finite sound speed; check the body force, viscosity, density and lengths"
-            ),
+            ConfigProblem::FlowScalesOverflow { force, nu, length_m: length, velocity },
         ));
     }
     if c <= 0.0 {
-        return Err(SphError::config(
-            "sound_speed",
-            "automatic choice found no velocity or force scale (no body force, fluid and walls at rest); \
-             give sound_speed.reference_velocity or a fixed sound speed",
-        ));
+        return Err(SphError::config("sound_speed", ConfigProblem::NoFlowScale));
     }
     let free = if raise { free_sound_speed(cfg, width) } else { 0.0 };
     Ok((c.max(free), length))
@@ -120,6 +114,9 @@ mod tests {
     #[test]
     fn no_scale_is_an_error() {
         let cfg = SimConfig { dx: 1e-3, ..Default::default() };
-        assert!(matches!(choose(&cfg, 1.0, 0.0, 1e-3), Err(SphError::Config { field: "sound_speed", .. })));
+        assert!(matches!(
+            choose(&cfg, 1.0, 0.0, 1e-3),
+            Err(SphError::Config(crate::problem::ConfigError { field: "sound_speed", .. }))
+        ));
     }
 }

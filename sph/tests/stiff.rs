@@ -243,7 +243,7 @@ fn nan_stop_rule_is_refused_not_run_for_ever() {
     ];
     for (rule, field) in rules {
         match sim.run(rule, |_| {}) {
-            Err(e @ SphError::Config { .. }) => assert!(e.to_string().contains(field), "{e}"),
+            Err(e @ SphError::Config(_)) => assert!(e.to_string().contains(field), "{e}"),
             other => panic!("expected a config error naming {field}, got {:?}", other.map(|s| s.steps)),
         }
     }

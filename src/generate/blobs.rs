@@ -1,7 +1,8 @@
 //! Gaussian blobs (porespy `generators.blobs`): uniform white noise, Gaussian-filtered, then
 //! thresholded at the quantile that gives the target porosity. Seeded (xoshiro256++).
 
-use super::{dims_of, invalid, try_grid, GenerateError, Sample};
+use super::error::{require, Range};
+use super::{dims_of, try_grid, GenerateError, Sample};
 use poresph_network::gaussian::gaussian_filter;
 use poresph_network::grid::Grid;
 use rand::rngs::Xoshiro256PlusPlus;
@@ -25,22 +26,16 @@ pub struct Blobs {
 /// Generates [`Blobs`]. Memory ≈ 9 bytes per voxel at peak (f32 field, f32 scratch, mask).
 pub fn blobs(p: &Blobs) -> Result<Sample, GenerateError> {
     let dims = dims_of(p.dims)?;
-    if !(0.0..=1.0).contains(&p.porosity) {
-        return Err(invalid(format!("target porosity {} must be in [0, 1]", p.porosity)));
-    }
-    if !(p.blobiness > 0.0 && p.blobiness.is_finite()) {
-        return Err(invalid(format!("blobiness {} must be a positive number", p.blobiness)));
-    }
+    let unit = Range::Interval { low: 0.0, low_closed: true, high: 1.0, high_closed: true };
+    require("target porosity", p.porosity, unit)?;
+    require("blobiness", p.blobiness, Range::Positive)?;
     let sigma = (dims.nz + dims.ny + dims.nx) as f64 / 3.0 / (40.0 * p.blobiness);
     // A filter wider than the box smooths the noise into one blob, and its kernel (9σ taps)
     // would cost time and memory without bound as blobiness → 0.
-    let widest = dims.nz.max(dims.ny).max(dims.nx) as f64;
-    if sigma > widest {
-        return Err(invalid(format!(
-"blobiness {:e} gives σ = {sigma:.4e} voxels, wider than the box ({widest} voxels): give blobiness ≥ {:.4e}",
-            p.blobiness,
-            p.blobiness * sigma / widest
-        )));
+    let widest = dims.nz.max(dims.ny).max(dims.nx);
+    if sigma > widest as f64 {
+        let least = p.blobiness * sigma / widest as f64;
+        return Err(GenerateError::BlobsWiderThanBox { blobiness: p.blobiness, sigma, widest, least });
     }
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(p.seed);
     // Centred noise: the filtered field then clusters around 0, where f32 is fine-grained, not

@@ -1,6 +1,7 @@
 //! Straight channels: circular tube, square duct, stack of parallel plates.
 
-use super::{coord, dims_of, invalid, mask_from_fn, per_axis, transverse, Analytic, GenerateError, Sample};
+use super::error::{require, Range};
+use super::{coord, dims_of, mask_from_fn, per_axis, transverse, Analytic, GenerateError, Sample};
 use poresph_analytic as analytic;
 use poresph_network::grid::Axis;
 use serde_json::json;
@@ -27,13 +28,12 @@ pub fn tube(p: &Tube) -> Result<Sample, GenerateError> {
     let (na, nb) = (dims.extent(a) as f64, dims.extent(b) as f64);
     let (ca, cb) = (na / 2.0 + p.offset[0], nb / 2.0 + p.offset[1]);
     let r = p.radius;
-    if !p.offset.iter().all(|o| o.is_finite()) {
-        return Err(invalid(format!("tube centre offset {:?} voxels must be finite", p.offset)));
+    for offset in p.offset {
+        require("tube centre offset", offset, Range::Finite)?;
     }
     if r.is_nan() || r <= 0.0 || ca - r < 0.0 || ca + r > na || cb - r < 0.0 || cb + r > nb {
-        return Err(invalid(format!(
-            "tube of radius {r} centred at ({ca}, {cb}) does not fit inside the {na}×{nb} cross-section (needs a solid wall all round)"
-        )));
+        let section = [dims.extent(a), dims.extent(b)];
+        return Err(GenerateError::TubeDoesNotFit { radius: r, centre: [ca, cb], section });
     }
     let pore = mask_from_fn(dims, |z, y, x| {
         let (u, v) = (coord(a, z, y, x) as f64 + 0.5 - ca, coord(b, z, y, x) as f64 + 0.5 - cb);
@@ -74,10 +74,7 @@ pub fn square_duct(p: &SquareDuct) -> Result<Sample, GenerateError> {
     let (na, nb) = (dims.extent(a), dims.extent(b));
     let s = p.side;
     if s == 0 || s + 2 > na || s + 2 > nb {
-        return Err(invalid(format!(
-            "square duct of side {s} needs a cross-section of at least {0}×{0} voxels, got {na}×{nb}",
-            s + 2
-        )));
+        return Err(GenerateError::DuctDoesNotFit { side: s, section: [na, nb] });
     }
     let (a0, b0) = ((na - s) / 2, (nb - s) / 2);
     let pore = mask_from_fn(dims, |z, y, x| {
@@ -119,10 +116,7 @@ pub fn plates(p: &Plates) -> Result<Sample, GenerateError> {
     let dims = dims_of(p.dims)?;
     let n = dims.extent(p.normal);
     if p.gap == 0 || p.gap >= p.period || n % p.period != 0 {
-        return Err(invalid(format!(
-            "plates need 0 < gap < period and the extent along {} ({n}) a multiple of the period; got gap {}, period {}",
-            p.normal, p.gap, p.period
-        )));
+        return Err(GenerateError::PlatesDoNotTile { normal: p.normal, extent: n, gap: p.gap, period: p.period });
     }
     let pore = mask_from_fn(dims, |z, y, x| coord(p.normal, z, y, x) % p.period < p.gap)?;
     let k = analytic::parallel_plates(p.gap as f64, p.period as f64);

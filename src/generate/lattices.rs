@@ -1,9 +1,10 @@
 //! Periodic arrays: spheres on SC / BCC / FCC lattices, parallel cylinders on square /
 //! hexagonal lattices. The box holds a whole number of cells, so the sample is periodic.
 
-use super::{coord, invalid, mask_from_fn, per_axis, transverse, Analytic, GenerateError, Sample};
+use super::error::{require, Range};
+use super::{coord, dims_of, mask_from_fn, per_axis, transverse, Analytic, GenerateError, Sample};
 use poresph_analytic as analytic;
-use poresph_network::grid::{Axis, Dims};
+use poresph_network::grid::Axis;
 use serde::Serialize;
 use serde_json::json;
 use std::f64::consts::PI;
@@ -77,14 +78,13 @@ fn periodic_dist2(p: &[f64], b: &[f64], l: &[f64]) -> f64 {
 pub fn sphere_array(p: &SphereArray) -> Result<Sample, GenerateError> {
     let c = p.solid_fraction;
     let touching = p.lattice.touching_fraction();
-    if !(c > 0.0 && c <= touching) {
-        return Err(invalid(format!("solid fraction {c} out of range (0, {touching:.6}] for a {:?} array", p.lattice)));
-    }
-    if p.cells == 0 || p.cell_voxels < 2 {
-        return Err(invalid("sphere array needs at least 1 cell of at least 2 voxels"));
-    }
+    require("solid fraction", c, Range::open_closed(0.0, touching))?;
     let n = p.cells * p.cell_voxels;
-    let dims = Dims::new(n, n, n).ok_or_else(|| invalid("box too large"))?;
+    if p.cells == 0 || p.cell_voxels < 2 {
+        let (cells, cell_voxels) = (p.cells, p.cell_voxels);
+        return Err(GenerateError::TooSmallLattice { lattice: "sphere array", cells, cell_voxels, length: n });
+    }
+    let dims = dims_of([n, n, n])?;
     let l = p.cell_voxels as f64;
     let per_cell = p.lattice.cubic().spheres_per_cell();
     let a = l * analytic::sphere_radius_over_cell(c, per_cell);
@@ -150,7 +150,8 @@ pub struct CylinderArray {
 pub fn cylinder_array(p: &CylinderArray) -> Result<Sample, GenerateError> {
     let c = p.solid_fraction;
     if p.cells == 0 || p.cell_voxels < 2 || p.length == 0 {
-        return Err(invalid("cylinder array needs at least 1 cell of at least 2 voxels and a length ≥ 1"));
+        let (cells, cell_voxels, length) = (p.cells, p.cell_voxels, p.length);
+        return Err(GenerateError::TooSmallLattice { lattice: "cylinder array", cells, cell_voxels, length });
     }
     let lu = p.cell_voxels as f64;
     let (lv_vox, sites): (usize, Vec<[f64; 2]>) = match p.lattice {
@@ -169,17 +170,14 @@ pub fn cylinder_array(p: &CylinderArray) -> Result<Sample, GenerateError> {
         CylinderLattice::Hexagonal => lu.min((0.25 * lu * lu + 0.25 * lv * lv).sqrt()),
     };
     if !(c > 0.0 && a <= 0.5 * nearest) {
-        return Err(invalid(format!(
-            "solid fraction {c} out of range: cylinders of radius {a:.3} overlap (touching at radius {:.3})",
-            0.5 * nearest
-        )));
+        return Err(GenerateError::CylindersOverlap { solid_fraction: c, radius: a, touching: 0.5 * nearest });
     }
     let [ta, tb] = transverse(p.axis);
     let mut zyx = [0usize; 3];
     zyx[p.axis.dims_index()] = p.length;
     zyx[ta.dims_index()] = p.cells * p.cell_voxels;
     zyx[tb.dims_index()] = p.cells * lv_vox;
-    let dims = Dims::new(zyx[0], zyx[1], zyx[2]).ok_or_else(|| invalid("box too large"))?;
+    let dims = dims_of(zyx)?;
     let pore = mask_from_fn(dims, |z, y, x| {
         let q = [(coord(ta, z, y, x) % p.cell_voxels) as f64 + 0.5, (coord(tb, z, y, x) % lv_vox) as f64 + 0.5];
         sites.iter().all(|s| periodic_dist2(&q, s, &[lu, lv]) > a * a)

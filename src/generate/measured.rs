@@ -2,8 +2,9 @@
 //! ball bearings) voxelised in a box: solid wherever a voxel centre lies within the radius
 //! of a centre. No analytic permeability; the packing's own solid fraction is recorded.
 
+use super::error::{require, Range};
 use super::packs::paint_sphere;
-use super::{dims_of, invalid, try_grid, GenerateError, Sample};
+use super::{dims_of, try_grid, GenerateError, Sample};
 use serde_json::json;
 
 /// Parameters of a voxelised measured packing. Lengths are in the centres' own unit.
@@ -27,11 +28,10 @@ pub struct MeasuredPack {
 /// z + ½) × voxel and is solid when that point is within `radius` of a centre.
 pub fn measured_pack(p: &MeasuredPack) -> Result<Sample, GenerateError> {
     let dims = dims_of(p.dims)?;
-    if !(p.radius.is_finite() && p.radius > 0.0 && p.voxel.is_finite() && p.voxel > 0.0) {
-        return Err(invalid(format!("radius {} and voxel edge {} must be finite and > 0", p.radius, p.voxel)));
-    }
-    if p.origin.iter().any(|v| !v.is_finite()) {
-        return Err(invalid(format!("the box origin {:?} must be finite", p.origin)));
+    require("sphere radius (m)", p.radius, Range::Positive)?;
+    require("voxel edge (m)", p.voxel, Range::Positive)?;
+    for o in p.origin {
+        require("box origin (m)", o, Range::Finite)?;
     }
     let r = p.radius / p.voxel;
     let mut solid = try_grid(dims, false)?;

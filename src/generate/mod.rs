@@ -9,6 +9,7 @@
 
 pub mod blobs;
 pub mod ducts;
+pub mod error;
 pub mod lattices;
 pub mod measured;
 pub mod packs;
@@ -18,15 +19,7 @@ use poresph_network::grid::{Axis, Dims, Grid};
 use serde::Serialize;
 use serde_json::{json, Value};
 
-/// Why a sample cannot be generated: a parameter out of its valid range, in words.
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct GenerateError(pub String);
-
-/// Shorthand for an invalid-parameter error.
-fn invalid(message: impl Into<String>) -> GenerateError {
-    GenerateError(message.into())
-}
+pub use error::{GenerateError, Range};
 
 /// Known permeability of a generated sample, in voxel².
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -121,21 +114,13 @@ pub(crate) fn per_axis(axis: Axis, along: Option<f64>, across: Option<f64>) -> [
 
 /// Checks a box shape given as `[nz, ny, nx]`.
 pub(crate) fn dims_of(zyx: [usize; 3]) -> Result<Dims, GenerateError> {
-    Dims::checked(zyx[0], zyx[1], zyx[2]).map_err(|why| invalid(format!("invalid box dims {zyx:?}: {why}")))
+    Dims::checked(zyx[0], zyx[1], zyx[2]).map_err(|why| GenerateError::Dims { zyx, why })
 }
 
 /// A grid of `dims` filled with `value`, or an error instead of an abort when a box too large
 /// for the memory was asked for.
 pub(crate) fn try_grid<T: Clone>(dims: Dims, value: T) -> Result<Grid<T>, GenerateError> {
-    Grid::try_filled(dims, value).ok_or_else(|| {
-        invalid(format!(
-            "cannot allocate a box of {} voxels ({}×{}×{}); give smaller dims",
-            dims.len(),
-            dims.nz,
-            dims.ny,
-            dims.nx
-        ))
-    })
+    Grid::try_filled(dims, value).ok_or(GenerateError::TooLarge { zyx: [dims.nz, dims.ny, dims.nx] })
 }
 
 /// Builds the mask in parallel over z-planes from a per-voxel predicate (true = pore).

@@ -2,7 +2,8 @@
 //! non-overlapping (random sequential addition). Seeded, so a seed gives the same sample on
 //! every machine (xoshiro256++, a fixed, documented generator).
 
-use super::{dims_of, invalid, try_grid, GenerateError, Sample};
+use super::error::{require, Range};
+use super::{dims_of, try_grid, GenerateError, Sample};
 use poresph_network::grid::{Dims, Grid};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
@@ -44,15 +45,12 @@ const MAX_REJECTIONS: usize = 100_000;
 pub fn random_pack(p: &RandomPack) -> Result<Pack, GenerateError> {
     let dims = dims_of(p.dims)?;
     let r = p.radius;
-    if !(p.porosity > 0.0 && p.porosity < 1.0) {
-        return Err(invalid(format!("target porosity {} must be in (0, 1)", p.porosity)));
-    }
+    let open_unit = Range::Interval { low: 0.0, low_closed: false, high: 1.0, high_closed: false };
+    require("target porosity", p.porosity, open_unit)?;
+    // At least half a voxel, and a diameter below the smallest box extent.
     let min_extent = dims.nz.min(dims.ny).min(dims.nx) as f64;
-    if !(r >= 0.5 && 2.0 * r < min_extent) {
-        return Err(invalid(format!(
-            "sphere radius {r} must be ≥ 0.5 voxel and its diameter below the smallest box extent {min_extent}"
-        )));
-    }
+    let radii = Range::Interval { low: 0.5, low_closed: true, high: 0.5 * min_extent, high_closed: false };
+    require("sphere radius (voxels)", r, radii)?;
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(p.seed);
     let extent = [dims.nz as f64, dims.ny as f64, dims.nx as f64];
     let mut random_centre = || extent.map(|n| rng.random::<f64>() * n);
@@ -76,10 +74,7 @@ pub fn random_pack(p: &RandomPack) -> Result<Pack, GenerateError> {
                 rejections += 1;
                 if rejections >= MAX_REJECTIONS {
                     let reached = centres.len() as f64 * 4.0 / 3.0 * PI * r.powi(3) / total;
-                    return Err(invalid(format!(
-                        "non-overlapping pack jammed at solid fraction {reached:.3} (target {:.3}): random sequential addition cannot exceed ≈ 0.38; use --overlapping or a higher porosity",
-                        1.0 - p.porosity
-                    )));
+                    return Err(GenerateError::Jammed { reached, target: 1.0 - p.porosity });
                 }
                 continue;
             }

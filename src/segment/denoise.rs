@@ -4,6 +4,7 @@
 //! replicate the border. Parallel over z slices / line blocks; deterministic.
 
 use super::{as_f32, SegmentError};
+use crate::range::Range;
 use crate::volume::Samples;
 use poresph_network::gaussian::gaussian_filter;
 use poresph_network::grid::Grid;
@@ -77,8 +78,9 @@ fn median_grid<T: Copy + PartialOrd + Send + Sync + Default>(g: &Grid<T>) -> Gri
 /// Separable Gaussian filter of standard deviation `sigma` voxels, the rule of
 /// [`poresph_network::gaussian`].
 pub fn gaussian(samples: &Samples, sigma: f64) -> Result<Samples, SegmentError> {
-    if !(sigma.is_finite() && sigma > 0.0 && sigma <= 20.0) {
-        return Err(SegmentError::Parameter(format!("Gaussian σ must be in (0, 20] voxels, got {sigma}")));
+    let range = Range::open_closed(0.0, 20.0);
+    if !range.contains(sigma) {
+        return Err(SegmentError::Parameter { parameter: "Gaussian σ (voxels)", value: sigma, range });
     }
     let mut f = as_f32(samples);
     gaussian_filter(&mut f, sigma);

@@ -17,6 +17,7 @@
 
 use super::lines::{along, along_1d, LineFilter};
 use super::SegmentError;
+use crate::range::Range;
 use poresph_network::grid::{Axis, Grid};
 
 /// Which Deriche filter.
@@ -135,10 +136,11 @@ pub fn gradient(volume: Grid<f32>, alpha: f64) -> Result<Gradient, SegmentError>
 }
 
 fn check_alpha(alpha: f64) -> Result<(), SegmentError> {
-    if alpha.is_finite() && alpha > 0.0 && alpha <= 10.0 {
+    let range = Range::open_closed(0.0, 10.0);
+    if range.contains(alpha) {
         Ok(())
     } else {
-        Err(SegmentError::Parameter(format!("Deriche α must be in (0, 10] per voxel, got {alpha}")))
+        Err(SegmentError::Parameter { parameter: "Deriche α (1/voxel)", value: alpha, range })
     }
 }
 

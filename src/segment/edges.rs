@@ -93,9 +93,7 @@ pub fn detect_walls(samples: &Samples, params: &EdgeParams) -> Result<Walls, Seg
     };
     let low = params.low.unwrap_or(high / 2.0);
     if !(high.is_finite() && low.is_finite() && low >= 0.0 && low <= high) {
-        return Err(SegmentError::Parameter(format!(
-            "hysteresis thresholds need 0 ≤ low ≤ high, got low {low}, high {high}"
-        )));
+        return Err(SegmentError::Hysteresis { low, high });
     }
     let edges = hysteresis(dims, &mag, &candidate, high, low);
     let walls = wall_side(dims, &mag, &dir, &edges, params.pore_is);

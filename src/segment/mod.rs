@@ -60,8 +60,23 @@ pub enum SegmentError {
         dims: poresph_network::grid::Dims,
     },
     /// A parameter is out of its valid range.
-    #[error("invalid parameter: {0}")]
-    Parameter(String),
+    #[error("invalid parameter: {parameter} must be {range}, got {value}")]
+    Parameter {
+        /// The parameter, in words ("Deriche α (1/voxel)", ...).
+        parameter: &'static str,
+        /// Its value.
+        value: f64,
+        /// Where it must lie.
+        range: crate::range::Range,
+    },
+    /// Hysteresis thresholds out of order or not finite.
+    #[error("invalid parameter: hysteresis thresholds need 0 ≤ low ≤ high, got low {low}, high {high}")]
+    Hysteresis {
+        /// The low threshold (gradient magnitude).
+        low: f64,
+        /// The high threshold.
+        high: f64,
+    },
 }
 
 /// The samples as `f32` (exact for u8 and u16), the working type of the filters.

@@ -108,7 +108,13 @@ pub fn segment(samples: &Samples, params: &Params) -> Result<Outcome, SegmentErr
     let threshold = match params.method {
         Method::Otsu => otsu_threshold(&Histogram::of(input))?,
         Method::Fixed(t) if t.is_finite() => t,
-        Method::Fixed(t) => return Err(SegmentError::Parameter(format!("threshold must be finite, got {t}"))),
+        Method::Fixed(t) => {
+            return Err(SegmentError::Parameter {
+                parameter: "threshold",
+                value: t,
+                range: crate::range::Range::Finite,
+            })
+        }
     };
     let segmentation = apply_threshold(input, threshold, params.pore_is);
     segmentation.require_two_phases()?;

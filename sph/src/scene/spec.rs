@@ -436,7 +436,7 @@ impl SceneSpec {
         self.solver
             .kernel
             .check_h_over_dx(self.solver.h_over_dx)
-            .map_err(|problem| field("solver.h_over_dx", problem))?;
+            .map_err(|problem| field("solver.h_over_dx", problem.to_string()))?;
         fraction("solver.target_density_variation", self.solver.target_density_variation)?;
         if let SoundSpeedSpec::Fixed(c) = self.solver.sound_speed {
             positive("solver.sound_speed", c)?;

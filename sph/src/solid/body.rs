@@ -20,6 +20,7 @@ use super::material::{cauchy_stress, ElasticMaterial, Lame};
 use super::particles::SolidParticles;
 use super::reference::Reference;
 use crate::kernel::Kernel;
+use crate::problem::Requirement;
 use crate::space::Space;
 
 /// What an elastic solid is built from, before it knows its space: the particles, the material
@@ -96,8 +97,7 @@ impl<const D: usize> ElasticSolid<D> {
         material.validate()?;
         config.validate(D)?;
         particles.validate()?;
-        let kernel = Kernel::new(config.kernel, config.h_over_dx * config.dx, D)
-            .map_err(|e| SolidError::Config { field: "h_over_dx", reason: e.to_string() })?;
+        let kernel = Kernel::new(config.kernel, config.h_over_dx * config.dx, D)?;
         let reference = Reference::build(&particles, &kernel, &space, config.bonds)?;
         let n = particles.len();
         let mass: Vec<f64> = particles.density.iter().zip(&particles.volume).map(|(r, v)| r * v).collect();
@@ -147,10 +147,11 @@ impl<const D: usize> ElasticSolid<D> {
     /// evaluation on (e.g. a pressure on a surface, end loads).
     pub fn set_load(&mut self, load: Vec<[f64; D]>) -> Result<(), SolidError> {
         if load.len() != self.len() {
-            return Err(SolidError::Input(format!("{} loads for {} particles", load.len(), self.len())));
+            return Err(SolidError::Lengths { what: "load", values: load.len(), particles: self.len() });
         }
-        if load.iter().any(|f| f.iter().any(|a| !a.is_finite())) {
-            return Err(SolidError::Input("a load is not finite".into()));
+        if let Some(particle) = load.iter().position(|f| f.iter().any(|a| !a.is_finite())) {
+            let value = load[particle].to_vec();
+            return Err(SolidError::BadValue { what: "load (N)", particle, value, must: Requirement::Finite });
         }
         self.load = Some(load);
         self.evaluate()

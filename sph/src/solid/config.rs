@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::SolidError;
 use crate::kernel::KernelKind;
+use crate::problem::{finite_vector, require, ConfigError, Requirement};
 
 /// Which reference neighbours are bonded (enter each other's deformation gradient and forces).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -73,35 +74,16 @@ impl Default for SolidConfig {
 impl SolidConfig {
     /// Checks every field for a `dim`-dimensional solid; names the first bad one.
     pub fn validate(&self, dim: usize) -> Result<(), SolidError> {
-        let positive = |field: &'static str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(SolidError::Config { field, reason: format!("must be finite and > 0, got {v}") })
-            }
-        };
-        positive("dx", self.dx)?;
-        positive("h_over_dx", self.h_over_dx)?;
-        self.kernel
-            .check_h_over_dx(self.h_over_dx)
-            .map_err(|reason| SolidError::Config { field: "h_over_dx", reason })?;
-        positive("cfl", self.cfl)?;
-        for (field, v) in [("hourglass", self.hourglass), ("damping", self.damping)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(SolidError::Config { field, reason: format!("must be finite and ≥ 0, got {v}") });
-            }
-        }
+        require("dx", self.dx, Requirement::Positive)?;
+        require("h_over_dx", self.h_over_dx, Requirement::Positive)?;
+        self.kernel.check_h_over_dx(self.h_over_dx).map_err(|p| ConfigError::new("h_over_dx", p))?;
+        require("cfl", self.cfl, Requirement::Positive)?;
+        require("hourglass", self.hourglass, Requirement::NonNegative)?;
+        require("damping", self.damping, Requirement::NonNegative)?;
         if let Some(g) = &self.body_force {
-            if g.len() != dim || g.iter().any(|x| !x.is_finite()) {
-                return Err(SolidError::Config {
-                    field: "body_force",
-                    reason: format!("needs {dim} finite components, got {g:?}"),
-                });
-            }
+            finite_vector("body_force", g, dim)?;
         }
-        if self.max_substeps == 0 {
-            return Err(SolidError::Config { field: "max_substeps", reason: "must be ≥ 1".into() });
-        }
+        require("max_substeps", self.max_substeps as f64, Requirement::AtLeastOne)?;
         Ok(())
     }
 }

@@ -4,20 +4,56 @@
 /// Everything that can go wrong in [`crate::solid`].
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SolidError {
-    /// E or ν out of range.
-    #[error("invalid solid material: {0}")]
-    Material(String),
-    /// A solid configuration field is out of range.
-    #[error("invalid solid config field `{field}`: {reason}")]
-    Config {
-        /// The [`super::SolidConfig`] field at fault.
-        field: &'static str,
-        /// What is wrong with it.
-        reason: String,
+    /// Young's modulus not finite and > 0.
+    #[error("invalid solid material: Young's modulus must be finite and > 0 Pa, got {pa}")]
+    YoungsModulus {
+        /// The modulus given (Pa).
+        pa: f64,
     },
-    /// The particle arrays are inconsistent (lengths, non-finite or non-positive values).
-    #[error("invalid solid particles: {0}")]
-    Input(String),
+    /// Poisson's ratio outside (−1, 0.5).
+    #[error("invalid solid material: Poisson's ratio must be in (−1, 0.5) (0.5 is incompressible: infinite wave speed), got {nu}")]
+    PoissonRatio {
+        /// The ratio given.
+        nu: f64,
+    },
+    /// A solid configuration field ([`super::SolidConfig`]) is out of range.
+    #[error("invalid solid config field {0}")]
+    Config(#[from] crate::problem::ConfigError),
+    /// No solid particle was given.
+    #[error("invalid solid particles: no solid particles")]
+    NoParticles,
+    /// A per-particle array (or the load) of the wrong length.
+    #[error("invalid solid particles: {values} {what} values for {particles} particles")]
+    Lengths {
+        /// "density", "volume", "load", ...
+        what: &'static str,
+        /// Values given.
+        values: usize,
+        /// Particles.
+        particles: usize,
+    },
+    /// A per-particle value that is not finite (or, for density and volume, not > 0).
+    #[error("invalid solid particles: {what} of particle {particle} is {value:?}, must be {must}")]
+    BadValue {
+        /// "position (m)", "velocity (m/s)", "density (kg/m³)", "volume (m³)" or "load (N)".
+        what: &'static str,
+        /// Input-order index of the particle.
+        particle: usize,
+        /// Its components (one for a scalar).
+        value: Vec<f64>,
+        /// What it must be.
+        must: crate::problem::Requirement,
+    },
+    /// Two particles at the same reference position.
+    #[error("invalid solid particles: solid particles {first} and {second} coincide at {position:?}")]
+    Coincide {
+        /// Input-order index of the first.
+        first: usize,
+        /// Input-order index of the second.
+        second: usize,
+        /// Their position (m).
+        position: Vec<f64>,
+    },
     /// A particle's reference neighbourhood does not span D dimensions (a grain one particle
     /// thick, a lone particle): its kernel-gradient correction matrix is singular, so its
     /// deformation gradient is undefined.

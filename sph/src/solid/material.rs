@@ -57,13 +57,11 @@ impl ElasticMaterial {
     pub fn validate(&self) -> Result<(), SolidError> {
         let e = self.youngs_modulus;
         if !(e.is_finite() && e > 0.0) {
-            return Err(SolidError::Material(format!("Young's modulus must be finite and > 0 Pa, got {e}")));
+            return Err(SolidError::YoungsModulus { pa: e });
         }
         let nu = self.poisson_ratio;
         if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
-            return Err(SolidError::Material(format!(
-                "Poisson's ratio must be in (−1, 0.5) (0.5 is incompressible: infinite wave speed), got {nu}"
-            )));
+            return Err(SolidError::PoissonRatio { nu });
         }
         Ok(())
     }
@@ -194,9 +192,9 @@ mod tests {
 
     #[test]
     fn bad_constants_are_refused_by_name() {
-        assert!(matches!(ElasticMaterial::new(0.0, 0.3), Err(SolidError::Material(_))));
-        assert!(matches!(ElasticMaterial::new(1e6, 0.5), Err(SolidError::Material(_))));
-        assert!(matches!(ElasticMaterial::new(f64::NAN, 0.3), Err(SolidError::Material(_))));
+        assert!(matches!(ElasticMaterial::new(0.0, 0.3), Err(SolidError::YoungsModulus { .. })));
+        assert!(matches!(ElasticMaterial::new(1e6, 0.5), Err(SolidError::PoissonRatio { .. })));
+        assert!(matches!(ElasticMaterial::new(f64::NAN, 0.3), Err(SolidError::YoungsModulus { .. })));
         assert!(ElasticMaterial::new(1e6, 0.499).is_ok());
     }
 }

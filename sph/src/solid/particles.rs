@@ -7,6 +7,7 @@
 //! clamped particle are free bodies: nothing holds them but the fluid.
 
 use super::error::SolidError;
+use crate::problem::Requirement;
 
 /// Solid particles in their reference (stress-free) configuration.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -56,7 +57,7 @@ impl<const D: usize> SolidParticles<D> {
     pub fn validate(&self) -> Result<(), SolidError> {
         let n = self.len();
         if n == 0 {
-            return Err(SolidError::Input("no solid particles".into()));
+            return Err(SolidError::NoParticles);
         }
         let lens = [
             ("density", self.density.len()),
@@ -65,19 +66,20 @@ impl<const D: usize> SolidParticles<D> {
             ("clamped", self.clamped.len()),
             ("velocities", self.velocities.as_ref().map_or(n, Vec::len)),
         ];
-        if let Some((what, len)) = lens.iter().find(|(_, l)| *l != n) {
-            return Err(SolidError::Input(format!("{len} {what} values for {n} particles")));
+        if let Some(&(what, values)) = lens.iter().find(|(_, l)| *l != n) {
+            return Err(SolidError::Lengths { what, values, particles: n });
         }
-        let bad_vec = |v: &[[f64; D]]| v.iter().position(|x| x.iter().any(|a| !a.is_finite()));
-        if let Some(i) = bad_vec(&self.positions) {
-            return Err(SolidError::Input(format!("position of particle {i} is not finite: {:?}", self.positions[i])));
+        let vectors = [("position (m)", Some(&self.positions)), ("velocity (m/s)", self.velocities.as_ref())];
+        for (what, v) in vectors.into_iter().filter_map(|(w, v)| Some((w, v?))) {
+            if let Some(particle) = v.iter().position(|x| x.iter().any(|a| !a.is_finite())) {
+                let value = v[particle].to_vec();
+                return Err(SolidError::BadValue { what, particle, value, must: Requirement::Finite });
+            }
         }
-        if let Some(i) = self.velocities.as_deref().and_then(bad_vec) {
-            return Err(SolidError::Input(format!("velocity of particle {i} is not finite")));
-        }
-        for (what, v) in [("density (kg/m³)", &self.density), ("volume", &self.volume)] {
-            if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
-                return Err(SolidError::Input(format!("{what} of particle {i} must be finite and > 0, got {}", v[i])));
+        for (what, v) in [("density (kg/m³)", &self.density), ("volume (m³)", &self.volume)] {
+            if let Some(particle) = v.iter().position(|&x| !Requirement::Positive.holds(x)) {
+                let value = vec![v[particle]];
+                return Err(SolidError::BadValue { what, particle, value, must: Requirement::Positive });
             }
         }
         Ok(())

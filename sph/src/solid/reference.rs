@@ -78,7 +78,7 @@ impl<const D: usize> Reference<D> {
                 let x0 = image.delta(xi, &p.positions[ju]);
                 let r = norm2(&x0).sqrt();
                 if r == 0.0 {
-                    return Err(SolidError::Input(format!("solid particles {i} and {j} coincide at {xi:?}")));
+                    return Err(SolidError::Coincide { first: i, second: ju, position: xi.to_vec() });
                 }
                 let v = p.volume[ju];
                 all.push(Bond { x0, vfr: v * kernel.dw_dr(r) / r, vhw: v * kernel.w(r) / (r * r), j });

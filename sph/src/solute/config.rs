@@ -2,6 +2,7 @@
 //! imposes its concentration, the injection in time, the outlet sampling and the tracers.
 
 use crate::error::SphError;
+use crate::problem::{require, ConfigProblem, PeriodicUse, Requirement};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -166,43 +167,23 @@ impl SoluteConfig {
 
     /// Checks the fields for a `dim`-dimensional run with the given periodic axes.
     pub fn validate(&self, dim: usize, periodic: &[bool]) -> Result<(), SphError> {
-        if !(self.diffusivity.is_finite() && self.diffusivity >= 0.0) {
-            return Err(SphError::config(
-                "solute.diffusivity",
-                format!("must be a finite diffusivity ≥ 0 m²/s, got {}", self.diffusivity),
-            ));
-        }
+        require("solute.diffusivity", self.diffusivity, Requirement::NonNegative)?;
         if self.axis >= dim {
-            return Err(SphError::config("solute.axis", format!("is {}, but the run is {dim}-D", self.axis)));
+            return Err(SphError::config("solute.axis", ConfigProblem::AxisBeyondDimension { axis: self.axis, dim }));
         }
-        if self.injection.is_some() && !periodic.get(self.axis).copied().unwrap_or(false) {
-            return Err(SphError::config(
-                "solute.axis",
-                format!("an inlet needs the flow axis {} periodic (its face is the inlet and the outlet)", self.axis),
-            ));
+        let periodic_axis = periodic.get(self.axis).copied().unwrap_or(false);
+        if self.injection.is_some() && !periodic_axis {
+            let problem = ConfigProblem::NotPeriodic { axis: self.axis, use_: PeriodicUse::Inlet };
+            return Err(SphError::config("solute.axis", problem));
         }
         if let Some(Injection::Pulse { duration }) = self.injection {
-            if !(duration.is_finite() && duration > 0.0) {
-                return Err(SphError::config(
-                    "solute.injection",
-                    format!("the pulse duration must be a finite time > 0 s, got {duration}"),
-                ));
-            }
+            require("solute.injection.duration", duration, Requirement::Positive)?;
         }
-        if !(self.sample_interval.is_finite() && self.sample_interval > 0.0) {
-            return Err(SphError::config(
-                "solute.sample_interval",
-                format!("must be a finite time > 0 s, got {}", self.sample_interval),
-            ));
-        }
-        if !(self.cfl.is_finite() && self.cfl > 0.0) {
-            return Err(SphError::config("solute.cfl", format!("must be finite and > 0, got {}", self.cfl)));
-        }
-        if self.paths > 0 && !periodic.get(self.axis).copied().unwrap_or(false) {
-            return Err(SphError::config(
-                "solute.paths",
-                format!("tracer paths run from the inlet face to the outlet face: axis {} must be periodic", self.axis),
-            ));
+        require("solute.sample_interval", self.sample_interval, Requirement::Positive)?;
+        require("solute.cfl", self.cfl, Requirement::Positive)?;
+        if self.paths > 0 && !periodic_axis {
+            let problem = ConfigProblem::NotPeriodic { axis: self.axis, use_: PeriodicUse::TracerPaths };
+            return Err(SphError::config("solute.paths", problem));
         }
         Ok(())
     }
@@ -239,11 +220,11 @@ mod tests {
         let ok = SoluteConfig::new(1e-9, 0.1);
         ok.validate(2, &[true, false]).unwrap();
         let e = SoluteConfig { diffusivity: f64::NAN, ..ok.clone() }.validate(2, &[true, false]).unwrap_err();
-        assert!(matches!(e, SphError::Config { field: "solute.diffusivity", .. }));
+        assert!(matches!(e, SphError::Config(crate::problem::ConfigError { field: "solute.diffusivity", .. })));
         let inlet = SoluteConfig { injection: Some(Injection::Step), ..ok.clone() };
         let e = inlet.validate(2, &[false, true]).unwrap_err();
-        assert!(matches!(e, SphError::Config { field: "solute.axis", .. }), "{e}");
+        assert!(matches!(e, SphError::Config(crate::problem::ConfigError { field: "solute.axis", .. })), "{e}");
         let e = SoluteConfig { sample_interval: 0.0, ..ok }.validate(2, &[true, true]).unwrap_err();
-        assert!(matches!(e, SphError::Config { field: "solute.sample_interval", .. }));
+        assert!(matches!(e, SphError::Config(crate::problem::ConfigError { field: "solute.sample_interval", .. })));
     }
 }
