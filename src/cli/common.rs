@@ -153,21 +153,64 @@ pub struct FlowImageArgs {
     #[command(flatten)]
     pub input: InputArgs,
     /// Flow axis: x, y, z, a comma-separated list, or all.
-    #[arg(long, default_value = "all")]
-    pub axis: String,
+    #[arg(long, value_enum, ignore_case = true, value_delimiter = ',', default_value = "all")]
+    pub axis: Vec<AxisChoice>,
+}
+
+/// The input of a single-axis run: a segmented image and the flow axis.
+#[derive(ClapArgs, Debug, Clone)]
+pub struct AxisImageArgs {
+    /// Segmented image (raw + JSON sidecar, TIFF, or as the input flags describe).
+    pub image: std::path::PathBuf,
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Flow axis: x, y or z.
+    #[arg(long, default_value = "x")]
+    pub axis: Axis,
+}
+
+/// `--conductance`: the network's conduit model.
+#[derive(ClapArgs, Debug, Clone)]
+pub struct ConductanceArgs {
+    /// Conduit model (the formulas: docs of poresph_network::conductance). seed:ALPHA sets the
+    /// seed model's α; seed-table:FILE reads α(ξ) from a CSV of 'xi,alpha' lines (ξ =
+    /// θ^(1/3)/γ^(1/2), θ the section's convexity and γ its elongation, see
+    /// poresph_network::extract::section_shape).
+    #[arg(long, value_parser = ConductanceParser, default_value_t = ConductanceModel::default())]
+    pub conductance: ConductanceModel,
+}
+
+/// One value of a `--axis` list.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AxisChoice {
+    /// Along x.
+    X,
+    /// Along y.
+    Y,
+    /// Along z.
+    Z,
+    /// x, y and z.
+    All,
 }
 
 impl FlowImageArgs {
-    /// The requested axes (`all` or a comma-separated list of x, y, z).
-    pub fn axes(&self) -> anyhow::Result<Vec<Axis>> {
-        if self.axis.eq_ignore_ascii_case("all") {
-            return Ok(Axis::ALL.to_vec());
+    /// The requested axes in the order given, each once (`all` is x, y, z).
+    pub fn axes(&self) -> Vec<Axis> {
+        let mut axes = Vec::new();
+        for choice in &self.axis {
+            let add: &[Axis] = match choice {
+                AxisChoice::X => &[Axis::X],
+                AxisChoice::Y => &[Axis::Y],
+                AxisChoice::Z => &[Axis::Z],
+                AxisChoice::All => &Axis::ALL,
+            };
+            for a in add {
+                if !axes.contains(a) {
+                    axes.push(*a);
+                }
+            }
         }
-        self.axis
-            .split(',')
-            .map(|a| a.trim().parse::<Axis>().map_err(anyhow::Error::msg))
-            .collect::<anyhow::Result<_>>()
-            .context("--axis")
+        axes
     }
 
     /// The pore mask and voxel edge (m), see [`InputArgs::read_pore_image`].
@@ -271,4 +314,29 @@ fn parse_model(s: &str) -> anyhow::Result<ConductanceModel> {
         });
     }
     s.parse().map_err(anyhow::Error::msg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Flow {
+        #[command(flatten)]
+        flow: FlowImageArgs,
+    }
+
+    fn axes(list: &str) -> Result<Vec<Axis>, clap::Error> {
+        Flow::try_parse_from(["t", "img.raw", "--axis", list]).map(|f| f.flow.axes())
+    }
+
+    #[test]
+    fn axis_lists_keep_their_order_once_each_and_refuse_unknown_axes() {
+        assert_eq!(axes("y").unwrap(), [Axis::Y]);
+        assert_eq!(axes("Z,x").unwrap(), [Axis::Z, Axis::X]);
+        assert_eq!(axes("y,all,y").unwrap(), [Axis::Y, Axis::X, Axis::Z]);
+        assert_eq!(Flow::try_parse_from(["t", "img.raw"]).unwrap().flow.axes(), Axis::ALL);
+        assert!(axes("w").is_err());
+    }
 }

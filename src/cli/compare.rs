@@ -3,7 +3,7 @@
 //! time, error against the best reference and each direct model's throat-by-throat check of
 //! the network. Parses, calls the library, prints and writes files.
 
-use super::common::{ConductanceParser, FlowImageArgs, RefineArgs};
+use super::common::{ConductanceArgs, FlowImageArgs, RefineArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -17,7 +17,6 @@ use crate::hybrid::{ImageRunParams, Progress};
 use crate::report::compare::{conductance_png, write_throat_table, CompareImage, CompareReport};
 use anyhow::Context;
 use poresph_lbm::LbmParams;
-use poresph_network::conductance::ConductanceModel;
 use poresph_network::grid::Axis;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -52,9 +51,8 @@ pub struct Args {
     /// Lattice Boltzmann step limit (the result is then marked not converged).
     #[arg(long, default_value_t = LbmParams::default().max_steps)]
     pub max_steps: usize,
-    /// The network's conduit model, as for `poresph network --conductance`.
-    #[arg(long, value_parser = ConductanceParser, default_value_t = ConductanceModel::default())]
-    pub conductance: ConductanceModel,
+    #[command(flatten)]
+    pub model: ConductanceArgs,
     /// Write the JSON report here ('-' = stdout instead of the text summary).
     #[arg(long)]
     pub json: Option<String>,
@@ -95,7 +93,7 @@ impl Args {
 
 /// Runs `poresph compare`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
-    let axes = args.flow.axes()?;
+    let axes = args.flow.axes();
     let solute = args.solute()?;
     let refine = args.refine.levels()?;
     let per_voxel = &args.sph_per_voxel;
@@ -126,7 +124,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let lbm_params = LbmParams { tolerance: args.tolerance, max_steps: args.max_steps, ..LbmParams::default() };
     let params = ComparisonParams {
         models: models.clone(),
-        conductance: args.conductance.clone(),
+        conductance: args.model.conductance.clone(),
         sph_per_voxel: per_voxel.clone(),
         sph: sph_params,
         refine,

@@ -60,7 +60,7 @@ pub struct Args {
 /// Runs `poresph lbm`: the library's refinement study ([`refinement_study`]) over every axis
 /// and `--refine` level; the report's `permeability` is the finest level's.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
-    let axes = args.flow.axes()?;
+    let axes = args.flow.axes();
     let levels = args.refine.levels()?;
     let lateral: Lateral = args.lateral.parse().map_err(anyhow::Error::msg).context("--lateral")?;
     let path = &args.flow.image;

@@ -1,7 +1,7 @@
 //! `poresph network`: extract a pore network from a segmented image and solve for
 //! permeability along the requested axes; print a summary, write JSON / Markdown / exports.
 
-use super::common::{ConductanceParser, FlowImageArgs};
+use super::common::{ConductanceArgs, FlowImageArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -27,12 +27,8 @@ pub struct Args {
     /// Dynamic viscosity in Pa·s (k does not depend on it; Q does). Default: water, 1.0e-3.
     #[arg(allow_hyphen_values = true, long, default_value_t = 1.0e-3)]
     pub viscosity: f64,
-    /// Conduit model (the formulas: docs of poresph_network::conductance). seed:ALPHA sets the
-    /// seed model's α; seed-table:FILE reads α(ξ) from a CSV of 'xi,alpha' lines (ξ =
-    /// θ^(1/3)/γ^(1/2), θ the section's convexity and γ its elongation, see
-    /// poresph_network::extract::section_shape).
-    #[arg(long, value_parser = ConductanceParser, default_value_t = ConductanceModel::default())]
-    pub conductance: ConductanceModel,
+    #[command(flatten)]
+    pub model: ConductanceArgs,
     /// Write the JSON report here ('-' = stdout instead of the text summary).
     #[arg(long)]
     pub json: Option<String>,
@@ -52,8 +48,8 @@ pub struct Args {
 
 /// Runs `poresph network`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
-    let axes = args.flow.axes()?;
-    let model = args.conductance.clone();
+    let axes = args.flow.axes();
+    let model = args.model.conductance.clone();
     anyhow::ensure!(
         args.viscosity.is_finite() && args.viscosity > 0.0,
         "--viscosity must be a positive value in Pa·s, got {}",

@@ -1,7 +1,7 @@
 //! `poresph sph image IMAGE`: the particle model on a segmented image, prepared and checked by
 //! the pore network ([`crate::hybrid`]). Parses, calls the library, prints and writes files.
 
-use super::common::InputArgs;
+use super::common::{AxisImageArgs, InputArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -15,20 +15,14 @@ use crate::segment::calibration::DensityCalibration;
 use crate::sph_io::solute_run::{run_solute_stage, SphSolute};
 use crate::sph_io::{density_field, particles_polydata, GreyDensity, ParticleView};
 use anyhow::Context;
-use poresph_network::grid::Axis;
 use poresph_sph::solid::{ElasticMaterial, ModelRequest};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `poresph sph image`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Segmented image (raw + JSON sidecar, TIFF, or as the input flags describe).
-    pub image: PathBuf,
     #[command(flatten)]
-    pub input: InputArgs,
-    /// Flow axis: x, y or z.
-    #[arg(long, default_value = "x")]
-    pub axis: Axis,
+    pub sample: AxisImageArgs,
     /// Particles per voxel edge K (K³ per voxel).
     #[arg(long, default_value_t = ImageRunParams::default().per_voxel)]
     pub per_voxel: usize,
@@ -133,7 +127,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     }
     let solid = solid_params(&args)?;
     let params = ImageRunParams {
-        axis: args.axis,
+        axis: args.sample.axis,
         per_voxel: args.per_voxel,
         seed: args.seed,
         dead_ends: if args.keep_blind { DeadEnds::Keep } else { DeadEnds::Drop },
@@ -153,7 +147,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         _ => None,
     };
     let outputs = Outputs { json: args.json, vtk: args.vtk, solute: args.solute };
-    run_on(&args.image, &args.input, args.crop.as_ref(), &params, grey.as_ref(), &outputs, global)
+    run_on(&args.sample.image, &args.sample.input, args.crop.as_ref(), &params, grey.as_ref(), &outputs, global)
 }
 
 /// Where an image run's report and fields go.

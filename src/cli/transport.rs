@@ -2,7 +2,7 @@
 //! it), then a tracer's advection–diffusion between pores and its breakthrough at the outlet
 //! face; print a summary, write JSON / CSV / PNG / Markdown.
 
-use super::common::{check_output_ending, ConductanceParser, InputArgs};
+use super::common::{check_output_ending, AxisImageArgs, ConductanceArgs};
 use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
@@ -11,7 +11,6 @@ use crate::report::breakthrough::{breakthrough_png, write_csv, TimeAxis};
 use crate::report::network::ImageSummary;
 use crate::report::transport::{TransportContext, TransportReport};
 use anyhow::Context;
-use poresph_network::conductance::ConductanceModel;
 use poresph_network::grid::Axis;
 use poresph_network::permeability::{permeability, FlowParams};
 use poresph_network::pipeline::{extract_network, LayerResistances};
@@ -54,13 +53,8 @@ pub enum InletArg {
 /// Arguments of `poresph transport`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Segmented image (raw + JSON sidecar, or as the input flags describe).
-    pub image: PathBuf,
     #[command(flatten)]
-    pub input: InputArgs,
-    /// Flow axis: x, y or z.
-    #[arg(long, default_value = "x")]
-    pub axis: Axis,
+    pub sample: AxisImageArgs,
     /// Molecular diffusivity D_m in m²/s (≥ 0; 0 is pure advection). Water solutes: ~1e-9.
     #[arg(allow_hyphen_values = true, long, value_name = "D_M")]
     pub diffusivity: f64,
@@ -101,9 +95,8 @@ pub struct Args {
     /// Dynamic viscosity in Pa·s (sets Q for a pressure drop; not the Péclet number's flow).
     #[arg(allow_hyphen_values = true, long, default_value_t = 1.0e-3)]
     pub viscosity: f64,
-    /// Flow conduit model, as for `poresph network`.
-    #[arg(long, value_parser = ConductanceParser, default_value_t = ConductanceModel::default())]
-    pub conductance: ConductanceModel,
+    #[command(flatten)]
+    pub model: ConductanceArgs,
     /// Write the JSON report here ('-' = stdout instead of the text summary).
     #[arg(long)]
     pub json: Option<String>,
@@ -121,7 +114,7 @@ pub struct Args {
 impl Args {
     /// Checks the flags that need no file; Err names the flag.
     fn check(&self) -> anyhow::Result<(Axis, Injection, Drive)> {
-        let (axis, injection) = (self.axis, self.inject);
+        let (axis, injection) = (self.sample.axis, self.inject);
         if let Some(p) = &self.png {
             check_output_ending(p, &[".png"], "the --png breakthrough plot")?;
         }
@@ -165,13 +158,13 @@ impl Args {
 /// Runs `poresph transport`.
 pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let (axis, injection, drive) = args.check()?;
-    let model = args.conductance.clone();
-    let path = &args.image;
+    let model = args.model.conductance.clone();
+    let path = &args.sample.image;
     let progress = Spinner::start(global, "reading image");
     let mut timing = BTreeMap::new();
     let t0 = Instant::now();
     let t = Instant::now();
-    let (mask, h) = args.input.read_pore_image(path)?;
+    let (mask, h) = args.sample.input.read_pore_image(path)?;
     timing.insert("load".to_string(), t.elapsed().as_secs_f64());
 
     progress.stage("extracting the pore network");
