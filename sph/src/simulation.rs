@@ -27,6 +27,7 @@ use crate::monitor::{check, fluid_totals, DtLimit, FluidTotals, StepStats};
 use crate::neighbours::{Cutoff, NeighbourList, PairValues};
 use crate::particles::{Fluid, WallParticles, Walls};
 use crate::problem::ConfigProblem;
+use crate::solute::diffusion::WallInput;
 use crate::solute::paths::Tracers;
 use crate::solute::{plume_moments, PlumeMoments, Solute, SoluteConfig};
 use crate::sound_speed;
@@ -538,7 +539,8 @@ impl<const D: usize> Simulation<D> {
         }
         self.evaluate();
         if let Some(s) = self.solute.as_mut() {
-            s.after_evaluate(&self.fluid_pack, &self.fluid.pos, &self.nff, &self.kernel, &self.space, t0, dt);
+            let walls = self.walls.as_ref().map(|w| WallInput { pack: &w.pack[..], nfw: &w.nfw, nwf: &w.nwf });
+            s.after_evaluate(&self.fluid_pack, &self.fluid.pos, &self.nff, walls, &self.kernel, &self.space, t0, dt);
         }
         {
             use rayon::prelude::*;

@@ -39,6 +39,22 @@ fn channel(n: usize, along: usize, u: f64) -> Simulation<2> {
     .unwrap()
 }
 
+/// Fluid at rest for a diffusion run (ρ0 = 1, quintic at h = Δx): ν = D_m/100 and the sound
+/// speed D_m/Δx keep the acoustic and viscous limits above the diffusive 0.1 Δx²/D_m, so the
+/// step is diffusion-limited.
+fn at_rest(dx: f64, d_m: f64, domain: Domain) -> SimConfig {
+    SimConfig {
+        density: 1.0,
+        viscosity: d_m / 100.0,
+        dx,
+        kernel: KernelKind::QuinticSpline,
+        h_over_dx: 1.0,
+        domain: Some(domain),
+        sound_speed: SoundSpeed::Fixed(d_m / dx),
+        ..Default::default()
+    }
+}
+
 /// Runs to `t` (s after now), checking after every step that C/C0 stays in [lo, hi] up to
 /// round-off (1e-12: the updates are convex combinations, computed in f64).
 fn run_in_range(sim: &mut Simulation<2>, t: f64, lo: f64, hi: f64) -> Vec<DtLimit> {
@@ -213,16 +229,7 @@ fn gaussian_spreads_at_the_molecular_diffusivity() {
     let sigma0 = 4.0 * dx;
     let n = 51;
     let l = n as f64 * dx;
-    let cfg = SimConfig {
-        density: 1.0,
-        viscosity: d_m / 100.0,
-        dx,
-        kernel: KernelKind::QuinticSpline,
-        h_over_dx: 1.0,
-        domain: Some(Domain { min: vec![0.0; 2], max: vec![l; 2], periodic: vec![true; 2] }),
-        sound_speed: SoundSpeed::Fixed(d_m / dx),
-        ..Default::default()
-    };
+    let cfg = at_rest(dx, d_m, Domain { min: vec![0.0; 2], max: vec![l; 2], periodic: vec![true; 2] });
     let fluid: Vec<[f64; 2]> = (0..n * n).map(|k| [((k % n) as f64 + 0.5) * dx, ((k / n) as f64 + 0.5) * dx]).collect();
     let mut sim = Simulation::new(cfg, fluid, None).unwrap();
     let c = 0.5 * l;
@@ -240,4 +247,84 @@ fn gaussian_spreads_at_the_molecular_diffusivity() {
     assert!((d / d_m - 1.000732).abs() < 1e-4, "{d}");
     assert!(balance(&sim, m0) < 1e-12, "{}", balance(&sim, m0));
     assert!(limits[..limits.len() - 1].iter().all(|&l| l == DtLimit::Diffusive));
+}
+
+/// Fluid at rest in a channel `n` particles across (gap n Δx, Δx = 1 m), periodic along x
+/// (`along` columns) and, in 3-D, walled on both cross axes (a square duct); 3 wall layers
+/// (the quintic's support at h = Δx). C/C0 = 1 + ½ cos(k x), k = 2π/L: the axial mode decays as
+/// exp(−D k² t) with D = D_m whatever the section (the walls carry no flux).
+fn axial_mode_in_a_gap<const D: usize>(n: usize, along: usize) -> (Simulation<D>, f64) {
+    let (dx, d_m) = (1.0, 1.0);
+    let l = along as f64 * dx;
+    let mut max = vec![l; D];
+    let mut periodic = vec![false; D];
+    periodic[0] = true;
+    max[1..].fill(n as f64 * dx);
+    let cfg = at_rest(dx, d_m, Domain { min: vec![0.0; D], max, periodic });
+    let layers = 3i64;
+    let (mut fluid, mut walls) = (Vec::new(), Vec::new());
+    let cross = (-layers..n as i64 + layers).collect::<Vec<_>>();
+    let side: Vec<Vec<i64>> = if D == 2 {
+        cross.iter().map(|&j| vec![j]).collect()
+    } else {
+        cross.iter().flat_map(|&j| cross.iter().map(move |&k| vec![j, k])).collect()
+    };
+    for i in 0..along {
+        for s in &side {
+            let mut x = [0.0; D];
+            x[0] = (i as f64 + 0.5) * dx;
+            for (a, &j) in s.iter().enumerate() {
+                x[a + 1] = (j as f64 + 0.5) * dx;
+            }
+            if s.iter().all(|&j| (0..n as i64).contains(&j)) {
+                fluid.push(x)
+            } else {
+                walls.push(x)
+            }
+        }
+    }
+    let mut sim =
+        Simulation::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None, mirror: None })).unwrap();
+    let k = 2.0 * std::f64::consts::PI / l;
+    sim.add_solute(SoluteConfig::new(d_m, 1.0), |x| 1.0 + 0.5 * (k * x[0]).cos()).unwrap();
+    (sim, k)
+}
+
+/// Amplitude of the cos(k x) mode of C/C0 (least squares over the particles).
+fn mode_amplitude<const D: usize>(sim: &Simulation<D>, k: f64) -> f64 {
+    let c = sim.solute().unwrap().concentrations();
+    let (mut num, mut den) = (0.0, 0.0);
+    for (x, &ci) in sim.fluid_positions().iter().zip(c) {
+        let e = (k * x[0]).cos();
+        num += ci * e;
+        den += e * e;
+    }
+    num / den
+}
+
+/// Axial diffusion in gaps 2 to 4 particles across (2-D plates) and in a 2 × 2 duct (3-D): the
+/// mode decays at D = D_m, within 1 %. Why 1 %: the zero-gradient mirror gives the section-
+/// averaged operator the open lattice's axial second moment exactly on a lattice (see
+/// `solute::diffusion`), whose own factor is +0.08 % (quintic, h = Δx); k h = 0.16 adds
+/// −(kh)² ⟨ξ⁴⟩/(12 ⟨ξ²⟩) ≈ −0.1 %, and the rows' small differences in D across the section
+/// relax within n²/D_m ≪ 1/(D_m k²). A kernel truncated at the walls (no wall partners) gives
+/// D/D_m = 0.771 at two particles across (2-D), so the test separates the two. The solute is conserved to
+/// round-off (1e-12 relative over the run): no flux into the walls.
+#[test]
+fn axial_diffusion_in_a_narrow_gap_is_the_molecular_one() {
+    fn check<const D: usize>(n: usize) {
+        let (mut sim, k) = axial_mode_in_a_gap::<D>(n, 40);
+        let (a0, m0) = (mode_amplitude(&sim, k), sim.solute().unwrap().inventory());
+        let t = 0.5 / (k * k);
+        sim.run(StopRule { end_time: Some(t), max_steps: None, steady: None }, |_| {}).unwrap();
+        let d = -(mode_amplitude(&sim, k) / a0).ln() / (k * k * t);
+        let drift = (sim.solute().unwrap().inventory() / m0 - 1.0).abs();
+        eprintln!("{D}-D, {n} across: D/D_m − 1 = {:+.3} %, inventory drift {drift:.1e}", (d - 1.0) * 100.0);
+        assert!((d - 1.0).abs() < 0.01, "{D}-D, {n} across: D/D_m = {d}");
+        assert!(drift < 1e-12, "{D}-D, {n} across: inventory drift {drift}");
+    }
+    for n in 2..=4 {
+        check::<2>(n);
+    }
+    check::<3>(2);
 }

@@ -1,6 +1,6 @@
 //! A passive solute carried by the fluid particles: advection is the particles' own motion,
-//! molecular diffusion the Cleary–Monaghan operator between fluid particles
-//! ([`diffusion`](self)), no flux into walls. Added to a running [`crate::Simulation`] with
+//! molecular diffusion the Cleary–Monaghan operator between fluid particles, completed at walls
+//! by a zero-gradient mirror that passes no solute into them ([`diffusion`](self)). Added to a running [`crate::Simulation`] with
 //! [`crate::Simulation::add_solute`]; absent (no arrays, no stage) otherwise.
 //!
 //! Inputs: D_m, the inlet (the periodic face of the flow axis, step or pulse injection, flux or
@@ -15,7 +15,7 @@
 pub mod bench;
 pub mod cases;
 pub mod config;
-mod diffusion;
+pub(crate) mod diffusion;
 pub mod moments;
 pub mod outlet;
 pub mod paths;

@@ -15,7 +15,7 @@
 //! [`SoluteConfig::cfl`]·w²/D_m keeps n = 1 on ordered particles.
 
 use super::config::{InletBoundary, SoluteConfig};
-use super::diffusion::{rates, DiffusionInput};
+use super::diffusion::{rates, DiffusionInput, WallInput};
 use super::outlet::{OutletSample, OutletSampler};
 use super::paths::{TracerPath, Tracers};
 use crate::forces::PairState;
@@ -35,6 +35,8 @@ pub struct Solute<const D: usize> {
     mass: f64,
     c: Vec<f64>,
     rate: Vec<f64>,
+    /// The walls' zero-gradient mirror values c̄_w (one per wall particle, diffusion only).
+    mirror: Vec<f64>,
     /// Flow-axis coordinate before the drift (only when the face is watched).
     x_before: Vec<f64>,
     /// Lower face and length of the flow axis (m).
@@ -81,6 +83,7 @@ impl<const D: usize> Solute<D> {
             start,
             mass,
             rate: if cfg.diffusivity > 0.0 { vec![0.0; n] } else { Vec::new() },
+            mirror: Vec::new(),
             x_before: Vec::new(),
             c: c0,
             injected: 0.0,
@@ -176,19 +179,21 @@ impl<const D: usize> Solute<D> {
     }
 
     /// Stage 3, for the step [t0, t0 + dt]: diffusion on the new state (`pack`: positions and
-    /// densities; `nff` its lists), the reservoir strip, and the samples when due.
+    /// densities; `nff` its lists; `walls` the walls' states and lists), the reservoir strip,
+    /// and the samples when due.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn after_evaluate(
         &mut self,
         pack: &[PairState<D>],
         pos: &[[f64; D]],
         nff: &NeighbourList,
+        walls: Option<WallInput<'_, D>>,
         kernel: &Kernel,
         space: &Space<D>,
         t0: f64,
         dt: f64,
     ) {
-        self.diffuse(pack, nff, kernel, space, dt);
+        self.diffuse(DiffusionInput { pack, c: &[], nff, walls, kernel, space, mass: self.mass, cut: None }, dt);
         let injection = self.cfg.injection;
         if let (Some(inj), InletBoundary::Reservoir) = (injection, self.cfg.inlet) {
             let c_in = inj.mean_over(t0 - self.start, t0 + dt - self.start);
@@ -211,19 +216,22 @@ impl<const D: usize> Solute<D> {
         }
     }
 
-    /// Explicit diffusion over `dt`, sub-cycled so each sub-step is a convex update.
-    fn diffuse(&mut self, pack: &[PairState<D>], nff: &NeighbourList, kernel: &Kernel, space: &Space<D>, dt: f64) {
+    /// Explicit diffusion over `dt`, sub-cycled so each sub-step is a convex update; `input`
+    /// without its concentrations and cut (filled here). The walls' mirror values are taken
+    /// afresh in every sub-step.
+    fn diffuse(&mut self, mut input: DiffusionInput<'_, D>, dt: f64) {
         let dm = self.cfg.diffusivity;
         if dm == 0.0 {
             return;
         }
-        let cut = self.cfg.injection.map(|_| (self.cfg.axis, 0.5 * self.len));
-        let mut k_max = self.pass(pack, nff, kernel, space, cut);
+        input.cut = self.cfg.injection.map(|_| (self.cfg.axis, 0.5 * self.len));
+        self.mirror.resize(input.walls.as_ref().map_or(0, |w| w.pack.len()), 0.0);
+        let mut k_max = self.pass(&input);
         let n = (dt * dm * k_max).ceil().max(1.0);
         let tau = dt / n;
         for sub in 0..n as u64 {
             if sub > 0 {
-                k_max = self.pass(pack, nff, kernel, space, cut);
+                k_max = self.pass(&input);
             }
             debug_assert!(tau * dm * k_max <= 1.0 + 1e-12);
             let f = tau * dm;
@@ -232,16 +240,8 @@ impl<const D: usize> Solute<D> {
         self.substeps += n as u64 - 1;
     }
 
-    fn pass(
-        &mut self,
-        pack: &[PairState<D>],
-        nff: &NeighbourList,
-        kernel: &Kernel,
-        space: &Space<D>,
-        cut: Option<(usize, f64)>,
-    ) -> f64 {
-        let input = DiffusionInput { pack, c: &self.c, nff, kernel, space, mass: self.mass, cut };
-        rates(&mut self.rate, &input)
+    fn pass(&mut self, input: &DiffusionInput<'_, D>) -> f64 {
+        rates(&mut self.rate, &mut self.mirror, &DiffusionInput { c: &self.c, ..*input })
     }
 
     /// Reorders the per-particle arrays with the fluid (slot k takes slot `order[k]`).
