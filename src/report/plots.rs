@@ -6,6 +6,7 @@
 //! over the data), and a dashed reference line at 1 where the y axis is a ratio
 //! ([`ratio_log_log_png`]).
 
+use plotters::coord::ranged1d::AsRangedCoord;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
@@ -35,6 +36,75 @@ pub struct PlotError {
     pub path: String,
     /// What plotters said.
     pub message: String,
+}
+
+impl PlotError {
+    /// The error for `path` from whatever plotters reported.
+    fn at(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> PlotError + '_ {
+        move |e| PlotError { path: path.display().to_string(), message: e.to_string() }
+    }
+}
+
+/// A chart over the coordinates `X` × `Y` on a backend `DB`, or what the backend reported.
+type Chart<'a, DB, X, Y> = Result<
+    ChartContext<'a, DB, Cartesian2d<<X as AsRangedCoord>::CoordDescType, <Y as AsRangedCoord>::CoordDescType>>,
+    DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>,
+>;
+
+/// A chart on `area` with the shared caption, margin and label areas.
+fn chart_on<'a, DB: DrawingBackend, X: AsRangedCoord, Y: AsRangedCoord>(
+    area: &'a DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    x: X,
+    y: Y,
+) -> Chart<'a, DB, X, Y> {
+    ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 24))
+        .margin(15)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x, y)
+}
+
+/// Draws a chart's mesh with the shared style: both axes named, at most `$ticks` labels each,
+/// formatted by the two closures.
+macro_rules! draw_mesh {
+    ($chart:expr, ($x_label:expr, $y_label:expr), $ticks:expr, $x_fmt:expr, $y_fmt:expr) => {
+        $chart
+            .configure_mesh()
+            .x_desc($x_label)
+            .y_desc($y_label)
+            .x_labels($ticks)
+            .y_labels($ticks)
+            .x_label_formatter($x_fmt)
+            .y_label_formatter($y_fmt)
+            .label_style(("sans-serif", 16))
+            .draw()
+    };
+}
+
+/// Draws one series (a line, or dots) on `chart` and its key (a line or a dot, then the label)
+/// on `key` at `(x, y)` px, the key's left end and middle.
+fn draw_series_with_key<DB: DrawingBackend, X, Y>(
+    chart: &mut ChartContext<DB, Cartesian2d<X, Y>>,
+    key: &DrawingArea<DB, plotters::coord::Shift>,
+    series: &Series,
+    points: Vec<(f64, f64)>,
+    color: RGBAColor,
+    (x, y): (i32, i32),
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    if series.line {
+        chart.draw_series(LineSeries::new(points, color.stroke_width(2)))?;
+        key.draw(&PathElement::new(vec![(x, y), (x + 28, y)], color.stroke_width(2)))?;
+    } else {
+        chart.draw_series(points.into_iter().map(|p| Circle::new(p, 4, color.filled())))?;
+        key.draw(&Circle::new((x + 14, y), 4, color.filled()))?;
+    }
+    key.draw(&Text::new(series.label.to_string(), (x + 35, y - 9), ("sans-serif", 16)))
 }
 
 /// A tick label: 0 as `0`; values from 1e-3 to below 1e5 in plain decimals with at most three
@@ -77,7 +147,7 @@ pub fn histogram_png(
     bins: usize,
 ) -> Result<(), PlotError> {
     register_font();
-    let err = |e: &dyn std::fmt::Display| PlotError { path: path.display().to_string(), message: e.to_string() };
+    let err = PlotError::at(path);
     let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
     let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     let (lo, hi) = if v.is_empty() {
@@ -97,23 +167,8 @@ pub fn histogram_png(
     let ymax = counts.iter().copied().max().unwrap_or(1).max(1);
     let root = BitMapBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(lo..hi, 0u32..ymax + ymax / 10 + 1)
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .x_labels(TICKS)
-        .y_labels(TICKS)
-        .x_label_formatter(&|x| tick_label(*x))
-        .label_style(("sans-serif", 16))
-        .draw()
-        .map_err(|e| err(&e))?;
+    let mut chart = chart_on(&root, title, lo..hi, 0u32..ymax + ymax / 10 + 1).map_err(|e| err(&e))?;
+    draw_mesh!(chart, (x_label, y_label), TICKS, &|x| tick_label(*x), &|n| n.to_string()).map_err(|e| err(&e))?;
     chart
         .draw_series(counts.iter().enumerate().map(|(i, &c)| {
             let x0 = lo + i as f64 * width;
@@ -124,7 +179,8 @@ pub fn histogram_png(
     Ok(())
 }
 
-/// One series of a [`log_log_png`] plot.
+/// One series of a [`log_log_png`] or [`lines_png`] plot.
+#[derive(Clone)]
 pub struct Series<'a> {
     /// Legend entry.
     pub label: &'a str,
@@ -159,7 +215,7 @@ fn log_log(
     reference_y: Option<f64>,
 ) -> Result<(), PlotError> {
     register_font();
-    let err = |e: &dyn std::fmt::Display| PlotError { path: path.display().to_string(), message: e.to_string() };
+    let err = PlotError::at(path);
     let ok = |&(x, y): &(f64, f64)| x.is_finite() && y.is_finite() && x > 0.0 && y > 0.0;
     let all: Vec<(f64, f64)> = series.iter().flat_map(|s| s.points.iter().copied().filter(ok)).collect();
     let range = |v: &mut dyn Iterator<Item = f64>| {
@@ -179,24 +235,9 @@ fn log_log(
     let root = BitMapBackend::new(path, (SIZE.0, SIZE.1 + legend_height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let (plot, legend) = root.split_vertically(SIZE.1);
-    let mut chart = ChartBuilder::on(&plot)
-        .caption(title, ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(log_axis(x0, x1), log_axis(y0, y1))
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .x_labels(TICKS)
-        .y_labels(TICKS)
-        .x_label_formatter(&|x| tick_label(*x))
-        .y_label_formatter(&|y| tick_label(*y))
-        .label_style(("sans-serif", 16))
-        .draw()
-        .map_err(|e| err(&e))?;
+    let mut chart = chart_on(&plot, title, log_axis(x0, x1), log_axis(y0, y1)).map_err(|e| err(&e))?;
+    let ticks = |v: &f64| tick_label(*v);
+    draw_mesh!(chart, (x_label, y_label), TICKS, &ticks, &ticks).map_err(|e| err(&e))?;
     let row = |i: usize| 5 + (LEGEND_ROW as i32) * i as i32 + LEGEND_ROW as i32 / 2;
     let text = |s: &str, i: usize| Text::new(s.to_string(), (95, row(i) - 9), ("sans-serif", 16));
     if let Some(r) = reference_y {
@@ -208,17 +249,9 @@ fn log_log(
     }
     let first = reference_y.is_some() as usize;
     for (i, s) in series.iter().enumerate() {
+        let points = s.points.iter().copied().filter(ok).collect();
         let color = Palette99::pick(i).to_rgba();
-        let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(ok).collect();
-        let y = row(first + i);
-        if s.line {
-            chart.draw_series(LineSeries::new(pts, color.stroke_width(2))).map_err(|e| err(&e))?;
-            legend.draw(&PathElement::new(vec![(60, y), (88, y)], color.stroke_width(2))).map_err(|e| err(&e))?;
-        } else {
-            chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, color.filled()))).map_err(|e| err(&e))?;
-            legend.draw(&Circle::new((74, y), 4, color.filled())).map_err(|e| err(&e))?;
-        }
-        legend.draw(&text(s.label, first + i)).map_err(|e| err(&e))?;
+        draw_series_with_key(&mut chart, &legend, s, points, color, (60, row(first + i))).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
@@ -287,7 +320,7 @@ pub fn lines_png(
     y_max: Option<f64>,
 ) -> Result<(), PlotError> {
     register_font();
-    let err = |e: &dyn std::fmt::Display| PlotError { path: path.display().to_string(), message: e.to_string() };
+    let err = PlotError::at(path);
     let ok = |&(x, y): &(f64, f64)| x.is_finite() && y.is_finite();
     let all: Vec<(f64, f64)> = series.iter().flat_map(|s| s.points.iter().copied().filter(ok)).collect();
     let x1 = all.iter().map(|p| p.0).fold(0.0, f64::max);
@@ -298,40 +331,14 @@ pub fn lines_png(
     let root = BitMapBackend::new(path, (900, 500)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let (plot, legend) = root.split_horizontally(690);
-    let mut chart = ChartBuilder::on(&plot)
-        .caption(title, ("sans-serif", 22))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..x1, y0..y1)
-        .map_err(|e| err(&e))?;
+    let mut chart = chart_on(&plot, title, 0.0..x1, y0..y1).map_err(|e| err(&e))?;
     let (dx, dy) = (tick_decimals(x1), tick_decimals(y1 - y0));
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .x_labels(8)
-        .y_labels(8)
-        .x_label_formatter(&|x| format!("{x:.dx$}"))
-        .y_label_formatter(&|y| format!("{y:.dy$}"))
-        .label_style(("sans-serif", 15))
-        .draw()
+    draw_mesh!(chart, (x_label, y_label), 8, &|x| format!("{x:.dx$}"), &|y| format!("{y:.dy$}"))
         .map_err(|e| err(&e))?;
     for (i, s) in series.iter().enumerate() {
+        let points = s.points.iter().copied().filter(ok).collect();
         let color = Palette99::pick(i).to_rgba();
-        let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(ok).collect();
-        if s.line {
-            chart.draw_series(LineSeries::new(pts, color.stroke_width(2))).map_err(|e| err(&e))?;
-        } else {
-            chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled()))).map_err(|e| err(&e))?;
-        }
-        let y = 60 + 28 * i as i32;
-        if s.line {
-            legend.draw(&PathElement::new(vec![(5, y), (35, y)], color.stroke_width(2))).map_err(|e| err(&e))?;
-        } else {
-            legend.draw(&Circle::new((20, y), 4, color.filled())).map_err(|e| err(&e))?;
-        }
-        legend.draw(&Text::new(s.label.to_string(), (42, y - 8), ("sans-serif", 16))).map_err(|e| err(&e))?;
+        draw_series_with_key(&mut chart, &legend, s, points, color, (5, 60 + 28 * i as i32)).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
@@ -384,7 +391,10 @@ mod tests {
         log_log_png(&dir.path().join("l.png"), "error", "time (s)", "error (1)", &s).unwrap();
         histogram_png(&dir.path().join("h.png"), "radii", "radius (µm)", "number of pores", &[1.0, 2.0, 2.5], 5)
             .unwrap();
-        for f in ["r.png", "l.png", "h.png"] {
+        let curve = [(0.0, 0.0), (1.0, 0.5), (2.0, 0.9)];
+        let both = [s[0].clone(), Series { label: "curve", points: &curve, line: true }];
+        lines_png(&dir.path().join("c.png"), "breakthrough", "pore volumes (1)", "C/C0 (1)", &both, Some(1.0)).unwrap();
+        for f in ["r.png", "l.png", "h.png", "c.png"] {
             assert!(std::fs::metadata(dir.path().join(f)).unwrap().len() > 1000, "{f}");
         }
     }
