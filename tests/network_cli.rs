@@ -177,11 +177,11 @@ fn bad_alpha_table_is_refused_with_file_and_line() {
 #[test]
 fn default_model_caps_the_gaps_between_dense_cylinders() {
     // Flow across a square array of cylinders at c = 0.6 (L = 32, 16 deep; the geometry of
-    // network/tests/cylinder_arrays.rs): without the layer floor (`voxel-stokes`) the network
-    // is +66 % above the direct solve, with it +6 % (`voxel-stokes-floor`) and +10 % (the
-    // default, which charges the open conduits by their own layers too), k −36 % and −34 %,
-    // measured. The default must report itself, time its stage, and come out at least 20 %
-    // below `voxel-stokes`: less would mean the 4-voxel gaps were not capped.
+    // network/tests/cylinder_arrays.rs): without the layer floor (`voxel-stokes`, whose
+    // approach cuts already charge part of each gap's opening) the network is +26 % above the
+    // direct solve, with it (the default) +2.5 %: k −19 %, measured. The default must report
+    // itself, time its stage, and come out at least 10 % below `voxel-stokes`: less would
+    // mean the 4-voxel gaps were not capped.
     let dir = tempfile::tempdir().unwrap();
     let a = 32.0 * (0.6f64 / std::f64::consts::PI).sqrt();
     let from_axis = |i: usize| (i % 32) as f64 + 0.5 - 16.0;
@@ -201,5 +201,5 @@ fn default_model_caps_the_gaps_between_dense_cylinders() {
     assert!(v["network"]["floor_capped"][0].as_u64().unwrap() > 0, "{}", v["network"]);
     let floored = v["permeability"]["x"]["m2"].as_f64().unwrap();
     let uncapped = k_x(&raw, "voxel-stokes");
-    assert!(floored < 0.8 * uncapped, "{floored} vs {uncapped}");
+    assert!(floored < 0.9 * uncapped, "{floored} vs {uncapped}");
 }

@@ -55,6 +55,25 @@
 //! Against a direct voxel solve of the formation factor and the converged direct solves of
 //! k on rock crops: bench/archive/2026-12-24-network-rock.md.
 //!
+//! Approach. A pore side is charged at least the resistance of its approach
+//! ([`approach`](crate::extract::approach)): the pore region cut by the levels of the graph
+//! distance from the window, cut k (F_k open faces, wetted perimeter P_k) at k + ½, out to the
+//! side's length l, in series, Σ w_k / g′_k. Electrically g′_k = F_k, and the sum is a lower
+//! bound on the resistance from the window to the level at l (Nash-Williams: each cut is a set
+//! of faces all current crosses). Hydraulically g′_k is the throat section scaled to the cut's
+//! area and perimeter, ∫w dA ∝ A³/P² (the shape-factor scaling κ A² G, G = A/P²): a duct
+//! magnified by s has A ∝ s², P ∝ s and ∫w dA ∝ s⁴, and a slit widening in one direction
+//! h³ D/12 with P ≈ 2D, so a gap opening between two cylinders is not charged as if it also
+//! deepened. The body–cone model sees only the window and the pore's mean section, a cone
+//! opening linearly between them; a window a few voxels across between grains in contact
+//! opens along the contact's wedge, much slower than that cone, so the cone made those
+//! conduits' sides two to three times too conductive (in a direct voxel solve 8–12 % of the
+//! pore-to-pore drop falls across such a throat's face layer, in the body–cone network
+//! 23–39 %). The cuts follow the wedge. Where a pore opens at once (a window inside its
+//! inscribed sphere, a straight channel), they are at least as wide as the cone's sections
+//! and the bound does not bind; every face contact's side is bounded the same way, from the
+//! pore's voxels in the face layer.
+//!
 //! [`ConductanceModel::VoxelStokesFloor`] caps each hydraulic conduit at the lubrication
 //! floor of its pores' voxel layers ([`layers`](crate::extract::layers)), where the cone neck
 //! above is too short for a gap that opens slowly. The default,
@@ -63,6 +82,7 @@
 //! narrow, by its layers alone: the series model above charges such a conduit as a duct with
 //! walls where its pores have none.
 
+use crate::extract::approach::Cut;
 use crate::extract::{in_plane, FaceContact, Network, SeriesConductances};
 use crate::grid::Axis;
 use std::sync::Arc;
@@ -306,26 +326,90 @@ pub enum Transport {
     Electrical,
 }
 
-/// Series sum of segments; zero-length segments add nothing.
-fn series(model: &ConductanceModel, kind: Transport, segs: &[Segment]) -> f64 {
+/// 1/r, 0 for no resistance at all (a conduit of zero length carries nothing).
+fn conductance_of(r: f64) -> f64 {
+    if r > 0.0 {
+        1.0 / r
+    } else {
+        0.0
+    }
+}
+
+/// Σ l/g′ over segments; zero-length segments add nothing, one with length and no
+/// conductance makes it infinite.
+fn resistance(model: &ConductanceModel, kind: Transport, segs: &[Segment]) -> f64 {
     let mut r = 0.0;
     for &(l, a, p, s, xi) in segs {
         if l <= 0.0 {
             continue;
         }
-        let g = match kind {
-            Transport::Hydraulic => model.per_length(a, p, s, xi),
-            Transport::Electrical => a,
-        };
+        let g = per_length_for(model, kind, (a, p, s, xi));
         if g <= 0.0 {
-            return 0.0;
+            return f64::INFINITY;
         }
         r += l / g;
     }
-    if r > 0.0 {
-        1.0 / r
-    } else {
-        0.0
+    r
+}
+
+/// Resistance of a pore side's approach out to the side's length `l`, from its cuts `cuts`
+/// (at distance k + ½ from the face layer, [`approach`](crate::extract::approach)):
+/// Σ_k w_k / g′_k, w_k the part of [k, k + 1] within [0, l]. Electrical: g′_k = F_k, the cut's
+/// area (the Nash-Williams bound). Hydraulic: the section `sec`'s ∫w dA scaled from its
+/// `window` (the same section counted as a cut) to the cut's area F_k and perimeter P_k,
+/// ∫w dA ∝ A³/P² (module docs, "Approach"). Stops where the cuts do (the region ends nearer
+/// than l).
+fn approach_resistance(
+    cuts: &[Cut],
+    window: Cut,
+    l: f64,
+    sec: SectionProps,
+    model: &ConductanceModel,
+    kind: Transport,
+) -> f64 {
+    let (_, _, s, xi) = sec;
+    let (a, p) = (window.area, window.perimeter);
+    let mut r = 0.0;
+    for (k, cut) in cuts.iter().enumerate() {
+        let w = (k as f64 + 1.0).min(l) - k as f64;
+        if w <= 0.0 {
+            break;
+        }
+        let g = match kind {
+            Transport::Electrical => cut.area,
+            // A cut or a window without walls: nothing to scale from, no resistance charged.
+            Transport::Hydraulic if cut.perimeter <= 0.0 || p <= 0.0 || a <= 0.0 => continue,
+            Transport::Hydraulic => {
+                let stokes = s * (cut.area / a).powi(3) * (p / cut.perimeter).powi(2);
+                model.per_length(cut.area, cut.perimeter, stokes, xi)
+            }
+        };
+        r += w / g;
+    }
+    r
+}
+
+/// How much a pore side `[body, neck]` of length `l` falls short of its approach's resistance
+/// (module docs, "Approach"): 0 where the body–cone model already charges at least that, and
+/// for a side without cuts.
+fn approach_shortfall(
+    cuts: Option<&[Cut]>,
+    window: Option<Cut>,
+    l: f64,
+    sec: SectionProps,
+    side: [Segment; 2],
+    model: &ConductanceModel,
+    kind: Transport,
+) -> f64 {
+    let (Some(cuts), Some(window)) = (cuts.filter(|c| !c.is_empty()), window) else { return 0.0 };
+    (approach_resistance(cuts, window, l, sec, model, kind) - resistance(model, kind, &side)).max(0.0)
+}
+
+/// g′ of a section for `kind` (voxel⁴ hydraulic, voxel² electrical).
+fn per_length_for(model: &ConductanceModel, kind: Transport, sec: SectionProps) -> f64 {
+    match kind {
+        Transport::Hydraulic => model.per_length(sec.0, sec.1, sec.2, sec.3),
+        Transport::Electrical => sec.0,
     }
 }
 
@@ -442,7 +526,13 @@ pub fn throat_conductances(net: &Network, model: &ConductanceModel, kind: Transp
             n1.0 /= oblique_section(tilt_cosine(c1, t.centroid[i], ax, m), kind);
             n2.0 /= oblique_section(tilt_cosine(t.centroid[i], c2, ax, m), kind);
             let layer = whole * oblique_section(whole, kind);
-            let g = series(model, kind, &[b1, n1, (lt / layer, sec.0, sec.1, sec.2, sec.3), n2, b2]);
+            let r = resistance(model, kind, &[b1, n1, (lt / layer, sec.0, sec.1, sec.2, sec.3), n2, b2]);
+            // Each side at least its approach's resistance (module docs, "Approach").
+            let cuts = |k: usize| t.approach.get(i).map(|a| a[k].as_slice());
+            let window = t.window.get(i).copied();
+            let short1 = approach_shortfall(cuts(0), window, l1, sec, [b1, n1], model, kind);
+            let short2 = approach_shortfall(cuts(1), window, l2, sec, [b2, n2], model, kind);
+            let g = conductance_of(r + short1 + short2);
             let at = |v: &Vec<f64>, none: f64| v.get(i).copied().unwrap_or(none);
             layered(
                 g,
@@ -478,9 +568,11 @@ pub fn series_conductances(net: &Network) -> SeriesConductances {
 pub fn contact_conductance(net: &Network, c: &FaceContact, model: &ConductanceModel, kind: Transport) -> f64 {
     let sec = (c.area, c.perimeter, c.stokes, c.xi);
     // A pore whose centroid lies in the face layer still has the half voxel to cross.
-    let [body, neck] =
-        pore_side(net, c.pore as usize, c.face.axis, (c.length - 0.5).max(0.0), sec, SideEnd::Face, kind);
-    let g = series(model, kind, &[body, neck, (0.5, c.area, c.perimeter, c.stokes, c.xi)]);
+    let l = (c.length - 0.5).max(0.0);
+    let [body, neck] = pore_side(net, c.pore as usize, c.face.axis, l, sec, SideEnd::Face, kind);
+    let r = resistance(model, kind, &[body, neck, (0.5, c.area, c.perimeter, c.stokes, c.xi)]);
+    let g =
+        conductance_of(r + approach_shortfall(Some(&c.approach), Some(c.window), l, sec, [body, neck], model, kind));
     layered(g, LayerTerms { floor: c.layer_resistance, open: c.open_lubrication, penalty: c.neck_penalty }, model, kind)
 }
 
@@ -608,11 +700,11 @@ mod tests {
 
     #[test]
     fn series_of_equal_segments_is_length_over_g() {
-        let g = series(
+        let g = conductance_of(resistance(
             &ConductanceModel::VoxelStokes,
             Transport::Hydraulic,
             &[(2.0, 4.0, 8.0, 3.0, 1.0), (1.0, 4.0, 8.0, 3.0, 1.0), (5.0, 4.0, 8.0, 3.0, 1.0)],
-        );
+        ));
         assert!((g - 3.0 / 8.0).abs() < 1e-15);
     }
 

@@ -85,10 +85,9 @@ fn flow_across_stays_below_the_lubrication_bound_of_its_voxels() {
     // 0.5093 voxel² against bounds 6.585 / 1.842 / 0.5338 (the direct solve 5.18 / 1.57 /
     // 0.497: +8.9 / +7.6 / +2.5 %; without the neck penalty the open contacts put c = 0.4 at
     // 6.676, 1.4 % above its bound).
-    // Without the cap (`voxel-stokes`) the network is above the bound, 6.67 / 2.26 / 0.824:
-    // a narrow gap opens parabolically over ≈ 0.59 √(a g) on each side while the conduit's
-    // cone neck starts at the pore's inscribed radius, so the gap's conduit is charged
-    // 5.9 / S_t where its exact slices sum to 10.0 / S_t (c = 0.6).
+    // Without the cap (`voxel-stokes`) the network is above the bound at c = 0.6, 0.626: a
+    // narrow gap opens parabolically over ≈ 0.59 √(a g) on each side, which the conduit's
+    // approach cuts follow only in part (the cone neck alone, 0.824).
     for c in [0.4, 0.5, 0.6] {
         let mask = cylinders(c);
         let bound = lubrication_bound_across(&mask);

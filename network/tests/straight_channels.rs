@@ -5,7 +5,7 @@
 mod common;
 use common::*;
 use poresph_analytic::voxel_section::{disc, section_flux_fd as fd_section};
-use poresph_network::conductance::{series_conductances, ConductanceModel};
+use poresph_network::conductance::{series_conductances, throat_conductances, ConductanceModel, Transport};
 use poresph_network::distance_transform::distance_transform;
 use poresph_network::extract::{add_layer_resistances, extract, Network, SectionWorkspaces, SolidDistance};
 use poresph_network::grid::{Axis, Grid};
@@ -183,9 +183,7 @@ fn long_neck_gets_the_lubrication_sum_of_its_layers() {
     // narrowed to a 4 × 4 duct over x = 6 … 13; two regions split at x = 10. Every wide layer
     // is a plane Poiseuille slab, S = 12 · 4³/12 = 64, every neck layer the square duct,
     // S = 0.0351443 · 4⁴, so the floor is Σ Δx/S from each centroid (x = 3.409 and 15.591)
-    // to the interface (9.5): 2 ((5.5 − 3.409)/64 + 4/S_duct). The series model charges the
-    // 4-voxel neck as a short cone (R = 0.58), below that floor (0.95), so the floor caps the
-    // conduit and is computed exactly (conduits it cannot cap get 0 without a layer solve).
+    // to the interface (9.5): 2 ((5.5 − 3.409)/64 + 4/S_duct), computed exactly here.
     // The one-level layer solve lies above S by < 6 % on a square and 2/n² on a slab of n
     // fine cells (the section tests), so the exact sum may exceed the floor by up to 6 % but
     // never fall below it (measured 0.903 against 0.955: the neck's duct 5.7 % above).
@@ -199,6 +197,12 @@ fn long_neck_gets_the_lubrication_sum_of_its_layers() {
     let floor = net.throats.layer_resistance[0];
     eprintln!("neck floor {floor:.6} against the exact layer sum {exact:.6}");
     assert!(floor <= exact && 1.06 * floor > exact, "{floor} vs {exact}");
+    // The series model follows the neck through its approach cuts (16 faces for its four
+    // layers on each side, then the slot) and so charges the conduit at least the exact
+    // layer sum, which its lubrication bounds from below (measured 1.120 against 0.955: the
+    // slot's part charged at the neck's square magnified); the floor leaves it as it is.
+    let g = throat_conductances(&net, &ConductanceModel::VoxelStokes, Transport::Hydraulic)[0];
+    assert!(1.0 / g >= exact && 1.0 / g < 1.25 * exact, "series resistance {} vs the layer sum {exact}", 1.0 / g);
     let floored = permeability(&net, Axis::X, &unit_params(ConductanceModel::VoxelStokesFloor)).unwrap().m2;
-    assert!(floored < 0.9 * series, "the floor must cap this conduit: {floored} vs {series}");
+    assert_eq!(floored, series, "no cap where the series model charges the neck");
 }

@@ -14,6 +14,7 @@
 //! is split where its own voxels meet only at edges or corners,
 //! [`face_split`](crate::face_split), before it becomes a pore.)
 
+pub mod approach;
 pub mod layers;
 mod leaf_memo;
 pub mod neck;
@@ -135,6 +136,15 @@ pub struct Throats {
     /// 1 on a conduit no cap can reach even at the largest F its section allows (it is not
     /// computed there, and nothing reads it); empty until [`add_layer_resistances`].
     pub neck_penalty: Vec<f64>,
+    /// The approach to the interface inside each pore, `[pore1 side, pore2 side]`: the pore
+    /// region's cuts at distance k + ½ (k = 0, 1, …) from its face layer, out to the side's
+    /// length ([`approach`]); empty for a network built without them (then nothing bounds
+    /// the sides).
+    pub approach: Vec<[Vec<approach::Cut>; 2]>,
+    /// The interface as a cut, its faces and their wetted perimeter as
+    /// [`approach::Cut::perimeter`] counts them: what the approach's cuts are scaled against
+    /// (empty without [`Throats::approach`]).
+    pub window: Vec<approach::Cut>,
 }
 
 impl Throats {
@@ -177,6 +187,11 @@ pub struct FaceContact {
     pub open_lubrication: f64,
     /// As [`Throats::neck_penalty`] for the face section; 1 until [`add_layer_resistances`].
     pub neck_penalty: f64,
+    /// As [`Throats::approach`] for the pore side, from the pore's voxels in the face layer
+    /// out to [`FaceContact::length`] − ½; empty where not computed.
+    pub approach: Vec<approach::Cut>,
+    /// The face-layer section as a cut, as [`Throats::window`] (zero where not computed).
+    pub window: approach::Cut,
 }
 
 /// The extracted pore network (voxel units; see module docs).
@@ -200,8 +215,15 @@ pub fn extract(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> Network 
 /// [`extract`] with the caller's section-solve workspaces (the same network).
 pub fn extract_with(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions, ws: &SectionWorkspaces) -> Network {
     let pores = pores::measure(mask, dt, regions);
-    let contacts = pores::face_contacts(mask, regions, &pores, ws);
-    let throats = throats::measure(mask, dt, regions, &pores, ws);
+    let mut contacts = pores::face_contacts(mask, regions, &pores, ws);
+    let mut throats = throats::measure(mask, dt, regions, &pores, ws);
+    let found = approach::cuts(mask, regions, &pores, &throats, &contacts);
+    throats.approach = found.throats;
+    throats.window = found.throat_windows;
+    for (c, (a, w)) in contacts.iter_mut().zip(found.contacts.into_iter().zip(found.contact_windows)) {
+        c.approach = a;
+        c.window = w;
+    }
     Network { dims: mask.dims(), pores, throats, contacts }
 }
 

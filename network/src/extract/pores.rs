@@ -145,6 +145,8 @@ pub(super) fn face_contacts(
                 layer_resistance: 0.0,
                 open_lubrication: 0.0,
                 neck_penalty: 1.0,
+                approach: Vec::new(),
+                window: super::approach::Cut { area: 0.0, perimeter: 0.0 },
             }
         })
         .collect()

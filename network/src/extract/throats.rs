@@ -6,27 +6,24 @@ use crate::grid::{Axis, Grid};
 use crate::watershed::Regions;
 use rayon::prelude::*;
 
-/// One face between voxel `i` (region a) and its +axis neighbour (region b ≠ a).
+/// One face between voxel `i` (region a) and its +axis neighbour (region b ≠ a), both pore.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-struct FacePair {
-    key: u64,
-    i: usize,
-    axis: u8,
+pub(super) struct FacePair {
+    /// `(min(a, b) − 1) << 32 | (max(a, b) − 1)`: the pore pair.
+    pub key: u64,
+    /// Linear index of the voxel on the − side.
+    pub i: usize,
+    /// Axis index (0 = x, 1 = y, 2 = z) of the face's normal.
+    pub axis: u8,
 }
 
-/// All throats of `regions`, ordered by (pore1, pore2).
-pub(super) fn measure(
-    mask: &Grid<bool>,
-    dt: &Grid<f32>,
-    regions: &Regions,
-    pores: &Pores,
-    ws: &SectionWorkspaces,
-) -> Throats {
-    let d = mask.dims();
+/// Every face between two regions of `regions` (unsorted).
+pub(super) fn face_pairs(regions: &Regions) -> Vec<FacePair> {
+    let d = regions.grid.dims();
     let [nz, ny, nx] = d.zyx();
     let reg = regions.grid.as_slice();
     let stride = [1usize, nx, nx * ny];
-    let mut pairs: Vec<FacePair> = (0..nz)
+    (0..nz)
         .into_par_iter()
         .flat_map_iter(|z| {
             let mut v = Vec::new();
@@ -52,7 +49,21 @@ pub(super) fn measure(
             }
             v
         })
-        .collect();
+        .collect()
+}
+
+/// All throats of `regions`, ordered by (pore1, pore2).
+pub(super) fn measure(
+    mask: &Grid<bool>,
+    dt: &Grid<f32>,
+    regions: &Regions,
+    pores: &Pores,
+    ws: &SectionWorkspaces,
+) -> Throats {
+    let d = mask.dims();
+    let [_, ny, nx] = d.zyx();
+    let stride = [1usize, nx, nx * ny];
+    let mut pairs = face_pairs(regions);
     pairs.par_sort_unstable();
     let groups: Vec<&[FacePair]> = pairs.chunk_by(|a, b| a.key == b.key).collect();
     let dtv = dt.as_slice();
