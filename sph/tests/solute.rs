@@ -328,3 +328,69 @@ fn axial_diffusion_in_a_narrow_gap_is_the_molecular_one() {
     }
     check::<3>(2);
 }
+
+/// A 2-D comb: a channel 4 particles across (Δx = 1 m), periodic along x (24 columns), with a
+/// dead-end cavity 8 × 6 above it joined by a neck 2 wide and 2 long; walls fill the rest of
+/// the box 3 layers beyond the fluid. Driven from rest by a body force for ū ≈ 0.05 m/s in the
+/// channel (ν = 0.5 m²/s), a step injected through the x face at D_m = ū b/Pe (b = 2 m).
+fn comb(pe: f64) -> (Simulation<2>, impl Fn(&[f64; 2]) -> bool) {
+    let (nx, u, nu) = (24usize, 0.05, 0.5);
+    let cavity = |p: &[f64; 2]| p[1] > 6.0;
+    let fluid_at =
+        |x: f64, y: f64| y < 4.0 || ((11.0..13.0).contains(&x) && y < 6.0) || ((8.0..16.0).contains(&x) && y < 12.0);
+    let (mut fluid, mut walls) = (Vec::new(), Vec::new());
+    for i in 0..nx {
+        for j in -3i32..15 {
+            let p = [i as f64 + 0.5, j as f64 + 0.5];
+            if p[1] > 0.0 && fluid_at(p[0], p[1]) {
+                fluid.push(p)
+            } else {
+                walls.push(p)
+            }
+        }
+    }
+    let cfg = SimConfig {
+        density: 1.0,
+        viscosity: nu,
+        dx: 1.0,
+        kernel: KernelKind::QuinticSpline,
+        h_over_dx: 1.0,
+        body_force: Some(vec![12.0 * nu * u / 16.0, 0.0]),
+        domain: Some(Domain { min: vec![0.0; 2], max: vec![nx as f64, 12.0], periodic: vec![true, false] }),
+        sound_speed: SoundSpeed::Auto { reference_length: Some(4.0), reference_velocity: None },
+        ..Default::default()
+    };
+    let mut sim =
+        Simulation::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None, mirror: None })).unwrap();
+    let cfg = SoluteConfig { injection: Some(Injection::Step), ..SoluteConfig::new(u * 2.0 / pe, 24.0) };
+    sim.add_solute(cfg, |_| 0.0).unwrap();
+    (sim, cavity)
+}
+
+/// An image rich in dead ends, at Pe 10 and 1e4: stable over two pore volumes (24 m / ū each)
+/// of a step, the flow starting from rest. C/C0 stays in [0, 1] at every step (the convex
+/// update; the walls' mirror values are convex combinations too), the solute balance closes
+/// to round-off (1e-12: no solute enters the walls), and at Pe 10 solute reaches the cavity
+/// off the flow path (through the neck; measured mean C/C0 there 0.34 at Pe 10, 0.15 at Pe 1e4,
+/// carried by the eddy the start-up flow drives in it).
+#[test]
+fn a_comb_of_dead_ends_is_stable_and_conservative() {
+    for pe in [10.0, 1e4] {
+        let (mut sim, cavity) = comb(pe);
+        run_in_range(&mut sim, 2.0 * 24.0 / 0.05, 0.0, 1.0);
+        let s = sim.solute().unwrap();
+        let c_cavity = sim.fluid_positions().iter().zip(s.concentrations()).filter(|(p, _)| cavity(p));
+        let (sum, n) = c_cavity.fold((0.0, 0), |(a, n), (_, &c)| (a + c, n + 1));
+        eprintln!(
+            "comb, Pe {pe}: injected {:.3e}, balance {:.1e}, cavity mean C/C0 {:.2e}",
+            s.injected(),
+            balance(&sim, 0.0),
+            sum / n as f64
+        );
+        assert!(s.injected() > 0.0 && n > 0);
+        assert!(balance(&sim, 0.0) < 1e-12, "Pe {pe}: {}", balance(&sim, 0.0));
+        if pe < 100.0 {
+            assert!(sum > 0.0, "no solute reached the cavity");
+        }
+    }
+}
