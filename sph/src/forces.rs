@@ -19,6 +19,9 @@
 //! β = min(β_max, 1 + d_j/d_i) ([`crate::wall_surface`]). Every particle gathers its own sum in a fixed neighbour
 //! order, so the result does not depend on the thread count; pairwise terms are antisymmetric,
 //! so fluid–fluid forces conserve momentum to round-off.
+//!
+//! With a diffusing solute the same loops gather its Cleary–Monaghan sums ([`SoluteIn`]), so
+//! the diffusion stage needs no neighbour pass of its own.
 
 use rayon::prelude::*;
 
@@ -26,6 +29,7 @@ use crate::config::ViscosityModel;
 use crate::kernel::shapes::Shape;
 use crate::kernel::{with_shape, Kernel};
 use crate::neighbours::{NeighbourList, PairValues};
+use crate::solute::diffusion::radial;
 use crate::space::{norm2, MinImage, Space};
 
 /// Constants of the force evaluation.
@@ -73,6 +77,38 @@ pub(crate) fn pack<const D: usize>(
 struct Sums<const D: usize> {
     acc: [f64; D],
     shift: [f64; D],
+    /// Solute: Σ_j w_j k_ij (c_j − c_i) and Σ_j w_j k_ij with k_ij = K_ij/m (see [`SoluteIn`]).
+    sol: f64,
+    solk: f64,
+}
+
+impl<const D: usize> Sums<D> {
+    fn new(acc: [f64; D]) -> Self {
+        Sums { acc, shift: [0.0; D], sol: 0.0, solk: 0.0 }
+    }
+}
+
+/// The solute's part of the force pass: the diffusion sums of [`crate::solute`]'s operator,
+/// rate_i = m [Σ_j K_ij/m (c_j − c_i) + ½ Σ_w K_iw/m (c̄_w − c_i)], gathered over the same pairs
+/// as the forces with K_ij formed by [`radial`] (the same bits as the solute's own pass).
+#[derive(Clone, Copy)]
+pub(crate) struct SoluteIn<'a> {
+    /// C/C0 of the fluid particles (solver order).
+    pub c: &'a [f64],
+    /// The walls' mirror values c̄_w (one per wall particle).
+    pub mirror: &'a [f64],
+    /// Skip pairs straddling the periodic face of this axis: (axis, half the box length).
+    pub cut: Option<(usize, f64)>,
+}
+
+/// What a pair term takes beyond the other particle's packed state: Morris's β of a wall pair
+/// (1 otherwise), and with a solute the other side's concentration and the pair's weight in
+/// the diffusion sum (1 fluid, ½ wall).
+#[derive(Clone, Copy)]
+struct Extra {
+    beta: f64,
+    c: f64,
+    weight: f64,
 }
 
 /// The radial factor g of the viscous term visc_i·g/ρ_j·(v_i − v_j), fixed per pass as a const
@@ -93,6 +129,9 @@ struct Me<const D: usize> {
     visc: f64,
     /// V_i² = (m/ρ_i)² for the transport-velocity shift.
     vol2: f64,
+    inv_rho: f64,
+    /// C/C0 (0 without a solute).
+    c: f64,
 }
 
 impl<const D: usize> Me<D> {
@@ -102,7 +141,7 @@ impl<const D: usize> Me<D> {
             ViscosityModel::LaplacianW => -prm.mass * prm.mu * s.inv_rho,
         };
         let vi = prm.mass * s.inv_rho;
-        Me { x: s.x, v: s.v, p_rho2: s.p_rho2, visc, vol2: vi * vi }
+        Me { x: s.x, v: s.v, p_rho2: s.p_rho2, visc, vol2: vi * vi, inv_rho: s.inv_rho, c: 0.0 }
     }
 }
 
@@ -112,17 +151,21 @@ impl<const D: usize> Me<D> {
 /// skipped (a branch that is never taken in practice). `beta` scales the viscous velocity
 /// difference: 1, or Morris's β of a wall pair ([`WallPass::beta`]). `G` selects the viscous factor;
 /// `SHIFT`: the transport-velocity shift is on (`prm.background_pressure` is `Some`); `WRAP` as
-/// in [`MinImage::delta_if`] (skin pairs given a wrong separation still add exact zeros).
+/// in [`MinImage::delta_if`] (skin pairs given a wrong separation still add exact zeros); `SOL`:
+/// the solute's sums too, skipping pairs across `cut`.
 #[inline(always)]
-fn pair<S: Shape, const D: usize, const G: u8, const SHIFT: bool, const WRAP: bool>(
+#[allow(clippy::too_many_arguments)]
+fn pair<S: Shape, const D: usize, const G: u8, const SHIFT: bool, const WRAP: bool, const SOL: bool>(
     s: &mut Sums<D>,
     me: &Me<D>,
     o: &PairState<D>,
-    beta: f64,
+    x: Extra,
     k: S,
     image: &MinImage<D>,
     prm: &ForceParams<D>,
+    cut: Option<(usize, f64)>,
 ) {
+    let beta = x.beta;
     let d = image.delta_if::<WRAP>(&me.x, &o.x);
     let r2 = norm2(&d);
     if r2 == 0.0 {
@@ -148,11 +191,23 @@ fn pair<S: Shape, const D: usize, const G: u8, const SHIFT: bool, const WRAP: bo
             s.shift[a] += c * d[a];
         }
     }
+    if SOL {
+        let g = if prm.eta2 == 0.0 { radial::<S, false>(k, r2, 0.0) } else { radial::<S, true>(k, r2, prm.eta2) };
+        let mut kij = (me.inv_rho + o.inv_rho) * g;
+        if let Some((a, half)) = cut {
+            if (me.x[a] - o.x[a]).abs() > half {
+                kij = 0.0;
+            }
+        }
+        s.sol += x.weight * (kij * (x.c - me.c));
+        s.solk += x.weight * kij;
+    }
 }
 
 /// Fills `acc` (and `shift` when the transport velocity is on) from the packed fluid states
 /// (positions, `vel_eval` velocities, densities, pressures) and, with walls, the packed wall
-/// states and fluid→wall lists.
+/// states and fluid→wall lists. With `solute`, also its diffusion rates into the slice given
+/// (see [`SoluteIn`]), returning max_i m Σ_j w_j k_ij (1/m²; 0 without a solute).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn accelerations<const D: usize>(
     acc: &mut [[f64; D]],
@@ -163,16 +218,15 @@ pub(crate) fn accelerations<const D: usize>(
     kernel: &Kernel,
     space: &Space<D>,
     prm: &ForceParams<D>,
-) {
+    solute: Option<(SoluteIn<'_>, &mut [f64])>,
+) -> f64 {
     let g = viscous_factor(prm);
-    let lists = PassInput { fluid, walls, nff, space, prm };
-    with_shape!(kernel, |shape| match (g, shift) {
-        (MORRIS, None) => lists.run::<_, MORRIS, false>(shape, acc, None),
-        (MORRIS, Some(sh)) => lists.run::<_, MORRIS, true>(shape, acc, Some(sh)),
-        (MORRIS_REGULARISED, None) => lists.run::<_, MORRIS_REGULARISED, false>(shape, acc, None),
-        (MORRIS_REGULARISED, Some(sh)) => lists.run::<_, MORRIS_REGULARISED, true>(shape, acc, Some(sh)),
-        (_, None) => lists.run::<_, LAPLACIAN_W, false>(shape, acc, None),
-        (_, Some(sh)) => lists.run::<_, LAPLACIAN_W, true>(shape, acc, Some(sh)),
+    let (sol, rate) = solute.map_or((None, None), |(s, r)| (Some(s), Some(r)));
+    let lists = PassInput { fluid, walls, nff, space, prm, sol };
+    with_shape!(kernel, |shape| match g {
+        MORRIS => lists.dispatch::<_, MORRIS>(shape, acc, shift, rate),
+        MORRIS_REGULARISED => lists.dispatch::<_, MORRIS_REGULARISED>(shape, acc, shift, rate),
+        _ => lists.dispatch::<_, LAPLACIAN_W>(shape, acc, shift, rate),
     })
 }
 
@@ -229,8 +283,9 @@ pub(crate) fn wall_reactions<const D: usize>(
             let mut total = [0.0; D];
             for &i in nwf.of(w) {
                 let me = Me::new(&fluid[i as usize], prm);
-                let mut term = Sums { acc: [0.0; D], shift: [0.0; D] };
-                pair::<S, D, G, false, true>(&mut term, &me, &walls[w], 1.0, shape, image, prm);
+                let mut term = Sums::new([0.0; D]);
+                let x = Extra { beta: 1.0, c: 0.0, weight: 0.0 };
+                pair::<S, D, G, false, true, false>(&mut term, &me, &walls[w], x, shape, image, prm, None);
                 for a in 0..D {
                     total[a] -= prm.mass * term.acc[a];
                 }
@@ -254,55 +309,117 @@ struct PassInput<'a, const D: usize> {
     nff: &'a NeighbourList,
     space: &'a Space<D>,
     prm: &'a ForceParams<D>,
+    sol: Option<SoluteIn<'a>>,
 }
 
 impl<const D: usize> PassInput<'_, D> {
-    /// The force pass for one kernel shape, viscous factor `G` and shift setting; `shift` is
-    /// `Some` exactly when `SHIFT`.
-    fn run<S: Shape, const G: u8, const SHIFT: bool>(
+    /// [`Self::run`] for the shift and solute settings; `rate` is `Some` exactly when `self.sol`.
+    fn dispatch<S: Shape, const G: u8>(
         &self,
         shape: S,
         acc: &mut [[f64; D]],
         shift: Option<&mut [[f64; D]]>,
-    ) {
+        rate: Option<&mut [f64]>,
+    ) -> f64 {
+        match (shift.is_some(), rate.is_some()) {
+            (false, false) => self.run::<S, G, false, false>(shape, acc, shift, rate),
+            (true, false) => self.run::<S, G, true, false>(shape, acc, shift, rate),
+            (false, true) => self.run::<S, G, false, true>(shape, acc, shift, rate),
+            (true, true) => self.run::<S, G, true, true>(shape, acc, shift, rate),
+        }
+    }
+
+    /// The force pass for one kernel shape, viscous factor `G`, shift and solute setting;
+    /// `shift` is `Some` exactly when `SHIFT`, `rate` and `self.sol` exactly when `SOL`.
+    fn run<S: Shape, const G: u8, const SHIFT: bool, const SOL: bool>(
+        &self,
+        shape: S,
+        acc: &mut [[f64; D]],
+        shift: Option<&mut [[f64; D]]>,
+        rate: Option<&mut [f64]>,
+    ) -> f64 {
         let image = self.space.min_image();
         let prm = self.prm;
         let reach = shape.support();
-        // All pair terms of one neighbour list, in list order.
-        let sum = |s: &mut Sums<D>, me: &Me<D>, list: &[u32], other: &[PairState<D>], wrap: bool| {
+        let (c, mirror, cut) = self.sol.map_or((&[][..], &[][..], None), |s| (s.c, s.mirror, s.cut));
+        // All pair terms of one neighbour list, in list order; `vals` the other side's C/C0,
+        // `weight` its weight in the diffusion sum.
+        let sum = |s: &mut Sums<D>,
+                   me: &Me<D>,
+                   list: &[u32],
+                   other: &[PairState<D>],
+                   vals: &[f64],
+                   weight: f64,
+                   wrap: bool| {
+            let extra = |j: usize| Extra { beta: 1.0, c: if SOL { vals[j] } else { 0.0 }, weight };
             if wrap {
                 for &j in list {
-                    pair::<S, D, G, SHIFT, true>(s, me, &other[j as usize], 1.0, shape, &image, prm);
+                    let j = j as usize;
+                    pair::<S, D, G, SHIFT, true, SOL>(s, me, &other[j], extra(j), shape, &image, prm, cut);
                 }
             } else {
                 for &j in list {
-                    pair::<S, D, G, SHIFT, false>(s, me, &other[j as usize], 1.0, shape, &image, prm);
+                    let j = j as usize;
+                    pair::<S, D, G, SHIFT, false, SOL>(s, me, &other[j], extra(j), shape, &image, prm, cut);
                 }
             }
         };
         let eval = |i: usize| -> Sums<D> {
-            let mut s = Sums { acc: prm.body, shift: [0.0; D] };
-            let me = Me::new(&self.fluid[i], prm);
-            sum(&mut s, &me, self.nff.of(i), self.fluid, !image.interior(&me.x, reach));
+            let mut s = Sums::new(prm.body);
+            let mut me = Me::new(&self.fluid[i], prm);
+            if SOL {
+                me.c = c[i];
+            }
+            sum(&mut s, &me, self.nff.of(i), self.fluid, c, 1.0, !image.interior(&me.x, reach));
             if let Some(w) = self.walls {
                 match w.beta {
-                    None => sum(&mut s, &me, w.nfw.of(i), w.states, true),
+                    None => sum(&mut s, &me, w.nfw.of(i), w.states, mirror, 0.5, true),
                     Some(beta) => {
                         for (&j, &b) in w.nfw.of(i).iter().zip(w.nfw.values_of(beta, i)) {
-                            pair::<S, D, G, SHIFT, true>(&mut s, &me, &w.states[j as usize], b, shape, &image, prm);
+                            let j = j as usize;
+                            let x = Extra { beta: b, c: if SOL { mirror[j] } else { 0.0 }, weight: 0.5 };
+                            pair::<S, D, G, SHIFT, true, SOL>(&mut s, &me, &w.states[j], x, shape, &image, prm, cut);
                         }
                     }
                 }
             }
             s
         };
-        match shift {
-            Some(sh) => acc.par_iter_mut().zip(sh.par_iter_mut()).enumerate().for_each(|(i, (a, b))| {
-                let s = eval(i);
-                *a = s.acc;
-                *b = s.shift;
-            }),
-            None => acc.par_iter_mut().enumerate().for_each(|(i, a)| *a = eval(i).acc),
+        let mass = prm.mass;
+        match (shift, rate) {
+            (Some(sh), Some(r)) => acc
+                .par_iter_mut()
+                .zip(sh.par_iter_mut())
+                .zip(r.par_iter_mut())
+                .enumerate()
+                .map(|(i, ((a, b), q))| {
+                    let s = eval(i);
+                    (*a, *b, *q) = (s.acc, s.shift, mass * s.sol);
+                    mass * s.solk
+                })
+                .reduce(|| 0.0, f64::max),
+            (None, Some(r)) => acc
+                .par_iter_mut()
+                .zip(r.par_iter_mut())
+                .enumerate()
+                .map(|(i, (a, q))| {
+                    let s = eval(i);
+                    (*a, *q) = (s.acc, mass * s.sol);
+                    mass * s.solk
+                })
+                .reduce(|| 0.0, f64::max),
+            (Some(sh), None) => {
+                acc.par_iter_mut().zip(sh.par_iter_mut()).enumerate().for_each(|(i, (a, b))| {
+                    let s = eval(i);
+                    *a = s.acc;
+                    *b = s.shift;
+                });
+                0.0
+            }
+            (None, None) => {
+                acc.par_iter_mut().enumerate().for_each(|(i, a)| *a = eval(i).acc);
+                0.0
+            }
         }
     }
 }

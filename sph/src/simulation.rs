@@ -27,7 +27,7 @@ use crate::monitor::{check, fluid_totals, DtLimit, FluidTotals, StepStats};
 use crate::neighbours::{Cutoff, NeighbourList, PairValues};
 use crate::particles::{Fluid, WallParticles, Walls};
 use crate::problem::ConfigProblem;
-use crate::solute::diffusion::WallInput;
+use crate::solute::diffusion::{DiffusionInput, WallInput};
 use crate::solute::paths::Tracers;
 use crate::solute::{plume_moments, PlumeMoments, Solute, SoluteConfig};
 use crate::sound_speed;
@@ -372,7 +372,12 @@ impl<const D: usize> Simulation<D> {
             let w = &ws.walls;
             pack(&w.pos, &w.vel, &w.rho, &w.p, &mut ws.pack);
         }
-        accelerations(
+        let walls = self.walls.as_ref().map(|w| WallInput { pack: &w.pack[..], nfw: &w.nfw, nwf: &w.nwf });
+        let (pack, nff, kernel, space, mass) = (&self.fluid_pack[..], &self.nff, &self.kernel, &self.space, self.mass);
+        let input = DiffusionInput { pack, c: &[], nff, walls, kernel, space, mass, cut: None };
+        let solute = self.solute.as_mut().and_then(|s| s.fold_in(input));
+        let folded = solute.is_some();
+        let k_max = accelerations(
             &mut self.fluid.acc,
             self.fluid.shift.as_deref_mut(),
             &self.fluid_pack,
@@ -381,7 +386,11 @@ impl<const D: usize> Simulation<D> {
             &self.kernel,
             &self.space,
             &self.forces,
+            solute,
         );
+        if let (true, Some(s)) = (folded, self.solute.as_mut()) {
+            s.folded(k_max);
+        }
         self.solid_reactions();
     }
 

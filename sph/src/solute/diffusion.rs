@@ -77,6 +77,16 @@ pub(crate) struct DiffusionInput<'a, const D: usize> {
 /// max_i (Σ_j K_ij + ½ Σ_w K_iw) (1/m²), the bound of the explicit update's convexity.
 /// `mirror` has one entry per wall particle (empty without walls).
 pub(crate) fn rates<const D: usize>(rate: &mut [f64], mirror: &mut [f64], input: &DiffusionInput<'_, D>) -> f64 {
+    dispatch(Some(rate), mirror, input)
+}
+
+/// Only the walls' mirror values c̄_w of [`rates`], for the force pass that gathers the fluid
+/// sums itself ([`crate::forces::SoluteIn`]).
+pub(crate) fn mirror_values<const D: usize>(mirror: &mut [f64], input: &DiffusionInput<'_, D>) {
+    dispatch(None, mirror, input);
+}
+
+fn dispatch<const D: usize>(rate: Option<&mut [f64]>, mirror: &mut [f64], input: &DiffusionInput<'_, D>) -> f64 {
     let eta2 = input.kernel.viscosity_regulariser2();
     with_shape!(input.kernel, |shape| match (eta2 == 0.0, input.cut.is_some()) {
         (true, false) => pass::<_, D, false, false>(shape, rate, mirror, input, eta2),
@@ -96,7 +106,7 @@ struct Side<'a, const D: usize> {
 /// The pass for one kernel shape; `REG`: η > 0; `CUT`: an inlet face is cut.
 fn pass<S: Shape, const D: usize, const REG: bool, const CUT: bool>(
     shape: S,
-    rate: &mut [f64],
+    rate: Option<&mut [f64]>,
     mirror: &mut [f64],
     input: &DiffusionInput<'_, D>,
     eta2: f64,
@@ -119,6 +129,7 @@ fn pass<S: Shape, const D: usize, const REG: bool, const CUT: bool>(
             *out = if k > 0.0 { s / k } else { 0.0 };
         });
     }
+    let Some(rate) = rate else { return 0.0 };
     let walls = input.walls.as_ref().map(|w| Side { pack: w.pack, values: &*mirror, lists: w.nfw });
     let mass = input.mass;
     rate.par_iter_mut()
@@ -136,6 +147,20 @@ fn pass<S: Shape, const D: usize, const REG: bool, const CUT: bool>(
             mass * k
         })
         .reduce(|| 0.0, f64::max)
+}
+
+/// The radial factor of K_ij/(m (1/ρ_i + 1/ρ_j)) at squared separation `r2` > 0 (1/m^(D+2)):
+/// −W'(r)/r, or −r W'(r)/(r² + η²) when `REG`. The one formula of both diffusion passes (this
+/// module's and the one folded into the force pass, [`crate::forces`]), so K_ij is the same
+/// bits in each and the walls' relay stays exactly conservative.
+#[inline(always)]
+pub(crate) fn radial<S: Shape, const REG: bool>(shape: S, r2: f64, eta2: f64) -> f64 {
+    if REG {
+        let r = r2.sqrt();
+        -r * shape.dw_dr(r) / (r2 + eta2)
+    } else {
+        -shape.dw_dr_over_r(r2.sqrt())
+    }
 }
 
 /// (Σ_j k_ij (v_j − v_i), Σ_j k_ij) over one list into `other` with k_ij = K_ij / m; each pair
@@ -168,13 +193,7 @@ fn row<S: Shape, const D: usize, const REG: bool, const WRAP: bool, const CUT: b
         if r2 == 0.0 {
             continue;
         }
-        let g = if REG {
-            let r = r2.sqrt();
-            -r * shape.dw_dr(r) / (r2 + eta2)
-        } else {
-            -shape.dw_dr_over_r(r2.sqrt())
-        };
-        let mut kij = (me.inv_rho + o.inv_rho) * g;
+        let mut kij = (me.inv_rho + o.inv_rho) * radial::<S, REG>(shape, r2, eta2);
         if CUT && (me.x[axis] - o.x[axis]).abs() > half {
             kij = 0.0;
         }

@@ -15,10 +15,11 @@
 //! [`SoluteConfig::cfl`]·w²/D_m keeps n = 1 on ordered particles.
 
 use super::config::{InletBoundary, SoluteConfig};
-use super::diffusion::{rates, DiffusionInput, WallInput};
+use super::diffusion::{mirror_values, rates, DiffusionInput, WallInput};
 use super::outlet::{OutletSample, OutletSampler};
 use super::paths::{TracerPath, Tracers};
 use crate::forces::PairState;
+use crate::forces::SoluteIn;
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
 use crate::space::Space;
@@ -37,6 +38,9 @@ pub struct Solute<const D: usize> {
     rate: Vec<f64>,
     /// The walls' zero-gradient mirror values c̄_w (one per wall particle, diffusion only).
     mirror: Vec<f64>,
+    /// max_i Σ_j K_ij of `rate` when the force pass has just filled it for the current
+    /// concentrations ([`Solute::fold_in`]); `None`: the diffusion stage makes its own pass.
+    folded: Option<f64>,
     /// Flow-axis coordinate before the drift (only when the face is watched).
     x_before: Vec<f64>,
     /// Lower face and length of the flow axis (m).
@@ -84,6 +88,7 @@ impl<const D: usize> Solute<D> {
             mass,
             rate: if cfg.diffusivity > 0.0 { vec![0.0; n] } else { Vec::new() },
             mirror: Vec::new(),
+            folded: None,
             x_before: Vec::new(),
             c: c0,
             injected: 0.0,
@@ -216,17 +221,47 @@ impl<const D: usize> Solute<D> {
         }
     }
 
+    /// The first diffusion pass of the step, folded into the force pass: the walls' mirror
+    /// values for `input` (the new state, without concentrations or cut), then what the force
+    /// pass needs to gather the rates; `None` without diffusion (D_m = 0). Call
+    /// [`Solute::folded`] with the pass's result before stage 3.
+    pub(crate) fn fold_in(&mut self, mut input: DiffusionInput<'_, D>) -> Option<(SoluteIn<'_>, &mut [f64])> {
+        self.folded = None;
+        if self.cfg.diffusivity == 0.0 {
+            return None;
+        }
+        let cut = self.cut();
+        self.mirror.resize(input.walls.as_ref().map_or(0, |w| w.pack.len()), 0.0);
+        input.cut = cut;
+        mirror_values(&mut self.mirror, &DiffusionInput { c: &self.c, ..input });
+        Some((SoluteIn { c: &self.c, mirror: &self.mirror, cut }, &mut self.rate))
+    }
+
+    /// Records that the force pass filled the rates, with max_i Σ_j K_ij = `k_max` (1/m²).
+    pub(crate) fn folded(&mut self, k_max: f64) {
+        self.folded = Some(k_max);
+    }
+
+    /// The pairs straddling the inlet face that diffusion skips: (axis, half the box length).
+    fn cut(&self) -> Option<(usize, f64)> {
+        self.cfg.injection.map(|_| (self.cfg.axis, 0.5 * self.len))
+    }
+
     /// Explicit diffusion over `dt`, sub-cycled so each sub-step is a convex update; `input`
-    /// without its concentrations and cut (filled here). The walls' mirror values are taken
-    /// afresh in every sub-step.
+    /// without its concentrations and cut (filled here). The first sub-step takes the rates
+    /// the force pass gathered, when it did ([`Solute::fold_in`]); the walls' mirror values are
+    /// taken afresh in every sub-step.
     fn diffuse(&mut self, mut input: DiffusionInput<'_, D>, dt: f64) {
         let dm = self.cfg.diffusivity;
         if dm == 0.0 {
             return;
         }
-        input.cut = self.cfg.injection.map(|_| (self.cfg.axis, 0.5 * self.len));
+        input.cut = self.cut();
         self.mirror.resize(input.walls.as_ref().map_or(0, |w| w.pack.len()), 0.0);
-        let mut k_max = self.pass(&input);
+        let mut k_max = match self.folded.take() {
+            Some(k) => k,
+            None => self.pass(&input),
+        };
         let n = (dt * dm * k_max).ceil().max(1.0);
         let tau = dt / n;
         for sub in 0..n as u64 {
