@@ -23,10 +23,9 @@ pub const OPEN_ABOVE_POROSITY: f64 = 0.75;
 pub const THIN_THROAT_RADIUS: f64 = 1.5;
 
 /// Share of the throats below [`THIN_THROAT_RADIUS`] from which the one-node direct solve is
-/// not a reference for the network, and the network's own k is well above the converged one
-/// (Ketton 48³ ×1.85–2.61, Finney 40³ ×2.24–2.27 against the limit of 1 and 2 lattice nodes
-/// per voxel; its thin throats conduct 1.4–1.8 times their resolved electrical conductance,
-/// bench/archive/2026-12-24-network-rock.md). Measured with `poresph lbm --inlet mirror` on 1 and 2
+/// not a reference for the network, and the network's own k is above the converged one
+/// (Ketton 48³ ×1.17–1.27, Finney 40³ ×1.78–1.79 against the limit of 1 and 2 lattice nodes
+/// per voxel, bench/archive/2026-12-24-network-approach.md). Measured with `poresph lbm --inlet mirror` on 1 and 2
 /// lattice nodes per voxel (bench/archive/2026-12-23-converged-rock-references.md): a Ketton
 /// 48³ crop with 32 % of its throats thin falls 25 % from one node to two along x, where
 /// Leopard 100³ (8 % thin in its 50³ crop) falls 8.8 % (a one-node error of 10–20 % against
@@ -55,7 +54,7 @@ fn thin_throat_caveat(throat_areas: &[f64]) -> Option<String> {
              lattice node per voxel overestimates their flux (by 50 % for a channel one voxel wide) and is not a \
              reference for this image; use `poresph lbm --refine 1,2,3` (or `compare --refine 1,2,3`) and read k \
              against the extrapolated value. The network itself overestimates such throats: on rock crops with \
-             this many its k is 1.9–2.6 times the converged direct solve's",
+             this many its k is 1.2–1.8 times the converged direct solve's",
             100.0 * share,
             2.0 * THIN_THROAT_RADIUS
         )
