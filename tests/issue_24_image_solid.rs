@@ -11,7 +11,7 @@
 use poresph::hybrid::solid::SolidParams;
 use poresph::hybrid::{run_image, ImageRunParams};
 use poresph_network::grid::{Dims, Grid};
-use poresph_sph::solid::{ChoiceReason, ElasticMaterial, ModelRequest, SolidModel};
+use poresph_sph::solid::{ChoiceReason, ElasticMaterial, ModelRequest, PressureBasis, SolidModel};
 use std::sync::Arc;
 
 const H: f64 = 1e-6;
@@ -89,6 +89,12 @@ fn quartz_is_rigid_without_solid_arrays_and_clay_elastic_and_stable() {
     assert!(e.max_displacement_m.is_finite() && e.max_displacement_m > 0.0 && e.max_displacement_m < 0.1 * H);
     assert!(floating.fluid_force_n.as_ref().unwrap()[0] > 0.0);
     assert!(e.mean_effective_stress_pa.is_some_and(f64::is_finite));
+    // The floating grains are free bodies (virial pore pressure); the frame is clamped and runs
+    // through the periodic box (wetted-mean pore pressure).
+    for g in &e.grains {
+        let basis = if g.clamped_particles == 0 { PressureBasis::Virial } else { PressureBasis::WettedMean };
+        assert_eq!(g.pressure_basis, Some(basis), "grain {}", g.grain);
+    }
     assert!(out.report.max_density_deviation < 0.05);
 }
 

@@ -388,10 +388,12 @@ fn print_solid(s: &crate::hybrid::solid::SolidRun) {
             "  elastic solid: {} particles in {} grains ({} floating), {} clamped, {} left out; c_p {:.4e} m/s, {} sub-steps per fluid step",
             c.particles, c.grains, c.floating_grains, c.clamped, c.left_out, e.wave_speed_m_per_s, e.substeps_per_fluid_step
         );
-        println!(
-            "  grains: largest displacement {:.4e} m, mean effective stress {}",
-            e.max_displacement_m,
-            e.mean_effective_stress_pa.map_or("- (no wetted grain)".into(), |p| format!("{p:.4e} Pa"))
-        );
+        let stress = match (e.mean_effective_stress_pa, e.effective_stress_spread_pa) {
+            (Some(m), Some(s)) => {
+                format!("{m:.4e} Pa (± {s:.2e} Pa over {} samples of the second half)", e.effective_stress_samples)
+            }
+            _ => "- (no wetted grain)".into(),
+        };
+        println!("  grains: largest displacement {:.4e} m, mean effective stress {stress}", e.max_displacement_m);
     }
 }

@@ -9,7 +9,7 @@ use super::initial_field::{FaceFluxes, FieldError};
 use super::network_flow::NetworkFlow;
 use super::scene::{Boundary, ImageScene, BOUNDARY};
 use super::solid::choose as choose_solid;
-use super::solid::{elastic_setup, SolidParams, SolidRun};
+use super::solid::{elastic_setup, SolidParams, SolidRun, StressSamples};
 use super::throat_check::{check, ThroatCheck};
 use super::voxel_field::VoxelSampler;
 use poresph_network::conductance::ConductanceModel;
@@ -399,6 +399,7 @@ pub fn run_image(
     // the next window's first sample comes, so at the end it holds the last (steady) window.
     let mut sampler =
         VoxelSampler::new(pore.dims(), axis, h, scene.spacing(), params.density, driving.gradient_pa_per_m);
+    let mut stress = StressSamples::default();
     let every = ((window / dt) / 16.0).max(1.0) as u64;
     let (mut window_start, mut pending_clear) = (None::<f64>, false);
     let (clock, cpu0) = (Instant::now(), process_cpu_seconds());
@@ -412,6 +413,7 @@ pub fn run_image(
                 pending_clear = false;
             }
             sampler.add(sim.fluid_positions(), sim.fluid_velocities(), sim.fluid_densities(), sim.fluid_pressures());
+            stress.add(sim);
         }
         if boundary {
             window_start = Some(st.time);
@@ -455,7 +457,7 @@ pub fn run_image(
         network_difference: k / network.k_m2() - 1.0,
         throats,
         advice,
-        solid: SolidRun::new(choice, &params.solid, pore, counts, &sim),
+        solid: SolidRun::new(choice, &params.solid, pore, counts, &sim, &stress),
     };
     Ok(ImageRunOutput { report, simulation: sim, voxel_field })
 }

@@ -157,26 +157,71 @@ pub struct ElasticRun {
     /// Largest particle displacement |x − X| (m).
     pub max_displacement_m: f64,
     /// Volume-weighted mean of the grains' effective mean stress σ' = σ_m − p over the wetted
-    /// grains (Pa, compression positive); `None` when no grain is wetted.
+    /// grains (Pa, compression positive), averaged over the run's second half
+    /// ([`StressSamples`]); `None` when no grain is wetted.
     pub mean_effective_stress_pa: Option<f64>,
-    /// Per grain: displacement, fluid force, mean stress, pore pressure, effective stress.
+    /// Standard deviation of that mean over its samples (Pa): what the solid's and the fluid's
+    /// oscillations about the static state leave in one sample.
+    pub effective_stress_spread_pa: Option<f64>,
+    /// Samples in the second half.
+    pub effective_stress_samples: usize,
+    /// Per grain at the end of the run: displacement, fluid force, mean stress, pore pressure,
+    /// effective stress ([`poresph_sph::solid::grains`]).
     pub grains: Vec<GrainReport>,
 }
 
+/// Volume-weighted mean effective stress σ' over the grains that have one (Pa); `None` when
+/// none has.
+pub fn mean_effective_stress(grains: &[GrainReport]) -> Option<f64> {
+    let with: Vec<(f64, f64)> = grains.iter().filter_map(|g| g.effective_stress_pa.map(|s| (g.volume_m3, s))).collect();
+    let vol: f64 = with.iter().map(|(v, _)| v).sum();
+    (vol > 0.0).then(|| with.iter().map(|(v, s)| v * s).sum::<f64>() / vol)
+}
+
+/// Samples of the grains' mean effective stress through a run: its static value is the mean
+/// over the run's second half, not one instant of the oscillations the fluid's pressure waves
+/// and the solid's own modes leave (the steady detector's windows are set by the fluid's
+/// viscous time and may hold a single step on a small crop).
+#[derive(Clone, Debug, Default)]
+pub struct StressSamples {
+    /// (time (s), mean σ' (Pa)).
+    samples: Vec<(f64, f64)>,
+}
+
+impl StressSamples {
+    /// Adds the mean σ' of `sim`'s grains now, if it has an elastic solid with wetted grains.
+    pub fn add(&mut self, sim: &Simulation<3>) {
+        if let Some(s) = sim.grain_report().as_deref().and_then(mean_effective_stress) {
+            self.samples.push((sim.time(), s));
+        }
+    }
+
+    /// Mean and standard deviation (Pa) of the samples taken in the second half of the time
+    /// up to `end` (s), and their number; `None` without such samples.
+    pub fn second_half(&self, end: f64) -> Option<(f64, f64, usize)> {
+        let late: Vec<f64> = self.samples.iter().filter(|(t, _)| *t >= 0.5 * end).map(|(_, s)| *s).collect();
+        let n = late.len();
+        (n > 0).then(|| {
+            let mean = late.iter().sum::<f64>() / n as f64;
+            let var = late.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n as f64;
+            (mean, var.sqrt(), n)
+        })
+    }
+}
+
 impl SolidRun {
-    /// The report of `choice` for `params` on `pore`, with the elastic solid of `sim` when
-    /// there is one.
+    /// The report of `choice` for `params` on `pore`, with the elastic solid of `sim` and the
+    /// effective stress from `stress` when there is one.
     pub fn new(
         choice: ModelChoice,
         params: &SolidParams,
         pore: &Grid<bool>,
         counts: Option<SolidCounts>,
         sim: &Simulation<3>,
+        stress: &StressSamples,
     ) -> Self {
         let elastic = sim.solid().zip(sim.grain_report()).zip(counts).map(|((s, grains), counts)| {
-            let wetted: Vec<&GrainReport> = grains.iter().filter(|g| g.effective_stress_pa.is_some()).collect();
-            let vol: f64 = wetted.iter().map(|g| g.volume_m3).sum();
-            let sigma = wetted.iter().map(|g| g.volume_m3 * g.effective_stress_pa.unwrap_or(0.0)).sum::<f64>();
+            let stress = stress.second_half(sim.time());
             ElasticRun {
                 counts,
                 wave_speed_m_per_s: s.wave_speed(),
@@ -184,7 +229,9 @@ impl SolidRun {
                 substeps_per_fluid_step: sim.solid_substeps_last_step().unwrap_or(0),
                 substeps: s.substeps(),
                 max_displacement_m: grains.iter().map(|g| g.max_displacement_m).fold(0.0, f64::max),
-                mean_effective_stress_pa: (vol > 0.0).then(|| sigma / vol),
+                mean_effective_stress_pa: stress.map(|(m, _, _)| m),
+                effective_stress_spread_pa: stress.map(|(_, s, _)| s),
+                effective_stress_samples: stress.map_or(0, |(_, _, n)| n),
                 grains,
             }
         });

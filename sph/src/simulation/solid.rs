@@ -19,7 +19,7 @@
 use super::Simulation;
 use crate::config::SimConfig;
 use crate::error::SphError;
-use crate::forces::wall_reactions;
+use crate::forces::{wall_reactions, ForceParams};
 use crate::particles::WallParticles;
 use crate::solid::grains::{grain_report, FluidLoad, GrainReport};
 use crate::solid::{ElasticSolid, SolidSetup};
@@ -125,19 +125,21 @@ impl<const D: usize> Simulation<D> {
 
     /// Stage 4: the fluid's force on the solid from the packed states of this evaluation.
     pub(super) fn solid_reactions(&mut self) {
-        let (Some(st), Some(ws)) = (self.solid.as_mut(), self.walls.as_ref()) else {
+        let Some(mut force) = self.solid.as_mut().map(|st| std::mem::take(&mut st.fluid_force)) else {
             return;
         };
-        wall_reactions(
-            &mut st.fluid_force,
-            st.first,
-            &self.fluid_pack,
-            &ws.pack,
-            &ws.nwf,
-            &self.kernel,
-            &self.space,
-            &self.forces,
-        );
+        self.fluid_on_solid(&mut force, &self.forces);
+        if let Some(st) = self.solid.as_mut() {
+            st.fluid_force = force;
+        }
+    }
+
+    /// The reactions of the fluid–solid pair terms with the constants `prm`
+    /// ([`wall_reactions`]) into `out`, one per solid particle (N; N/m in 2-D).
+    fn fluid_on_solid(&self, out: &mut [[f64; D]], prm: &ForceParams<D>) {
+        if let (Some(st), Some(ws)) = (self.solid.as_ref(), self.walls.as_ref()) {
+            wall_reactions(out, st.first, &self.fluid_pack, &ws.pack, &ws.nwf, &self.kernel, &self.space, prm);
+        }
     }
 
     /// Stage 5 for a fluid step of `dt` (s).
@@ -183,14 +185,23 @@ impl<const D: usize> Simulation<D> {
         self.solid.as_ref().map(|s| s.last_substeps)
     }
 
-    /// Per-grain displacement, fluid force, mean stress, pore pressure and effective stress;
-    /// `None` for a rigid scene.
+    /// Per-grain displacement, fluid force, mean stress, pore pressure and effective stress
+    /// ([`crate::solid::grains`]); `None` for a rigid scene. Allocates, and evaluates the
+    /// pressure part of the fluid–solid pair terms once (a read-out, not for every step).
     pub fn grain_report(&self) -> Option<Vec<GrainReport>> {
         let st = self.solid.as_ref()?;
         let ws = self.walls.as_ref()?;
         let range = st.first..st.first + st.solid.len();
         let wetted: Vec<bool> = range.clone().map(|w| !ws.nwf.of(w).is_empty()).collect();
-        let load = FluidLoad { force: &st.fluid_force, pressure: &ws.walls.p[range], wetted: &wetted };
+        // The pressure part of the fluid's force: the same pair terms without viscosity.
+        let mut pressure_force = vec![[0.0; D]; st.solid.len()];
+        self.fluid_on_solid(&mut pressure_force, &ForceParams { mu: 0.0, ..self.forces });
+        let load = FluidLoad {
+            force: &st.fluid_force,
+            pressure_force: &pressure_force,
+            pressure: &ws.walls.p[range],
+            wetted: &wetted,
+        };
         Some(grain_report(&st.solid, Some(load)))
     }
 

@@ -354,6 +354,11 @@ impl<const D: usize> ElasticSolid<D> {
         &self.force
     }
 
+    /// The reference bonds and corrections.
+    pub(crate) fn reference(&self) -> &Reference<D> {
+        &self.reference
+    }
+
     /// Displacement x − X (m) of particle i, minimum image on periodic axes.
     pub fn displacement(&self, i: usize) -> [f64; D] {
         self.space.delta(&self.pos[i], &self.x0[i])

@@ -34,7 +34,7 @@ pub use body::{ElasticSolid, SolidSetup};
 pub use choice::{choose_model, ChoiceReason, ModelChoice, ModelRequest, SolidModel};
 pub use config::{Bonds, SolidConfig};
 pub use error::SolidError;
-pub use grains::{grain_report, GrainReport};
+pub use grains::{grain_report, GrainReport, PressureBasis};
 pub use material::{ElasticMaterial, Material, QUARTZ, QUARTZ_DENSITY};
 pub use particles::SolidParticles;
 
