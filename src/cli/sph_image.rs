@@ -385,8 +385,15 @@ fn print_solid(s: &crate::hybrid::solid::SolidRun) {
     if let Some(e) = &s.elastic {
         let c = &e.counts;
         println!(
-            "  elastic solid: {} particles in {} grains ({} floating), {} clamped, {} left out; c_p {:.4e} m/s, {} sub-steps per fluid step",
-            c.particles, c.grains, c.floating_grains, c.clamped, c.left_out, e.wave_speed_m_per_s, e.substeps_per_fluid_step
+            "  elastic solid: {} particles in {} grains ({} floating), {} clamped, {} slipping on symmetry planes, {} left out; c_p {:.4e} m/s, {} sub-steps per fluid step",
+            c.particles,
+            c.grains,
+            c.floating_grains,
+            c.clamped,
+            c.on_symmetry_plane,
+            c.left_out,
+            e.wave_speed_m_per_s,
+            e.substeps_per_fluid_step
         );
         let stress = match (e.mean_effective_stress_pa, e.effective_stress_spread_pa) {
             (Some(m), Some(s)) => {

@@ -13,7 +13,10 @@
 //!   the rock around the sample holds it. Its nodes at depth ≤ L are free elastic particles,
 //!   those at depth L + 1 are clamped (they tie the elastic skin to the frame), deeper ones are
 //!   left out (no particle: they would carry no load the fluid sees). Its in-box nodes next to a
-//!   mirror face are clamped too, so a frame grain thinner than L + 1 at the face is still held.
+//!   mirror face hold only their displacement normal to the face: a symmetry plane lets the
+//!   solid slip along it (`SolidParticles::held_axes`). A frame grain with no node at depth
+//!   L + 1 (thinner than that wherever it meets the box) would then be held by nothing along
+//!   the plane and drift with the drag, so its nodes on the plane are clamped instead.
 //! - every other grain **floats**: a free body, all its nodes elastic, nothing clamped (never
 //!   glued to the frame).
 //! - nodes beyond a mirror face stand for the reflection of the sample's solid and fluid: they
@@ -50,6 +53,8 @@ pub struct SolidCounts {
     pub particles: usize,
     /// Of which clamped to the frame.
     pub clamped: usize,
+    /// Elastic particles on a symmetry plane (mirror face), held along its normal only.
+    pub on_symmetry_plane: usize,
     /// Frame solid deeper than L + 1 nodes: left out.
     pub left_out: usize,
     /// Fixed wall particles kept beyond mirror faces.
@@ -206,8 +211,8 @@ pub fn seed_solid<const D: usize>(
 
     // The particles, in lattice order; grain ids compacted in order of first appearance.
     let beyond_mirror = |p: [f64; D]| space.reflect(p).1 != 0;
-    let next_to_mirror = |c: &[usize; D]| {
-        (0..D).any(|i| space.mirror[i] && !periodic[i] && (c[i] == pad[i] || c[i] + 1 == dims[i] - pad[i]))
+    let next_to_mirror = |c: &[usize; D]| -> [bool; D] {
+        std::array::from_fn(|i| space.mirror[i] && !periodic[i] && (c[i] == pad[i] || c[i] + 1 == dims[i] - pad[i]))
     };
     let mut grain_id = std::collections::HashMap::<u32, (u32, bool)>::new();
     let mut particles = SolidParticles::<D>::default();
@@ -235,10 +240,20 @@ pub fn seed_solid<const D: usize>(
         particles.density.push(density(p));
         particles.volume.push(volume);
         particles.grain.push(g);
-        particles.clamped.push(is_frame && (d as usize == reach || next_to_mirror(&c)));
+        particles.clamped.push(is_frame && d as usize == reach);
+        particles.held_axes.push(if is_frame { next_to_mirror(&c) } else { [false; D] });
     }
     if particles.is_empty() {
         return Err(SeedError::NoSolid { spacing: dx });
+    }
+    let mut clamps = vec![0usize; grain_id.len()];
+    for (g, &c) in particles.grain.iter().zip(&particles.clamped) {
+        clamps[*g as usize] += c as usize;
+    }
+    for i in 0..particles.len() {
+        if clamps[particles.grain[i] as usize] == 0 && particles.held_axes[i].iter().any(|&h| h) {
+            particles.clamped[i] = true;
+        }
     }
     let floating_grains = grain_id.values().filter(|(_, f)| !f).count();
     let fixed_walls = seeding.walls.as_ref().and_then(|w| {
@@ -254,6 +269,12 @@ pub fn seed_solid<const D: usize>(
         floating_grains,
         particles: particles.len(),
         clamped: particles.clamped.iter().filter(|&&c| c).count(),
+        on_symmetry_plane: particles
+            .held_axes
+            .iter()
+            .zip(&particles.clamped)
+            .filter(|(h, &c)| !c && h.iter().any(|&x| x))
+            .count(),
         left_out,
         fixed_walls: fixed_walls.as_ref().map_or(0, |w| w.positions.len()),
     };
@@ -305,6 +326,7 @@ mod tests {
                 floating_grains: 1,
                 particles: 80 + disk,
                 clamped: 20,
+                on_symmetry_plane: 0,
                 left_out: 0,
                 fixed_walls: 0
             }
@@ -323,13 +345,55 @@ mod tests {
     }
 
     #[test]
+    fn frame_on_a_symmetry_plane_holds_only_its_normal_displacement() {
+        // x periodic, mirror faces at y = 0 and 1. A slab x < 0.8 meets both planes; its
+        // reflection continues it, so it is frame. Depths from the fluid (x = 0.85, 0.95, and
+        // across x = 0): 1 2 3 4 4 3 2 1 by column, so the columns x = 0.35, 0.45 (depth L + 1 = 4)
+        // are clamped and the rest elastic; on the planes (rows y = 0.05, 0.95) they hold y only.
+        struct Slab;
+        impl Occupancy<2> for Slab {
+            fn is_solid(&self, p: [f64; 2]) -> bool {
+                p[0] < 0.8
+            }
+        }
+        let domain = Domain::new([1.0, 1.0], [true, false]).unwrap();
+        let space = PoreSpace::new(domain.clone(), &Slab).with_mirror_faces([false, true]);
+        let s = seed_solid(&space, &seed(&space, 0.1, 0.3).unwrap(), &|_| 2000.0).unwrap();
+        let c = s.counts;
+        assert_eq!((c.grains, c.floating_grains, c.particles, c.clamped, c.on_symmetry_plane), (1, 0, 80, 20, 12));
+        assert!(c.fixed_walls > 0, "the reflected solid stays fixed wall");
+        let p = &s.particles;
+        for i in 0..p.len() {
+            let [x, y] = p.positions[i];
+            assert_eq!(p.clamped[i], (0.3..0.5).contains(&x), "particle at {x}, {y}");
+            assert_eq!(p.held_axes[i], [false, !(0.1..0.9).contains(&y)], "particle at {x}, {y}");
+        }
+        // A floor y < 0.2 on the plane y = 0 has no depth-4 node: slipping it would slide
+        // freely, so its row on the plane is clamped.
+        let floor = FloorAndDisk { floor: 0.2, centre: [0.5, 0.5], radius: 0.0 };
+        let space = PoreSpace::new(domain, &floor).with_mirror_faces([false, true]);
+        let s = seed_solid(&space, &seed(&space, 0.1, 0.3).unwrap(), &|_| 2000.0).unwrap();
+        let c = s.counts;
+        assert_eq!((c.grains, c.particles, c.clamped, c.on_symmetry_plane), (1, 20, 10, 0));
+        assert!(s.particles.clamped.iter().zip(&s.particles.positions).all(|(&cl, x)| cl == (x[1] < 0.1)));
+    }
+
+    #[test]
     fn thick_frame_solid_is_left_out_beyond_l_plus_1() {
         // Solid below y = 0.5 joins the bottom wall: depths 1–4 kept (4th clamped), the 5th
         // in-box row and the 4 rows beyond the face left out.
         let s = solid_of(&FloorAndDisk { floor: 0.5, centre: [0.5, 0.5], radius: 0.0 });
         assert_eq!(
             s.counts,
-            SolidCounts { grains: 2, floating_grains: 0, particles: 80, clamped: 20, left_out: 50, fixed_walls: 0 }
+            SolidCounts {
+                grains: 2,
+                floating_grains: 0,
+                particles: 80,
+                clamped: 20,
+                on_symmetry_plane: 0,
+                left_out: 50,
+                fixed_walls: 0
+            }
         );
     }
 }

@@ -113,9 +113,9 @@ impl<const D: usize> Simulation<D> {
             let w = st.first + i;
             ws.walls.pos[w] = s.positions()[i];
             let (v, m) = (s.velocities()[i], s.masses()[i]);
-            let free = !s.clamped()[i];
+            let held = s.held()[i];
             for k in 0..D {
-                let kick = if free { half * st.fluid_force[i][k] / m } else { 0.0 };
+                let kick = if held[k] { 0.0 } else { half * st.fluid_force[i][k] / m };
                 surface[w][k] = v[k] + kick;
                 acc[w][k] = (v[k] + kick - st.vel_start[i][k]) / dt;
             }

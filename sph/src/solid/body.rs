@@ -7,7 +7,7 @@
 //! n = ⌈Δt/dt⌉ equal sub-steps: the solid's step is far below a fluid step for any real mineral,
 //! so the fluid is stepped once while the solid is sub-cycled (the multi-time-step scheme of
 //! Zhang, Rezavand & Hu 2021, JCP 429). Clamped particles keep their reference position and zero
-//! velocity. Loads (constant applied forces) and the body force enter every sub-step.
+//! velocity; a particle held on some axes (a symmetry plane) keeps them on those axes. Loads (constant applied forces) and the body force enter every sub-step.
 
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
@@ -70,6 +70,9 @@ pub struct ElasticSolid<const D: usize> {
     vol: Vec<f64>,
     grain: Vec<u32>,
     clamped: Vec<bool>,
+    /// Axes held at the reference position with zero velocity: every axis of a clamped
+    /// particle, the normal of a symmetry plane.
+    held: Vec<[bool; D]>,
     def_grad: Vec<SMatrix<f64, D, D>>,
     pl: Vec<SMatrix<f64, D, D>>,
     /// Force buffer of the last evaluation (N).
@@ -106,6 +109,12 @@ impl<const D: usize> ElasticSolid<D> {
         if let Some(g) = &config.body_force {
             body.copy_from_slice(g);
         }
+        let held: Vec<[bool; D]> = particles
+            .clamped
+            .iter()
+            .zip(&particles.held_axes)
+            .map(|(&c, axes)| std::array::from_fn(|k| c || axes[k]))
+            .collect();
         let mut pos = particles.positions.clone();
         for x in pos.iter_mut() {
             space.wrap(x);
@@ -126,6 +135,7 @@ impl<const D: usize> ElasticSolid<D> {
             vol: particles.volume,
             grain: particles.grain,
             clamped: particles.clamped,
+            held,
             def_grad: vec![SMatrix::identity(); n],
             pl: vec![SMatrix::zeros(); n],
             force: vec![[0.0; D]; n],
@@ -134,9 +144,11 @@ impl<const D: usize> ElasticSolid<D> {
             time: 0.0,
             substeps: 0,
         };
-        for (v, &c) in solid.vel.iter_mut().zip(&solid.clamped) {
-            if c {
-                *v = [0.0; D];
+        for (v, held) in solid.vel.iter_mut().zip(&solid.held) {
+            for k in 0..D {
+                if held[k] {
+                    v[k] = 0.0;
+                }
             }
         }
         solid.evaluate()?;
@@ -158,7 +170,7 @@ impl<const D: usize> ElasticSolid<D> {
     }
 
     /// Deformation, stress and forces at the current positions; accelerations
-    /// a = (f + load)/m + g − γ v (0 on clamped particles).
+    /// a = (f + load)/m + g − γ v (0 on held axes).
     fn evaluate(&mut self) -> Result<(), SolidError> {
         let image = self.space.min_image();
         if let Some((i, det)) =
@@ -177,15 +189,11 @@ impl<const D: usize> ElasticSolid<D> {
         };
         input.all(&mut self.force);
         let (body, gamma, load) = (self.body, self.config.damping, self.load.as_deref());
-        let (force, mass, vel, clamped) = (&self.force, &self.mass, &self.vel, &self.clamped);
+        let (force, mass, vel, held) = (&self.force, &self.mass, &self.vel, &self.held);
         self.acc.par_iter_mut().enumerate().for_each(|(i, a)| {
-            if clamped[i] {
-                *a = [0.0; D];
-                return;
-            }
             let l = load.map_or([0.0; D], |l| l[i]);
             for k in 0..D {
-                a[k] = (force[i][k] + l[k]) / mass[i] + body[k] - gamma * vel[i][k];
+                a[k] = if held[i][k] { 0.0 } else { (force[i][k] + l[k]) / mass[i] + body[k] - gamma * vel[i][k] };
             }
         });
         Ok(())
@@ -218,19 +226,14 @@ impl<const D: usize> ElasticSolid<D> {
     pub fn substep(&mut self, dt: f64) -> Result<(), SolidError> {
         let half = 0.5 * dt;
         let space = self.space;
-        let clamped = &self.clamped;
-        self.vel.par_iter_mut().zip(self.pos.par_iter_mut()).zip(self.acc.par_iter()).enumerate().for_each(
-            |(i, ((v, x), a))| {
-                if clamped[i] {
-                    return;
-                }
-                for k in 0..D {
-                    v[k] += half * a[k];
-                    x[k] += dt * v[k];
-                }
-                space.wrap(x);
-            },
-        );
+        // Held axes have a = 0 and v = 0, so they do not move.
+        self.vel.par_iter_mut().zip(self.pos.par_iter_mut()).zip(self.acc.par_iter()).for_each(|((v, x), a)| {
+            for k in 0..D {
+                v[k] += half * a[k];
+                x[k] += dt * v[k];
+            }
+            space.wrap(x);
+        });
         self.time += dt;
         self.substeps += 1;
         self.evaluate()?;
@@ -253,13 +256,13 @@ impl<const D: usize> ElasticSolid<D> {
         Ok(n)
     }
 
-    /// Adds `dt`·f/m to the velocities of the free particles, f the given forces (N): the kicks
-    /// by which the fluid's force enters (see `Simulation`'s step).
+    /// Adds `dt`·f/m to the velocities on the free axes, f the given forces (N): the kicks by
+    /// which the fluid's force enters (see `Simulation`'s step).
     pub fn kick(&mut self, forces: &[[f64; D]], dt: f64) {
-        let (mass, clamped) = (&self.mass, &self.clamped);
+        let (mass, held) = (&self.mass, &self.held);
         self.vel.par_iter_mut().zip(forces.par_iter()).enumerate().for_each(|(i, (v, f))| {
-            if !clamped[i] {
-                for k in 0..D {
+            for k in 0..D {
+                if !held[i][k] {
                     v[k] += dt * f[k] / mass[i];
                 }
             }
@@ -344,6 +347,10 @@ impl<const D: usize> ElasticSolid<D> {
     /// Clamped flags.
     pub fn clamped(&self) -> &[bool] {
         &self.clamped
+    }
+    /// Held axes of each particle (every axis of a clamped one).
+    pub fn held(&self) -> &[[bool; D]] {
+        &self.held
     }
     /// Deformation gradients F of the last evaluation.
     pub fn deformation_gradients(&self) -> &[SMatrix<f64, D, D>] {

@@ -8,19 +8,20 @@
 //! beyond the pore pressure: 0 for a grain at rest in a fluid at uniform pressure (σ = −p I).
 //!
 //! Which p ([`PressureBasis`]):
-//! - a **closed** grain (a free body: nothing clamped, bonded to no other grain, not through a
-//!   periodic face onto itself) takes the pore pressure it carries, the virial of the fluid's pressure forces f_b about its centroid
-//!   y_c: p = −Σ_b f_b·(y_b − y_c) / (D Σ v). At static equilibrium the virial of all external
+//! - a **closed** grain (a free body: nothing clamped or on a symmetry plane, bonded to no
+//!   other grain, not through a periodic face onto itself) takes the pore pressure it carries,
+//!   the virial of the fluid's pressure forces f_b about its centroid y_c:
+//!   p = −Σ_b f_b·(y_b − y_c) / (D Σ v). At static equilibrium the virial of all external
 //!   forces equals Σ V τ (τ = P Fᵀ = J σ; f = −∂U/∂x with F linear in the positions), so a
 //!   grain at rest in a uniform pressure has σ' = 0 at any resolution and any E, and a linear
 //!   pressure field adds nothing to p (the lever arms sum to zero about the centroid). The
 //!   fluid pushes on particles up to the kernel support deep, so this p is below the fluid's
 //!   pressure by the same surface-layer factor as σ_m (1 − 1.55 Δx/L for a lattice-aligned
 //!   square grain of side L, sph/tests/effective_stress.rs);
-//! - any other grain (the frame: clamped, periodic, or bonded on) has no such balance (its
-//!   supports carry load too); it takes
-//!   the mean Adami wall pressure over its wetted particles (those with fluid neighbours), and
-//!   σ' carries that surface-layer bias: −1.55 p Δx/L at rest for the square grain.
+//! - any other grain (the frame: clamped, on a symmetry plane, periodic, or bonded on) has no
+//!   such balance (its supports carry load too); it takes the mean Adami wall pressure over
+//!   its wetted particles (those with fluid neighbours), and σ' carries that surface-layer
+//!   bias: −1.55 p Δx/L at rest for the square grain.
 
 use std::collections::BTreeMap;
 
@@ -184,7 +185,7 @@ pub fn grain_report<const D: usize>(solid: &ElasticSolid<D>, fluid: Option<Fluid
 
 /// Reference positions unwrapped across periodic faces, grain by grain (walking the bonds from
 /// each grain's first particle: X_j = X_i − X_ij), and which grains are closed: one connected
-/// body, clamped nowhere, bonded to no other grain, and whose bonds agree with the unwrapped
+/// body, held nowhere (no clamp, no symmetry plane), bonded to no other grain, and whose bonds agree with the unwrapped
 /// positions (a grain through a periodic face back onto itself does not).
 fn unwrap_grains<const D: usize>(solid: &ElasticSolid<D>) -> (Vec<[f64; D]>, BTreeMap<u32, bool>) {
     let (x0, grain, reference) = (solid.reference_positions(), solid.grains(), solid.reference());
@@ -204,7 +205,7 @@ fn unwrap_grains<const D: usize>(solid: &ElasticSolid<D>) -> (Vec<[f64; D]>, BTr
         stack.push(start);
         while let Some(i) = stack.pop() {
             let yi = y[i].unwrap_or(x0[i]);
-            *ok &= !solid.clamped()[i];
+            *ok &= !solid.held()[i].iter().any(|&h| h);
             for b in reference.of(i) {
                 let j = b.j as usize;
                 *ok &= grain[j] == grain[i];

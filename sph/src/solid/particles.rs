@@ -26,6 +26,11 @@ pub struct SolidParticles<const D: usize> {
     pub grain: Vec<u32>,
     /// Particles held at their reference position with zero velocity (the frame, a clamp).
     pub clamped: Vec<bool>,
+    /// Axes along which a particle's displacement and velocity are held at 0 while the others
+    /// stay free: a particle on a symmetry plane keeps only its displacement normal to the
+    /// plane (it slips along it). All `false` for a free particle; a clamped particle is held
+    /// on every axis whatever this says.
+    pub held_axes: Vec<[bool; D]>,
 }
 
 impl<const D: usize> SolidParticles<D> {
@@ -40,6 +45,7 @@ impl<const D: usize> SolidParticles<D> {
             volume: vec![dx.powi(D as i32); n],
             grain: vec![0; n],
             clamped: vec![false; n],
+            held_axes: vec![[false; D]; n],
         }
     }
 
@@ -64,6 +70,7 @@ impl<const D: usize> SolidParticles<D> {
             ("volume", self.volume.len()),
             ("grain", self.grain.len()),
             ("clamped", self.clamped.len()),
+            ("held_axes", self.held_axes.len()),
             ("velocities", self.velocities.as_ref().map_or(n, Vec::len)),
         ];
         if let Some(&(what, values)) = lens.iter().find(|(_, l)| *l != n) {

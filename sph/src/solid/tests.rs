@@ -177,3 +177,32 @@ fn a_grain_touching_nothing_moves_as_a_rigid_free_body() {
     }
     assert!(s.deformation_gradients().iter().all(|f| (f - SMatrix::<f64, 2, 2>::identity()).norm() < 1e-9));
 }
+
+/// A block whose bottom row is held along y only (a symmetry plane) under a body force along
+/// x slips as a whole: the plane takes no tangential force, so the x-momentum is exactly
+/// M g t (to round-off), while the bottom row keeps y = Y and v_y = 0. Clamped instead, the
+/// row would take the load and the momentum would stay near 0.
+#[test]
+fn a_symmetry_plane_holds_the_normal_and_lets_the_solid_slip() {
+    let dx = 0.01;
+    let mut p = SolidParticles::uniform(block([6, 4], dx), dx, 1000.0);
+    p.held_axes = p.positions.iter().map(|x| [false, x[1] < 0.9 * dx]).collect();
+    let g = 0.5;
+    let cfg = SolidConfig { dx, body_force: Some(vec![g, 0.0]), ..Default::default() };
+    let mut s = ElasticSolid::new(p, ElasticMaterial::new(2e6, 0.3975).unwrap(), cfg, Space::open()).unwrap();
+    let dt = s.stable_dt();
+    for _ in 0..400 {
+        s.substep(dt).unwrap();
+    }
+    let mass: f64 = s.masses().iter().sum();
+    let expected = mass * g * s.time();
+    assert!((s.momentum()[0] / expected - 1.0).abs() < 1e-12, "{} against {expected}", s.momentum()[0]);
+    let mut slid = 0;
+    for i in 0..s.len() {
+        if s.held()[i][1] {
+            assert_eq!((s.positions()[i][1], s.velocities()[i][1]), (s.reference_positions()[i][1], 0.0));
+            slid += (s.displacement(i)[0] > 0.0) as usize;
+        }
+    }
+    assert_eq!(slid, 6, "the whole row slipped along x");
+}
