@@ -203,3 +203,30 @@ fn default_model_caps_the_gaps_between_dense_cylinders() {
     let uncapped = k_x(&raw, "voxel-stokes");
     assert!(floored < 0.9 * uncapped, "{floored} vs {uncapped}");
 }
+
+#[test]
+fn electrical_check_on_a_duct_agrees_with_the_direct_voxel_solve() {
+    // A straight duct: the network's formation factor and every conduit's electrical
+    // conductance are exact, so the check against the direct voxel solve gives 1 throughout.
+    let dir = tempfile::tempdir().unwrap();
+    let raw = write_sample(dir.path(), "duct", [12, 10, 16], Some(1e-6), duct);
+    let prefix = dir.path().join("ec");
+    let out = Command::cargo_bin("poresph")
+        .unwrap()
+        .args(["network", raw.to_str().unwrap(), "--axis", "x", "--json", "-", "--quiet", "--electrical-check"])
+        .arg(&prefix)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let e = &v["electrical_check"]["x"];
+    // Section 120 voxels, duct 36: F = 120 / 36.
+    let f = e["direct_formation_factor"].as_f64().unwrap();
+    assert!((f / (120.0 / 36.0) - 1.0).abs() < 1e-9, "{e}");
+    assert!((e["network_formation_factor"].as_f64().unwrap() / f - 1.0).abs() < 1e-9, "{e}");
+    let all = e["classes"].as_array().unwrap().last().unwrap();
+    assert!((all["conductance_ratio"].as_f64().unwrap() - 1.0).abs() < 1e-9, "{e}");
+    let csv = std::fs::read_to_string(dir.path().join("ec_x_electrical.csv")).unwrap();
+    assert!(csv.starts_with("conduit,throat,pore1,pore2,size_ratio,network_g_m,direct_g_m"), "{csv}");
+    assert!(csv.lines().count() >= 3, "{csv}");
+}

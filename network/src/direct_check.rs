@@ -20,8 +20,9 @@
 //! such, not hidden).
 
 use crate::conductance::{contact_conductance, throat_conductances, ConductanceModel, Transport};
-use crate::extract::Network;
+use crate::extract::{FaceContact, Network};
 use crate::grid::{Axis, Dims, Grid};
+use crate::voxel_conduction::VoxelConduction;
 use crate::watershed::Regions;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -145,8 +146,90 @@ pub fn check_throats(
     model: &ConductanceModel,
 ) -> Vec<ConduitCheck> {
     let g = throat_conductances(net, model, Transport::Hydraulic);
-    let direct_p = &flow.pore_pressure;
-    let direct_q = interface_flux(net, &regions.grid, flow.velocity);
+    let v = flow.velocity;
+    let q = interface_flux(net, &regions.grid, |i, j, d| 0.5 * (v[i][d] as f64 + v[j][d] as f64));
+    throat_rows(net, &g, &flow.pore_pressure, &q, network)
+}
+
+/// Every face contact of `net` on `axis` whose pore is kept, compared with `flow`; arguments
+/// as for [`check_throats`].
+pub fn check_face_contacts(
+    net: &Network,
+    regions: &Regions,
+    flow: &ResolvedFlow,
+    network: &NetworkPressures,
+    axis: Axis,
+    model: &ConductanceModel,
+) -> Vec<ConduitCheck> {
+    // Σ u_axis, Σ p and the count over each pore's voxels in the inlet and the outlet layer.
+    let mut through = vec![[0.0f64; 2]; net.pores.len()];
+    let mut face_p = vec![[(0.0f64, 0usize); 2]; net.pores.len()];
+    for_face_layers(regions, axis, |i, p, side| {
+        through[p][side] += flow.velocity[i][axis.xyz_index()] as f64;
+        face_p[p][side].0 += flow.pressure[i] as f64;
+        face_p[p][side].1 += 1;
+    });
+    let face = |p: usize, side: usize| face_p[p][side].0 / face_p[p][side].1.max(1) as f64;
+    let g = |c: &FaceContact| contact_conductance(net, c, model, Transport::Hydraulic);
+    contact_rows(net, axis, g, &flow.pore_pressure, &through, face, network)
+}
+
+/// The network's electrical conductances of every conduit on `conduction`'s axis, throats
+/// then face contacts, against the direct voxel solve `conduction` of the same image
+/// ([`voxel_conduction`](crate::voxel_conduction)): the current through each throat's
+/// interface faces (unit conductance per face, exact on the voxels), through each face
+/// contact's half voxel to its face, and each pore's mean potential, as the module docs define
+/// them for the flow. `network` holds the network's own electrical solve's pore potentials for
+/// the same unit drop (faces at 1 and 0), [`AxisResult::pore_potential`](crate::permeability::AxisResult::pore_potential).
+pub fn check_electrical(
+    net: &Network,
+    regions: &Regions,
+    conduction: &VoxelConduction,
+    network: &NetworkPressures,
+    model: &ConductanceModel,
+) -> Vec<ConduitCheck> {
+    let phi = &conduction.potential;
+    let pores = net.pores.len();
+    let mut sum = vec![(0.0f64, 0usize); pores];
+    for (&r, &v) in regions.grid.as_slice().iter().zip(phi) {
+        if r > 0 && v.is_finite() {
+            sum[r as usize - 1].0 += v;
+            sum[r as usize - 1].1 += 1;
+        }
+    }
+    let mean: Vec<f64> = sum.iter().map(|&(s, n)| if n > 0 { s / n as f64 } else { f64::NAN }).collect();
+    let g = throat_conductances(net, model, Transport::Electrical);
+    let q = interface_flux(net, &regions.grid, |i, j, _| {
+        let c = phi[i] - phi[j];
+        if c.is_finite() {
+            c
+        } else {
+            0.0
+        }
+    });
+    let mut rows = throat_rows(net, &g, &mean, &q, network);
+    // Each face-layer voxel's current to its face along the flow, 2 Δφ (half a voxel).
+    let mut through = vec![[0.0f64; 2]; pores];
+    let axis = conduction.axis;
+    for_face_layers(regions, axis, |i, p, side| {
+        if phi[i].is_finite() {
+            through[p][side] += 2.0 * if side == 0 { 1.0 - phi[i] } else { phi[i] };
+        }
+    });
+    let g = |c: &FaceContact| contact_conductance(net, c, model, Transport::Electrical);
+    rows.extend(contact_rows(net, axis, g, &mean, &through, |_, side| (1 - side) as f64, network));
+    rows
+}
+
+/// The rows of [`check_throats`]: network conductances `g`, resolved pore values `direct_p`
+/// and throat flows `direct_q`.
+fn throat_rows(
+    net: &Network,
+    g: &[f64],
+    direct_p: &[f64],
+    direct_q: &[f64],
+    network: &NetworkPressures,
+) -> Vec<ConduitCheck> {
     let t = &net.throats;
     (0..t.len())
         .filter_map(|i| {
@@ -166,35 +249,18 @@ pub fn check_throats(
         .collect()
 }
 
-/// Every face contact of `net` on `axis` whose pore is kept, compared with `flow`; arguments
-/// as for [`check_throats`].
-pub fn check_face_contacts(
+/// The rows of [`check_face_contacts`]: network conductance `g` per contact, resolved pore
+/// values `direct_p`, flows along the mean flow `through[pore][0 inlet | 1 outlet]` and face
+/// values `face(pore, side)`.
+fn contact_rows(
     net: &Network,
-    regions: &Regions,
-    flow: &ResolvedFlow,
-    network: &NetworkPressures,
     axis: Axis,
-    model: &ConductanceModel,
+    g: impl Fn(&FaceContact) -> f64,
+    direct_p: &[f64],
+    through: &[[f64; 2]],
+    face: impl Fn(usize, usize) -> f64,
+    network: &NetworkPressures,
 ) -> Vec<ConduitCheck> {
-    let direct_p = &flow.pore_pressure;
-    let dims = regions.grid.dims();
-    let (a, last) = (axis.xyz_index(), dims.extent(axis) - 1);
-    // Σ u_axis, Σ p and the count over each pore's voxels in the inlet and the outlet layer.
-    let mut through = vec![[0.0f64; 2]; net.pores.len()];
-    let mut face_p = vec![[(0.0f64, 0usize); 2]; net.pores.len()];
-    for (i, &r) in regions.grid.as_slice().iter().enumerate() {
-        if r == 0 {
-            continue;
-        }
-        let (z, y, x) = dims.coords(i);
-        let s = [x, y, z][a];
-        if s == 0 || s == last {
-            let (p, side) = (r as usize - 1, (s == last) as usize);
-            through[p][side] += flow.velocity[i][a] as f64;
-            face_p[p][side].0 += flow.pressure[i] as f64;
-            face_p[p][side].1 += 1;
-        }
-    }
     net.contacts
         .iter()
         .filter(|c| c.face.axis == axis)
@@ -204,20 +270,34 @@ pub fn check_face_contacts(
             // Along the mean flow: face → pore at the inlet, pore → face at the outlet.
             let along = |face: f64, pore: f64| if c.face.high { pore - face } else { face - pore };
             let conduit = Conduit::Face { pore: c.pore, outlet: c.face.high };
-            let g = contact_conductance(net, c, model, Transport::Hydraulic);
             let ratio = size_ratio(c.area, net.pores.mean_section(p, axis));
-            let (sum, n) = face_p[p][side];
-            let face = sum / n.max(1) as f64;
             Some(ConduitCheck::new(
                 conduit,
                 ratio,
-                g,
+                g(c),
                 along(network.faces[side], pn),
                 through[p][side],
-                along(face, direct_p[p]),
+                along(face(p, side), direct_p[p]),
             ))
         })
         .collect()
+}
+
+/// Calls `f(voxel, pore, side)` for every pore voxel in the inlet (side 0) or outlet (1)
+/// layer normal to `axis`.
+fn for_face_layers(regions: &Regions, axis: Axis, mut f: impl FnMut(usize, usize, usize)) {
+    let dims = regions.grid.dims();
+    let (a, last) = (axis.xyz_index(), dims.extent(axis) - 1);
+    for (i, &r) in regions.grid.as_slice().iter().enumerate() {
+        if r == 0 {
+            continue;
+        }
+        let (z, y, x) = dims.coords(i);
+        let s = [x, y, z][a];
+        if s == 0 || s == last {
+            f(i, r as usize - 1, (s == last) as usize);
+        }
+    }
 }
 
 /// √(A / A_p), with A_p at least A.
@@ -238,8 +318,9 @@ fn mean_per_region(regions: &Grid<u32>, values: &[f32], count: usize) -> Vec<f64
     sum.iter().zip(&n).map(|(s, &n)| if n > 0 { s / n as f64 } else { 0.0 }).collect()
 }
 
-/// Flux of `velocity` through each throat's interface faces, from its first pore to its second.
-fn interface_flux(net: &Network, regions: &Grid<u32>, velocity: &[[f32; 3]]) -> Vec<f64> {
+/// Flux through each throat's interface faces, from its first pore to its second:
+/// `face(i, j, axis)` is the flux from voxel i to its neighbour j = i + 1 along `axis`.
+fn interface_flux(net: &Network, regions: &Grid<u32>, face: impl Fn(usize, usize, usize) -> f64) -> Vec<f64> {
     let index: HashMap<[u32; 2], usize> =
         net.throats.conns.iter().enumerate().map(|(i, &[a, b])| ([a.min(b), a.max(b)], i)).collect();
     let dims = regions.dims();
@@ -263,7 +344,7 @@ fn interface_flux(net: &Network, regions: &Grid<u32>, velocity: &[[f32; 3]]) -> 
             }
             let (a, b) = (r[i] - 1, r[j] - 1);
             let Some(&t) = index.get(&[a.min(b), a.max(b)]) else { continue };
-            let q = 0.5 * (velocity[i][d] as f64 + velocity[j][d] as f64);
+            let q = face(i, j, d);
             // Positive from voxel i's pore to voxel j's; the throat counts from conns[t][0].
             flux[t] += if net.throats.conns[t][0] == a { q } else { -q };
         }
@@ -327,6 +408,39 @@ mod tests {
         // A field that varies within a voxel is averaged over its 27 nodes.
         let ramp: Vec<[f32; 1]> = (0..fine.dims().len()).map(|j| [(j % 12 % 3) as f32]).collect();
         assert!(coarsened(image, 3, 1.0, |j| ramp[j]).iter().all(|v| v[0] == 1.0));
+    }
+
+    #[test]
+    fn the_electrical_check_is_exact_on_a_channel_cut_into_pores() {
+        // A 3 × 4 duct along x, 20 long, cut into two pores at x = 10: the network's conduits
+        // are exact there (length over section), and so is the direct voxel solve, whose
+        // potential falls linearly, 1/20 per voxel: each pore's mean sits at its centroid.
+        let d = Dims::new(6, 5, 20).unwrap();
+        let duct = |z: usize, y: usize| (1..5).contains(&z) && (1..4).contains(&y);
+        let grid = Grid::from_fn(d, |z, y, x| if !duct(z, y) { 0 } else { 1 + (x >= 10) as u32 });
+        let regions = Regions { grid, count: 2 };
+        let mask = Grid::from_fn(d, |z, y, _| duct(z, y));
+        let dt = crate::distance_transform::distance_transform(&mask);
+        let net = crate::extract::extract(&mask, &dt, &regions);
+        let params = crate::permeability::FlowParams {
+            voxel_size_m: 1e-6,
+            viscosity_pa_s: 1e-3,
+            model: ConductanceModel::default(),
+            solve: Default::default(),
+        };
+        let r = crate::permeability::permeability(&net, Axis::X, &params).unwrap();
+        let direct = crate::voxel_conduction::solve(&mask, Axis::X).unwrap();
+        let network = NetworkPressures { pores: &r.pore_potential, faces: [1.0, 0.0] };
+        let rows = check_electrical(&net, &regions, &direct, &network, &params.model);
+        // One throat and two face contacts: 12 / 10 between the centroids, 12 / 5 to each face.
+        assert_eq!(rows.len(), 3);
+        for c in &rows {
+            let exact = if matches!(c.conduit, Conduit::Throat { .. }) { 1.2 } else { 2.4 };
+            assert!((c.network_g / exact - 1.0).abs() < 1e-12, "{c:?}");
+            assert!((c.direct_g.unwrap() / exact - 1.0).abs() < 1e-9, "{c:?}");
+            assert!((c.direct_q - 0.6).abs() < 1e-9 && (c.network_q - 0.6).abs() < 1e-9, "{c:?}");
+        }
+        assert!((direct.formation_factor / r.formation_factor.unwrap() - 1.0).abs() < 1e-9);
     }
 
     fn check(size_ratio: f64, network_g: f64, direct_q: f64, direct_dp: f64) -> ConduitCheck {

@@ -32,4 +32,5 @@ pub mod solve;
 pub mod transport;
 pub mod trim;
 pub mod validity;
+pub mod voxel_conduction;
 pub mod watershed;

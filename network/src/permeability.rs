@@ -79,6 +79,10 @@ pub struct AxisResult {
     /// a non-percolating axis); not part of the JSON report.
     #[serde(skip)]
     pub pore_pressure_pa: Vec<Option<f64>>,
+    /// Potential of every pore in the electrical solve for a unit drop (1 at the inlet face,
+    /// 0 at the outlet), `None` as for `pore_pressure_pa`; not part of the JSON report.
+    #[serde(skip)]
+    pub pore_potential: Vec<Option<f64>>,
 }
 
 /// Solves flow along `axis`. A non-percolating axis is a result (k = 0, reason), not an error.
@@ -113,6 +117,7 @@ pub fn permeability(net: &Network, axis: Axis, params: &FlowParams) -> Result<Ax
         solver: SolveMethod::None,
         trimmed,
         pore_pressure_pa: Vec::new(),
+        pore_potential: Vec::new(),
     };
     if out.trimmed.pores_kept == 0 {
         out.reason = Some(if net.pores.is_empty() {
@@ -167,7 +172,9 @@ pub fn permeability(net: &Network, axis: Axis, params: &FlowParams) -> Result<Ax
     out.flux_balance = flow.flux_balance;
     out.formation_factor = Some(others / (elec.q * n_axis));
     out.solver = flow.method;
-    out.pore_pressure_pa = id.iter().map(|&i| (i != u32::MAX).then(|| flow.pressure[i as usize])).collect();
+    let per_pore = |x: &[f64]| id.iter().map(|&i| (i != u32::MAX).then(|| x[i as usize])).collect();
+    out.pore_pressure_pa = per_pore(&flow.pressure);
+    out.pore_potential = per_pore(&elec.pressure);
     out.inlet_pores =
         net.contacts.iter().filter(|c| c.face.axis == axis && !c.face.high && keep[c.pore as usize]).count();
     out.outlet_pores =

@@ -6,14 +6,19 @@ use super::format::write_json;
 use super::progress::Spinner;
 use super::Global;
 use crate::export::{csv, network_vtk, statoil};
-use crate::report::network::{ImageSummary, NetworkReport, NetworkSummary, NetworkTiming, BOUNDARY};
+use crate::report::network::{ElectricalCheck, ImageSummary, NetworkReport, NetworkSummary, NetworkTiming, BOUNDARY};
 use crate::report::plots::histogram_png;
 use anyhow::Context;
 use poresph_network::conductance::{floor_capped, open_conduits, ConductanceModel, SeedAlpha};
-use poresph_network::permeability::{permeability, FlowParams};
-use poresph_network::pipeline::{extract_network, LayerResistances};
+use poresph_network::direct_check::{check_electrical, summarise, NetworkPressures};
+use poresph_network::extract::Network;
+use poresph_network::grid::Grid;
+use poresph_network::permeability::{permeability, AxisResult, FlowParams};
+use poresph_network::pipeline::{extract_network_and_regions, LayerResistances};
 use poresph_network::solve::SolveParams;
 use poresph_network::validity::caveats;
+use poresph_network::voxel_conduction;
+use poresph_network::watershed::Regions;
 use poresph_network::watershed::WatershedParams;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -44,6 +49,11 @@ pub struct Args {
     /// Write a Markdown report (with PNG histograms next to it).
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Check every conduit's electrical conductance against a direct solve of the image's
+    /// voxels (current per throat and face contact over the pores' mean potentials); writes
+    /// PREFIX_<axis>_electrical.csv and summarises by size ratio.
+    #[arg(long, value_name = "PREFIX")]
+    pub electrical_check: Option<PathBuf>,
 }
 
 /// Runs `poresph network`.
@@ -66,8 +76,8 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         LayerResistances::Add => "labels, distance transform, watershed, extraction, layer resistances",
         LayerResistances::Skip => "labels, distance transform, watershed, extraction",
     });
-    let ex =
-        extract_network(&mask, &WatershedParams::default(), layers).with_context(|| format!("{}", path.display()))?;
+    let (ex, regions) = extract_network_and_regions(&mask, &WatershedParams::default(), layers)
+        .with_context(|| format!("{}", path.display()))?;
     timing.stages = ex.timing_s;
     let net = &ex.network;
     if let ConductanceModel::Seed { alpha: SeedAlpha::Table(table) } = &model {
@@ -97,6 +107,15 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         trimmed.insert(axis, r.trimmed.clone());
         perm.insert(axis, r);
     }
+    let mut electrical_checks = BTreeMap::new();
+    if let Some(prefix) = &args.electrical_check {
+        for (&axis, r) in perm.iter().filter(|(_, r)| r.percolating) {
+            progress.stage(format!("electrical check along {axis}: direct voxel solve"));
+            let e = electrical_check(&mask, &regions, net, r, &model, h, prefix)
+                .with_context(|| format!("{}: electrical check along {axis}", path.display()))?;
+            electrical_checks.insert(axis, e);
+        }
+    }
     let d = mask.dims();
     let porosity = mask.fraction_true();
     let report = NetworkReport {
@@ -121,6 +140,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         permeability: perm,
         caveats: caveats(porosity, &net.throats.area),
         timing_s: timing,
+        electrical_check: electrical_checks,
     };
 
     progress.stage("writing outputs");
@@ -138,12 +158,37 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn write_outputs(
-    args: &Args,
-    report: &NetworkReport,
-    net: &poresph_network::extract::Network,
+/// The network's electrical conduits on `r`'s axis against a direct solve of `mask`'s voxels:
+/// the CSV PREFIX_<axis>_electrical.csv and the summary.
+fn electrical_check(
+    mask: &Grid<bool>,
+    regions: &Regions,
+    net: &Network,
+    r: &AxisResult,
+    model: &ConductanceModel,
     h: f64,
-) -> anyhow::Result<()> {
+    prefix: &Path,
+) -> anyhow::Result<ElectricalCheck> {
+    let direct = voxel_conduction::solve(mask, r.axis)?;
+    let pores = NetworkPressures { pores: &r.pore_potential, faces: [1.0, 0.0] };
+    let rows = check_electrical(net, regions, &direct, &pores, model);
+    let d = mask.dims();
+    let network_f = r.formation_factor.unwrap_or(f64::INFINITY);
+    // The network's current for the unit drop, voxel units: A / (F L).
+    let section = (d.len() / d.extent(r.axis)) as f64;
+    let network_current = section / (network_f * d.extent(r.axis) as f64);
+    let p = csv::with_suffix(prefix, &format!("_{}_electrical.csv", r.axis));
+    csv::write_electrical_check(&p, &rows, h, [network_current, direct.current])
+        .with_context(|| format!("writing {}", p.display()))?;
+    Ok(ElectricalCheck {
+        direct_formation_factor: direct.formation_factor,
+        network_formation_factor: network_f,
+        conduits: rows.len(),
+        classes: summarise(&rows),
+    })
+}
+
+fn write_outputs(args: &Args, report: &NetworkReport, net: &Network, h: f64) -> anyhow::Result<()> {
     if let Some(p) = &args.vtk {
         network_vtk::network_polydata(net, h).write(p).with_context(|| format!("writing {}", p.display()))?;
     }

@@ -1,5 +1,6 @@
 //! Pore and throat tables as CSV (SI units, one header line naming each column's unit).
 
+use poresph_network::direct_check::{Conduit, ConduitCheck};
 use poresph_network::extract::Network;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -66,4 +67,34 @@ pub fn with_suffix(prefix: &Path, suffix: &str) -> PathBuf {
     let mut s = prefix.as_os_str().to_owned();
     s.push(suffix);
     PathBuf::from(s)
+}
+
+/// Writes the electrical conduit check `rows` (voxel units, unit fluid conductivity) as CSV:
+/// conductances in m (× the voxel edge `h`), potential differences for the unit drop, and each
+/// conduit's current as a fraction of the total through the image, the network's
+/// `totals[0]` and the direct solve's `totals[1]` (voxel units).
+pub fn write_electrical_check(path: &Path, rows: &[ConduitCheck], h: f64, totals: [f64; 2]) -> io::Result<()> {
+    let mut w = io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(w, "conduit,throat,pore1,pore2,size_ratio,network_g_m,direct_g_m,network_dphi,direct_dphi,network_current_fraction,direct_current_fraction")?;
+    for c in rows {
+        let (kind, throat, p1, p2) = match c.conduit {
+            Conduit::Throat { throat, pores } => {
+                ("throat", throat.to_string(), pores[0].to_string(), pores[1].to_string())
+            }
+            Conduit::Face { pore, outlet: false } => ("inlet", String::new(), String::new(), pore.to_string()),
+            Conduit::Face { pore, outlet: true } => ("outlet", String::new(), pore.to_string(), String::new()),
+        };
+        let direct = c.direct_g.map(|g| format!("{:.6e}", g * h)).unwrap_or_default();
+        writeln!(
+            w,
+            "{kind},{throat},{p1},{p2},{:.6},{:.6e},{direct},{:.6e},{:.6e},{:.6e},{:.6e}",
+            c.size_ratio,
+            c.network_g * h,
+            c.network_dp,
+            c.direct_dp,
+            c.network_q / totals[0],
+            c.direct_q / totals[1]
+        )?;
+    }
+    w.flush()
 }

@@ -2,6 +2,7 @@
 //! Every permeability comes with the voxel size, L and A it was computed with, so a unit
 //! mistake is visible on the page.
 
+use poresph_network::direct_check::SizeClass;
 use poresph_network::grid::Axis;
 use poresph_network::permeability::AxisResult;
 use poresph_network::pipeline::StageTimings;
@@ -102,6 +103,25 @@ pub struct NetworkReport {
     pub caveats: Vec<String>,
     /// Wall time per stage (s).
     pub timing_s: NetworkTiming,
+    /// The conduit-by-conduit electrical check against a direct voxel solve, per axis, when
+    /// asked for (`--electrical-check`).
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub electrical_check: BTreeMap<Axis, ElectricalCheck>,
+}
+
+/// The network's electrical conduction against a direct solve of the image's voxels on one
+/// axis ([`poresph_network::direct_check::check_electrical`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct ElectricalCheck {
+    /// Formation factor of the direct voxel solve.
+    pub direct_formation_factor: f64,
+    /// The network's formation factor on the same axis.
+    pub network_formation_factor: f64,
+    /// Conduits compared (throats and face contacts with both ends kept).
+    pub conduits: usize,
+    /// Per class of size ratio and for all (the last entry): the current-weighted geometric
+    /// mean of network / direct conductance.
+    pub classes: Vec<SizeClass>,
 }
 
 /// Boundary convention, as echoed in every report.
@@ -166,6 +186,30 @@ impl NetworkReport {
                     r.reason.map(|r| r.to_string()).unwrap_or_default()
                 );
             }
+        }
+        for (axis, e) in &self.electrical_check {
+            let _ = write!(
+                s,
+                "electrical check {axis}: formation factor {:.3} against the direct voxel solve's {:.3} ({:.3}); \
+                 network / direct conductance over {} conduits (current-weighted geometric mean)",
+                e.network_formation_factor,
+                e.direct_formation_factor,
+                e.network_formation_factor / e.direct_formation_factor,
+                e.conduits
+            );
+            for c in &e.classes {
+                let _ = write!(
+                    s,
+                    "{} size ratio {:.1}-{:.1}: {:.3} ({} conduits, {:.0} % of the current)",
+                    if c.size_ratio == [0.0, 1.0] { "; all," } else { ";" },
+                    c.size_ratio[0],
+                    c.size_ratio[1],
+                    c.conductance_ratio,
+                    c.conduits,
+                    100.0 * c.flow_share
+                );
+            }
+            let _ = writeln!(s);
         }
         for c in &self.caveats {
             let _ = writeln!(s, "caveat: {c}");
