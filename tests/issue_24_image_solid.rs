@@ -6,10 +6,11 @@
 //! and `auto` keeps it rigid with no solid arrays; a clay aggregate (E = 10 MPa) strains 1e-5
 //! and `auto` makes it elastic: the frame is clamped behind its skin, the grain floats, and
 //! the run stays stable. Forcing elastic on the quartz sub-cycles some 750 solid steps per
-//! fluid step and stays stable.
+//! fluid step and stays stable. With `permeability_check` the run re-measures k against the solid
+//! frozen at its reference positions (the rigid scene's k) and at its final ones.
 
 use poresph::hybrid::solid::SolidParams;
-use poresph::hybrid::{run_image, ImageRunParams};
+use poresph::hybrid::{run_image, ImageRunParams, WallModel};
 use poresph_network::grid::{Dims, Grid};
 use poresph_sph::solid::{ChoiceReason, ElasticMaterial, ModelRequest, PressureBasis, SolidModel};
 use std::sync::Arc;
@@ -29,7 +30,7 @@ fn params(request: ModelRequest, material: ElasticMaterial, density: f64, steps:
     ImageRunParams {
         pressure_drop: Some(100.0),
         max_steps: steps,
-        solid: SolidParams { request, material, density, density_field: None },
+        solid: SolidParams { request, material, density, ..SolidParams::default() },
         ..ImageRunParams::default()
     }
 }
@@ -121,4 +122,33 @@ fn forcing_elastic_on_quartz_sub_cycles_stably() {
     assert!(n > 500 && (n as f64 / expected as f64 - 1.0).abs() < 0.02, "{n} sub-steps, expected {expected}");
     // Under 100 Pa a quartz skeleton moves by ~Δp/E × size = 1e-15 m: far below 1e-3 voxel.
     assert!(e.max_displacement_m.is_finite() && e.max_displacement_m < 1e-3 * H);
+}
+
+#[test]
+fn permeability_check_freezes_the_solid_at_its_reference_and_final_positions() {
+    // Adami walls throughout: the elastic solid's particles are Adami walls in the coupled
+    // run, so the frozen runs and the rigid run compare like with like.
+    let pore = duct_with_grain();
+    let clay = ElasticMaterial::new(10e6, 0.3).unwrap();
+    let steps = 60;
+    let mut p = params(ModelRequest::Elastic, clay, 2000.0, steps);
+    p.walls = WallModel::Adami;
+    p.solid.permeability_check = true;
+    let out = run_image(&pore, H, &p, &mut |_| {}).unwrap();
+    let e = out.report.solid.elastic.as_ref().expect("elastic report");
+    let c = e.permeability_change.expect("the check was asked for");
+    assert_eq!(c.coupled_m2, out.report.permeability.m2);
+    // Frozen at its reference positions the solid is the rigid scene's wall: the same k as the
+    // rigid Adami run to round-off (the walls are the same particles in another order, plus
+    // the clamp layer one node beyond the fluid's kernel reach, which no fluid particle sees).
+    let mut rigid = params(ModelRequest::Rigid, clay, 2000.0, steps);
+    rigid.walls = WallModel::Adami;
+    let k_rigid = run_image(&pore, H, &rigid, &mut |_| {}).unwrap().report.permeability.m2;
+    assert!((c.reference_m2 / k_rigid - 1.0).abs() < 1e-8, "{} against {k_rigid} m²", c.reference_m2);
+    // A wall displacement u changes a gap w by at most 2u and a slit's k ∝ w² by at most
+    // 6 u / w (w = the duct's 4 voxels); the frozen change must lie within that.
+    let bound = 6.0 * e.max_displacement_m / (4.0 * H);
+    assert!(c.dk_over_k.abs() <= bound, "Δk/k {:e} beyond {bound:e}", c.dk_over_k);
+    assert!(c.deformed_m2 != c.reference_m2, "the final positions differ from the reference");
+    assert!(c.uncertainty.is_finite() && c.resolved == (c.dk_over_k.abs() > c.uncertainty));
 }

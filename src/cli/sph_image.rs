@@ -63,6 +63,11 @@ pub struct Args {
     /// Grain density (kg/m³) [default: quartz, 2650].
     #[arg(long, value_name = "KG_PER_M3", conflicts_with = "grey")]
     pub grain_density: Option<f64>,
+    /// With an elastic solid: measure the change of k with its deformation, by two more fluid
+    /// runs of the same steps against the solid frozen at its reference and at its final
+    /// positions (Δk/k and its resolution in the report).
+    #[arg(long)]
+    pub permeability_check: bool,
     /// Grey volume of the same scan (same dims as IMAGE, read with its sidecar): grain
     /// densities per voxel through --density-calibration.
     #[arg(long, value_name = "PATH", requires = "density_calibration")]
@@ -117,7 +122,13 @@ fn solid_params(args: &Args) -> anyhow::Result<SolidParams> {
     .context("--grain-modulus / --grain-poisson")?;
     let density = args.grain_density.unwrap_or(d.density);
     anyhow::ensure!(density.is_finite() && density > 0.0, "--grain-density must be a finite number > 0, got {density}");
-    Ok(SolidParams { request: args.solid.into(), material, density, density_field: None })
+    Ok(SolidParams {
+        request: args.solid.into(),
+        material,
+        density,
+        density_field: None,
+        permeability_check: args.permeability_check,
+    })
 }
 
 /// Runs `poresph sph image`.
@@ -322,7 +333,7 @@ fn print_flow(r: &Report, o: &ImageRun) {
         o.sound_speed_m_per_s,
         o.max_density_deviation
     );
-    print_solid(&o.solid);
+    print_solid(&o.solid, o.steady);
     println!(
         "  wall time {:.2} s (+ {:.2} s set-up), {:.3e} particle-steps/s",
         o.wall_s, o.setup_s, o.particle_steps_per_s
@@ -370,7 +381,7 @@ fn print_flow(r: &Report, o: &ImageRun) {
     }
 }
 
-fn print_solid(s: &crate::hybrid::solid::SolidRun) {
+fn print_solid(s: &crate::hybrid::solid::SolidRun, steady: bool) {
     println!("  {}", s.choice.explain());
     let [lo, mean, hi] = s.density_kg_per_m3;
     println!(
@@ -396,11 +407,24 @@ fn print_solid(s: &crate::hybrid::solid::SolidRun) {
             e.substeps_per_fluid_step
         );
         let stress = match (e.mean_effective_stress_pa, e.effective_stress_spread_pa) {
-            (Some(m), Some(s)) => {
-                format!("{m:.4e} Pa (± {s:.2e} Pa over {} samples of the second half)", e.effective_stress_samples)
-            }
+            (Some(m), Some(s)) => format!(
+                "{m:.4e} Pa (± {s:.2e} Pa over {} samples of the second half{})",
+                e.effective_stress_samples,
+                if steady { "" } else { "; the run is not steady: a start-up value, not the static σ'" }
+            ),
             _ => "- (no wetted grain)".into(),
         };
         println!("  grains: largest displacement {:.4e} m, mean effective stress {stress}", e.max_displacement_m);
+        if let Some(c) = &e.permeability_change {
+            println!(
+                "  k with deformation: {:.4e} m² against the solid frozen at its reference, {:.4e} m² at its final positions: Δk/k {:+.2e} ± {:.2e} ({}; coupled run {:+.2e})",
+                c.reference_m2,
+                c.deformed_m2,
+                c.dk_over_k,
+                c.uncertainty,
+                if c.resolved { "resolved" } else { "not resolved" },
+                c.coupled_dk_over_k
+            );
+        }
     }
 }

@@ -6,12 +6,14 @@
 //! (body force, peak velocity and lengths chosen from it) → [`scene`] (particles on a K³
 //! sub-lattice per voxel, mirror-periodic along the flow, symmetry planes laterally) →
 //! [`initial_field`] (the network's flow mapped onto the particles) → [`solid`] (rigid, or an
-//! elastic solid coupled to the fluid, chosen from the expected strain) → the solver →
+//! elastic solid coupled to the fluid, chosen from the expected strain) → the solver
+//! ([`deformation_k`]: with an elastic solid, optionally k re-measured against it frozen) →
 //! [`voxel_field`] (the particles' steady flow on the voxels) → [`throat_check`] (throat by
 //! throat against the network) and [`advisor`] (is K enough for the throats that carry the flow).
 
 pub mod advisor;
 pub mod crop;
+pub mod deformation_k;
 pub mod driving;
 pub mod fluid;
 pub mod initial_field;

@@ -3,6 +3,7 @@
 //! run's permeability, its throat-by-throat check and the resolution advice.
 
 use super::advisor::{advise, Advice};
+use super::deformation_k::FrozenRuns;
 use super::driving::{choose, Driving};
 use super::fluid::{select_fluid, DeadEnds, FluidCounts};
 use super::initial_field::{FaceFluxes, FieldError};
@@ -19,6 +20,7 @@ use poresph_network::permeability::millidarcy;
 use poresph_sph::scene::bench::process_cpu_seconds;
 use poresph_sph::scene::SeedError;
 use poresph_sph::solid::SolidModel;
+use poresph_sph::wall_surface::WallSurface;
 use poresph_sph::{SimConfig, Simulation, SoundSpeed, SphError, SteadyRule, StepStats, StopRule, WallParticles};
 use serde::Serialize;
 use std::ops::ControlFlow;
@@ -368,9 +370,22 @@ pub fn run_image(
         mirror: scene.mirror_particles(),
         spacing_m: scene.spacing(),
     };
+    let surface: Option<std::sync::Arc<dyn WallSurface<3>>> =
+        (params.walls == WallModel::Morris).then(|| std::sync::Arc::new(scene.surface()) as _);
+    let mut frozen = None;
     let (mut sim, counts) = if choice.model == SolidModel::Elastic {
         progress(Progress::Stage("elastic solid: grains, clamps and reference bonds"));
         let elastic = elastic_setup(&scene, &params.solid, driving.gradient_pa_per_m, length)?;
+        if params.solid.permeability_check {
+            frozen = Some(FrozenRuns {
+                config: config.clone(),
+                positions: scene.seeding.fluid.clone(),
+                velocities: velocities.clone(),
+                fixed_walls: elastic.fixed_walls.clone(),
+                setup: elastic.setup.clone(),
+                surface: surface.clone(),
+            });
+        }
         let sim = Simulation::<3>::with_solid(
             config,
             scene.seeding.fluid.clone(),
@@ -383,8 +398,8 @@ pub fn run_image(
     } else {
         (Simulation::<3>::with_velocities(config, scene.seeding.fluid.clone(), velocities, walls)?, None)
     };
-    if params.walls == WallModel::Morris {
-        sim = sim.with_wall_surface(std::sync::Arc::new(scene.surface()));
+    if let Some(surface) = &surface {
+        sim = sim.with_wall_surface(surface.clone());
     }
     let dt = sim.time_step_limits().dt();
     let setup_s = setup.elapsed().as_secs_f64();
@@ -424,6 +439,13 @@ pub fn run_image(
     let wall_s = clock.elapsed().as_secs_f64();
     let cpu_s = cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a);
     let k = summary.permeability.unwrap_or(0.0);
+    let permeability_change = match (&frozen, sim.solid()) {
+        (Some(f), Some(solid)) => {
+            progress(Progress::Stage("k against the solid frozen at its reference and deformed positions"));
+            Some(f.measure(k, solid.positions(), stop)?)
+        }
+        _ => None,
+    };
     progress(Progress::Stage("checking against the network, throat by throat"));
     let voxel_field = sampler.field(params.viscosity);
     let throats = voxel_field.as_ref().map(|(v, p)| check(&network, axis, v, p));
@@ -457,7 +479,7 @@ pub fn run_image(
         network_difference: k / network.k_m2() - 1.0,
         throats,
         advice,
-        solid: SolidRun::new(choice, &params.solid, pore, counts, &sim, &stress),
+        solid: SolidRun::new(choice, &params.solid, pore, counts, &sim, &stress, permeability_change),
     };
     Ok(ImageRunOutput { report, simulation: sim, voxel_field })
 }

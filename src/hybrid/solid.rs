@@ -16,6 +16,7 @@
 //!   of the slowest longitudinal mode a body of the sample's length could have, so every mode
 //!   decays at least at the rate π c_p /(2L), far faster than the flow settles.
 
+use super::deformation_k::PermeabilityChange;
 use super::scene::ImageScene;
 use poresph_network::grid::Grid;
 use poresph_sph::scene::{seed_solid, PoreSpace, SeedError, SolidCounts};
@@ -40,11 +41,20 @@ pub struct SolidParams {
     /// Density of every voxel of the crop (kg/m³, the crop's dims), from the CT intensity →
     /// density calibration; `None`: `density` everywhere.
     pub density_field: Option<Arc<Grid<f64>>>,
+    /// With an elastic solid, measure the change of k with its deformation: two more fluid
+    /// runs against the solid frozen ([`super::deformation_k`]). Default false.
+    pub permeability_check: bool,
 }
 
 impl Default for SolidParams {
     fn default() -> Self {
-        SolidParams { request: ModelRequest::Auto, material: QUARTZ, density: QUARTZ_DENSITY, density_field: None }
+        SolidParams {
+            request: ModelRequest::Auto,
+            material: QUARTZ,
+            density: QUARTZ_DENSITY,
+            density_field: None,
+            permeability_check: false,
+        }
     }
 }
 
@@ -158,13 +168,21 @@ pub struct ElasticRun {
     pub max_displacement_m: f64,
     /// Volume-weighted mean of the grains' effective mean stress σ' = σ_m − p over the wetted
     /// grains (Pa, compression positive), averaged over the run's second half
-    /// ([`StressSamples`]); `None` when no grain is wetted.
+    /// ([`StressSamples`]); the static σ' only when the run is steady (before, the fluid's
+    /// start-up transient moves the pore pressure and σ' with it); `None` when no grain is
+    /// wetted.
     pub mean_effective_stress_pa: Option<f64>,
     /// Standard deviation of that mean over its samples (Pa): what the solid's and the fluid's
     /// oscillations about the static state leave in one sample.
     pub effective_stress_spread_pa: Option<f64>,
     /// Samples in the second half.
     pub effective_stress_samples: usize,
+    /// Every sample of the run: (time (s), mean σ' (Pa)); the second half's mean is only the
+    /// static σ' when these oscillate about it over several periods.
+    pub effective_stress_series: Vec<[f64; 2]>,
+    /// The change of k with the deformation against the solid frozen, with its resolution
+    /// ([`super::deformation_k`]); `None` unless asked for.
+    pub permeability_change: Option<PermeabilityChange>,
     /// Per grain at the end of the run: displacement, fluid force, mean stress, pore pressure,
     /// effective stress ([`poresph_sph::solid::grains`]).
     pub grains: Vec<GrainReport>,
@@ -211,7 +229,7 @@ impl StressSamples {
 
 impl SolidRun {
     /// The report of `choice` for `params` on `pore`, with the elastic solid of `sim` and the
-    /// effective stress from `stress` when there is one.
+    /// effective stress from `stress` and the change of k `permeability_change` when there are.
     pub fn new(
         choice: ModelChoice,
         params: &SolidParams,
@@ -219,9 +237,11 @@ impl SolidRun {
         counts: Option<SolidCounts>,
         sim: &Simulation<3>,
         stress: &StressSamples,
+        permeability_change: Option<PermeabilityChange>,
     ) -> Self {
+        let samples = stress;
         let elastic = sim.solid().zip(sim.grain_report()).zip(counts).map(|((s, grains), counts)| {
-            let stress = stress.second_half(sim.time());
+            let stress = samples.second_half(sim.time());
             ElasticRun {
                 counts,
                 wave_speed_m_per_s: s.wave_speed(),
@@ -232,6 +252,8 @@ impl SolidRun {
                 mean_effective_stress_pa: stress.map(|(m, _, _)| m),
                 effective_stress_spread_pa: stress.map(|(_, s, _)| s),
                 effective_stress_samples: stress.map_or(0, |(_, _, n)| n),
+                effective_stress_series: samples.samples.iter().map(|&(t, s)| [t, s]).collect(),
+                permeability_change,
                 grains,
             }
         });

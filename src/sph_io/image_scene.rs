@@ -82,6 +82,7 @@ struct Solid {
     density: f64,
     grey: Option<PathBuf>,
     calibration: Option<[f64; 4]>,
+    permeability_check: bool,
 }
 
 impl Default for Solid {
@@ -94,6 +95,7 @@ impl Default for Solid {
             density: d.density,
             grey: None,
             calibration: None,
+            permeability_check: d.permeability_check,
         }
     }
 }
@@ -197,6 +199,7 @@ pub fn parse_image_scene(text: &str, origin: &Path) -> Result<ImageScene, SceneF
         material,
         density: positive("solid.density", file.solid.density)?,
         density_field: None,
+        permeability_check: file.solid.permeability_check,
     };
     let grey = match (&file.solid.grey, file.solid.calibration) {
         (Some(g), Some([ip, rp, im, rm])) => Some(GreyDensity {
@@ -280,7 +283,8 @@ seed = "rest"
         let s = parse_image_scene(SCENE, Path::new("a.toml")).unwrap();
         assert_eq!(s.params.solid, SolidParams::default());
         let soft = format!(
-            "{SCENE}[solid]\nmaterial = \"elastic\"\nyoungs_modulus = 1e7\npoisson_ratio = 0.3\ndensity = 2000.0\n"
+            "{SCENE}[solid]\nmaterial = \"elastic\"\nyoungs_modulus = 1e7\npoisson_ratio = 0.3\ndensity = 2000.0\n\
+             permeability_check = true\n"
         );
         let p = parse_image_scene(&soft, Path::new("a.toml")).unwrap().params;
         assert_eq!(p.solid.request, ModelRequest::Elastic);
@@ -288,5 +292,6 @@ seed = "rest"
             (p.solid.material.youngs_modulus, p.solid.material.poisson_ratio, p.solid.density),
             (1e7, 0.3, 2000.0)
         );
+        assert!(p.solid.permeability_check);
     }
 }
