@@ -91,7 +91,8 @@ fn hourglass_throat_carries_the_whole_flow_in_both_models() {
     assert_eq!((t["compared"].as_u64(), t["face_contacts"].as_u64()), (Some(1), Some(2)));
     assert_eq!(t["without_resolved_conductance"], 0);
     // The direct field's pores balance: all the flow enters, passes the throat and leaves
-    // (interface fluxes from voxel-mean velocities: 0.5 %).
+    // (flows between regions in weak form: 0.5 % allows for the unconverged remainder and the
+    // f32 field).
     assert!(t["mass_balance"]["max_imbalance"].as_f64().unwrap() < 5e-3, "{t}");
 
     let table = std::fs::read_to_string(dir.path().join("cmp_x_lbm_throats.csv")).unwrap();
@@ -103,9 +104,8 @@ fn hourglass_throat_carries_the_whole_flow_in_both_models() {
     let value = |row: &[&str], name: &str| -> f64 { row[column(header, name)].parse().unwrap() };
     // All the flow passes the throat and each face contact. In the network that is its mass
     // balance (round-off, then the CSV's 7 significant digits: 1e-6). In the direct solve the
-    // interface flux (mean of the two voxels' velocities on each face) and the face layer's flux
-    // equal the flux through any cross-section at steady state; 0.5 % allows for the unconverged
-    // remainder (tolerance 1e-5 on k) and the f32 field.
+    // weak-form flow between two regions equals the flux through any cross-section at steady
+    // state; 0.5 % allows for the unconverged remainder (tolerance 1e-5 on k) and the f32 field.
     for row in &rows {
         assert!((value(row, "network_flow_fraction") - 1.0).abs() < 1e-6, "{table}");
         assert!((value(row, "direct_flow_fraction") - 1.0).abs() < 5e-3, "{table}");

@@ -9,13 +9,14 @@
 //! those of [`conductance`](crate::conductance).
 //!
 //! Definitions, as in pore-network-versus-direct-simulation studies: the flow through a throat
-//! is the flux of the resolved velocity through the voxel faces of its interface (the face
-//! value is the mean of the two voxels'), from its first pore to its second; a pore's pressure
-//! is the mean of the resolved pressure over the pore's region. A face contact (the boundary
-//! conduit from a pore to an inlet or outlet face) carries the flux of the resolved velocity
-//! through the pore's voxels in the face layer, driven by the difference between the face's
-//! pressure and the pore's; both are counted along the mean flow (face → pore at the inlet,
-//! pore → face at the outlet). A conduit whose resolved flow runs against its pressure
+//! is the resolved flow from its first pore's region into its second's; a pore's pressure is
+//! the mean of the resolved pressure over the pore's region. A face contact (the boundary
+//! conduit from a pore to an inlet or outlet face) carries the resolved flow between the pore
+//! and the region beyond the face, driven by the difference between the face's pressure (the
+//! mean over the pore's voxels in the face layer) and the pore's; both are counted along the
+//! mean flow (face → pore at the inlet, pore → face at the outlet). The flows between regions
+//! are extracted in weak form ([`crate::weak_flux`]), which keeps every pore's balance to the
+//! field's own divergence. A conduit whose resolved flow runs against its pressure
 //! difference, or where either is zero, has no meaningful resolved conductance (counted as
 //! such, not hidden).
 
@@ -24,13 +25,14 @@ use crate::extract::{FaceContact, Network};
 use crate::grid::{Axis, Dims, Grid};
 use crate::voxel_conduction::VoxelConduction;
 use crate::watershed::Regions;
+use crate::weak_flux::{pair_fluxes, PairFluxes, Region};
 use serde::Serialize;
 use std::collections::HashMap;
 
 /// A resolved flow on the image's voxels (C order, x fastest), per unit driving (module docs).
 pub struct ResolvedFlow<'a> {
-    /// Velocity (x, y, z) per voxel, voxel²; zero in solid.
-    velocity: &'a [[f32; 3]],
+    /// The flow between every pair of regions (pores, inlet, outlet), voxel³.
+    fluxes: PairFluxes,
     /// Driving pressure per voxel, voxel; only differences matter.
     pressure: &'a [f32],
     /// Mean driving pressure per pore (index = region − 1).
@@ -38,10 +40,15 @@ pub struct ResolvedFlow<'a> {
 }
 
 impl<'a> ResolvedFlow<'a> {
-    /// The resolved `velocity` and `pressure` fields on the image the `regions` (`pores` of
-    /// them) partition; the pores' mean pressures are taken once here.
-    pub fn new(velocity: &'a [[f32; 3]], pressure: &'a [f32], regions: &Regions, pores: usize) -> Self {
-        ResolvedFlow { velocity, pressure, pore_pressure: mean_per_region(&regions.grid, pressure, pores) }
+    /// The resolved `velocity` (voxel², zero in solid) and `pressure` fields on the image the
+    /// `regions` (`pores` of them) partition, flow along `axis`; the flows between regions and
+    /// the pores' mean pressures are taken once here.
+    pub fn new(velocity: &[[f32; 3]], pressure: &'a [f32], regions: &Regions, pores: usize, axis: Axis) -> Self {
+        ResolvedFlow {
+            fluxes: pair_fluxes(&regions.grid, pores, velocity, axis),
+            pressure,
+            pore_pressure: mean_per_region(&regions.grid, pressure, pores),
+        }
     }
 }
 
@@ -135,24 +142,25 @@ impl ConduitCheck {
     }
 }
 
-/// Every throat of `net` with both pores kept, compared with `flow`. `regions` is the
-/// watershed the network was extracted from (pore p = region p + 1), `model` the network's
+/// Every throat of `net` with both pores kept, compared with `flow` (taken on the watershed
+/// the network was extracted from, pore p = region p + 1); `model` is the network's
 /// conductance model.
 pub fn check_throats(
     net: &Network,
-    regions: &Regions,
     flow: &ResolvedFlow,
     network: &NetworkPressures,
     model: &ConductanceModel,
 ) -> Vec<ConduitCheck> {
     let g = throat_conductances(net, model, Transport::Hydraulic);
-    let v = flow.velocity;
-    let q = interface_flux(net, &regions.grid, |i, j, d| 0.5 * (v[i][d] as f64 + v[j][d] as f64));
+    let f = &flow.fluxes;
+    let q: Vec<f64> =
+        net.throats.conns.iter().map(|&[a, b]| f.flow(Region::Pore(a + 1), Region::Pore(b + 1))).collect();
     throat_rows(net, &g, &flow.pore_pressure, &q, network)
 }
 
-/// Every face contact of `net` on `axis` whose pore is kept, compared with `flow`; arguments
-/// as for [`check_throats`].
+/// Every face contact of `net` on `axis` whose pore is kept, compared with `flow`; `regions`
+/// is the watershed the network was extracted from, the other arguments as for
+/// [`check_throats`].
 pub fn check_face_contacts(
     net: &Network,
     regions: &Regions,
@@ -161,15 +169,18 @@ pub fn check_face_contacts(
     axis: Axis,
     model: &ConductanceModel,
 ) -> Vec<ConduitCheck> {
-    // Σ u_axis, Σ p and the count over each pore's voxels in the inlet and the outlet layer.
-    let mut through = vec![[0.0f64; 2]; net.pores.len()];
+    // Σ p and the count over each pore's voxels in the inlet and the outlet layer.
     let mut face_p = vec![[(0.0f64, 0usize); 2]; net.pores.len()];
     for_face_layers(regions, axis, |i, p, side| {
-        through[p][side] += flow.velocity[i][axis.xyz_index()] as f64;
         face_p[p][side].0 += flow.pressure[i] as f64;
         face_p[p][side].1 += 1;
     });
     let face = |p: usize, side: usize| face_p[p][side].0 / face_p[p][side].1.max(1) as f64;
+    // Along the mean flow: inlet → pore, pore → outlet.
+    let f = &flow.fluxes;
+    let through: Vec<[f64; 2]> = (0..net.pores.len() as u32)
+        .map(|p| [f.flow(Region::Inlet, Region::Pore(p + 1)), f.flow(Region::Pore(p + 1), Region::Outlet)])
+        .collect();
     let g = |c: &FaceContact| contact_conductance(net, c, model, Transport::Hydraulic);
     contact_rows(net, axis, g, &flow.pore_pressure, &through, face, network)
 }
@@ -178,8 +189,8 @@ pub fn check_face_contacts(
 /// then face contacts, against the direct voxel solve `conduction` of the same image
 /// ([`voxel_conduction`](crate::voxel_conduction)): the current through each throat's
 /// interface faces (unit conductance per face, exact on the voxels), through each face
-/// contact's half voxel to its face, and each pore's mean potential, as the module docs define
-/// them for the flow. `network` holds the network's own electrical solve's pore potentials for
+/// contact's half voxel to its face, and each pore's mean potential (the voxel solve's own
+/// face currents, so the face sums are exact here). `network` holds the network's own electrical solve's pore potentials for
 /// the same unit drop (faces at 1 and 0), [`AxisResult::pore_potential`](crate::permeability::AxisResult::pore_potential).
 pub fn check_electrical(
     net: &Network,

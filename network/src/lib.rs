@@ -34,3 +34,4 @@ pub mod trim;
 pub mod validity;
 pub mod voxel_conduction;
 pub mod watershed;
+pub mod weak_flux;

@@ -60,8 +60,8 @@ pub fn check(network: &NetworkFlow, axis: Axis, velocity: &[[f32; 3]], pressure:
     let scale = n / result.dp_pa;
     let pores: Vec<Option<f64>> = result.pore_pressure_pa.iter().map(|p| p.map(|p| p * scale)).collect();
     let network_p = NetworkPressures { pores: &pores, faces: [result.dp_pa * scale, 0.0] };
-    let resolved = ResolvedFlow::new(velocity, pressure, &network.regions, net.pores.len());
-    let inner = check_throats(net, &network.regions, &resolved, &network_p, &network.model);
+    let resolved = ResolvedFlow::new(velocity, pressure, &network.regions, net.pores.len(), axis);
+    let inner = check_throats(net, &resolved, &network_p, &network.model);
     let faces = check_face_contacts(net, &network.regions, &resolved, &network_p, axis, &network.model);
     let flow_classes = summarise_by(&inner, |c| (c.direct_q != 0.0).then(|| c.network_q / c.direct_q));
     let all: Vec<ConduitCheck> = inner.iter().cloned().chain(faces.iter().cloned()).collect();
