@@ -360,6 +360,14 @@ fn bench_solid_fraction_needs_an_array_case() {
     fails(&["sph", "bench", "couette", "--solid-fraction", "nan"], &["--solid-fraction", "array cases", "couette"]);
 }
 
+/// `sph bench --peclet` is for the solute cases with a flow, and takes positive numbers.
+#[test]
+fn bench_peclet_needs_a_solute_flow_case() {
+    fails(&["sph", "bench", "diffusion-gaussian", "--peclet", "5"], &["--peclet does not apply", "diffusion-gaussian"]);
+    fails(&["sph", "bench", "couette", "--peclet", "5"], &["--peclet applies to the solute cases", "couette"]);
+    fails(&["sph", "bench", "taylor-aris-tube", "--peclet", "10,-1"], &["--peclet must be positive", "-1"]);
+}
+
 /// Regression: a negative number after a flag was taken for another flag ("unexpected argument
 /// '-1' found"), so `--viscosity -1` got no reason and a float CT's `--threshold -0.5` could
 /// not be given at all.

@@ -90,7 +90,8 @@ impl<const D: usize> Sums<D> {
 
 /// The solute's part of the force pass: the diffusion sums of [`crate::solute`]'s operator,
 /// rate_i = m [Σ_j K_ij/m (c_j − c_i) + ½ Σ_w K_iw/m (c̄_w − c_i)], gathered over the same pairs
-/// as the forces with K_ij formed by [`radial`] (the same bits as the solute's own pass).
+/// as the forces. K_ij takes the Morris viscous factor of the pair where the viscosity model
+/// has it (−[`radial`] to the bit), else [`radial`]: the same bits as the solute's own pass.
 #[derive(Clone, Copy)]
 pub(crate) struct SoluteIn<'a> {
     /// C/C0 of the fluid particles (solver order).
@@ -118,6 +119,9 @@ const MORRIS: u8 = 0;
 const MORRIS_REGULARISED: u8 = 1;
 /// ... or the seed's ∇²W, g = ∇²W.
 const LAPLACIAN_W: u8 = 2;
+
+/// The `cut` of a pass without one (never read: `CUT` is false).
+const NO_CUT: (usize, f64) = (0, f64::INFINITY);
 
 /// Particle i's side of its pair terms, with the factors that do not depend on j hoisted out
 /// of the neighbour loop.
@@ -152,10 +156,20 @@ impl<const D: usize> Me<D> {
 /// difference: 1, or Morris's β of a wall pair ([`WallPass::beta`]). `G` selects the viscous factor;
 /// `SHIFT`: the transport-velocity shift is on (`prm.background_pressure` is `Some`); `WRAP` as
 /// in [`MinImage::delta_if`] (skin pairs given a wrong separation still add exact zeros); `SOL`:
-/// the solute's sums too, skipping pairs across `cut`.
+/// the solute's sums too; `CUT`: skipping pairs across the face `cut` = (axis, half the box
+/// length), needed only for particles within the support of that face ([`MinImage::near_face`]:
+/// elsewhere the straddling pairs lie beyond the support and add zeros anyway).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair<S: Shape, const D: usize, const G: u8, const SHIFT: bool, const WRAP: bool, const SOL: bool>(
+fn pair<
+    S: Shape,
+    const D: usize,
+    const G: u8,
+    const SHIFT: bool,
+    const WRAP: bool,
+    const SOL: bool,
+    const CUT: bool,
+>(
     s: &mut Sums<D>,
     me: &Me<D>,
     o: &PairState<D>,
@@ -163,7 +177,7 @@ fn pair<S: Shape, const D: usize, const G: u8, const SHIFT: bool, const WRAP: bo
     k: S,
     image: &MinImage<D>,
     prm: &ForceParams<D>,
-    cut: Option<(usize, f64)>,
+    (axis, half): (usize, f64),
 ) {
     let beta = x.beta;
     let d = image.delta_if::<WRAP>(&me.x, &o.x);
@@ -192,15 +206,58 @@ fn pair<S: Shape, const D: usize, const G: u8, const SHIFT: bool, const WRAP: bo
         }
     }
     if SOL {
-        let g = if prm.eta2 == 0.0 { radial::<S, false>(k, r2, 0.0) } else { radial::<S, true>(k, r2, prm.eta2) };
-        let mut kij = (me.inv_rho + o.inv_rho) * g;
-        if let Some((a, half)) = cut {
-            if (me.x[a] - o.x[a]).abs() > half {
-                kij = 0.0;
-            }
+        // Morris's viscous factor is −radial to the bit (the same W'(r)/r, or r W'(r)/(r² + η²)
+        // with the sign in front), so it is not formed twice.
+        let radial = match G {
+            MORRIS | MORRIS_REGULARISED => -g,
+            _ if prm.eta2 == 0.0 => radial::<S, false>(k, r2, 0.0),
+            _ => radial::<S, true>(k, r2, prm.eta2),
+        };
+        let mut kij = (me.inv_rho + o.inv_rho) * radial;
+        if CUT && (me.x[axis] - o.x[axis]).abs() > half {
+            kij = 0.0;
         }
         s.sol += x.weight * (kij * (x.c - me.c));
         s.solk += x.weight * kij;
+    }
+}
+
+/// What every pair term of a pass shares: the kernel shape, the minimum image, the constants
+/// and the solute's cut face (axis, half the box length).
+struct PairCtx<'a, S, const D: usize> {
+    shape: S,
+    image: &'a MinImage<D>,
+    prm: &'a ForceParams<D>,
+    face: (usize, f64),
+}
+
+/// The pair terms of `me` with the particles `list` of `other`, in list order; `extra(n, j)`
+/// gives what the n-th pair (partner j) takes beyond the packed state. `(wrap, cut)`: the
+/// minimum image is needed (not [`MinImage::interior`]), and the solute's face cut (only with
+/// `wrap`; see [`pair`]).
+#[inline(always)]
+fn pairs<S: Shape, const D: usize, const G: u8, const SHIFT: bool, const SOL: bool>(
+    s: &mut Sums<D>,
+    me: &Me<D>,
+    list: &[u32],
+    other: &[PairState<D>],
+    extra: impl Fn(usize, usize) -> Extra,
+    ctx: &PairCtx<'_, S, D>,
+    (wrap, cut): (bool, bool),
+) {
+    let (k, image, prm, face) = (ctx.shape, ctx.image, ctx.prm, ctx.face);
+    macro_rules! each {
+        ($wrap:literal, $cut:literal) => {
+            for (n, &j) in list.iter().enumerate() {
+                let j = j as usize;
+                pair::<S, D, G, SHIFT, $wrap, SOL, $cut>(s, me, &other[j], extra(n, j), k, image, prm, face);
+            }
+        };
+    }
+    match (wrap, cut) {
+        (false, _) => each!(false, false),
+        (true, false) => each!(true, false),
+        (true, true) => each!(true, true),
     }
 }
 
@@ -285,7 +342,7 @@ pub(crate) fn wall_reactions<const D: usize>(
                 let me = Me::new(&fluid[i as usize], prm);
                 let mut term = Sums::new([0.0; D]);
                 let x = Extra { beta: 1.0, c: 0.0, weight: 0.0 };
-                pair::<S, D, G, false, true, false>(&mut term, &me, &walls[w], x, shape, image, prm, None);
+                pair::<S, D, G, false, true, false, false>(&mut term, &me, &walls[w], x, shape, image, prm, NO_CUT);
                 for a in 0..D {
                     total[a] -= prm.mass * term.acc[a];
                 }
@@ -342,44 +399,29 @@ impl<const D: usize> PassInput<'_, D> {
         let prm = self.prm;
         let reach = shape.support();
         let (c, mirror, cut) = self.sol.map_or((&[][..], &[][..], None), |s| (s.c, s.mirror, s.cut));
-        // All pair terms of one neighbour list, in list order; `vals` the other side's C/C0,
-        // `weight` its weight in the diffusion sum.
-        let sum = |s: &mut Sums<D>,
-                   me: &Me<D>,
-                   list: &[u32],
-                   other: &[PairState<D>],
-                   vals: &[f64],
-                   weight: f64,
-                   wrap: bool| {
-            let extra = |j: usize| Extra { beta: 1.0, c: if SOL { vals[j] } else { 0.0 }, weight };
-            if wrap {
-                for &j in list {
-                    let j = j as usize;
-                    pair::<S, D, G, SHIFT, true, SOL>(s, me, &other[j], extra(j), shape, &image, prm, cut);
-                }
-            } else {
-                for &j in list {
-                    let j = j as usize;
-                    pair::<S, D, G, SHIFT, false, SOL>(s, me, &other[j], extra(j), shape, &image, prm, cut);
-                }
-            }
-        };
+        let ctx = PairCtx { shape, image: &image, prm, face: cut.unwrap_or(NO_CUT) };
         let eval = |i: usize| -> Sums<D> {
             let mut s = Sums::new(prm.body);
             let mut me = Me::new(&self.fluid[i], prm);
             if SOL {
                 me.c = c[i];
             }
-            sum(&mut s, &me, self.nff.of(i), self.fluid, c, 1.0, !image.interior(&me.x, reach));
+            let wrap = !image.interior(&me.x, reach);
+            let cut_here = SOL && wrap && cut.is_some_and(|(a, _)| image.near_face(&me.x, a, reach));
+            let fluid = |_, j: usize| Extra { beta: 1.0, c: if SOL { c[j] } else { 0.0 }, weight: 1.0 };
+            pairs::<S, D, G, SHIFT, SOL>(&mut s, &me, self.nff.of(i), self.fluid, fluid, &ctx, (wrap, cut_here));
             if let Some(w) = self.walls {
+                let (list, mode) = (w.nfw.of(i), (true, cut_here));
+                let wall = |j: usize| if SOL { mirror[j] } else { 0.0 };
                 match w.beta {
-                    None => sum(&mut s, &me, w.nfw.of(i), w.states, mirror, 0.5, true),
+                    None => {
+                        let x = |_, j| Extra { beta: 1.0, c: wall(j), weight: 0.5 };
+                        pairs::<S, D, G, SHIFT, SOL>(&mut s, &me, list, w.states, x, &ctx, mode);
+                    }
                     Some(beta) => {
-                        for (&j, &b) in w.nfw.of(i).iter().zip(w.nfw.values_of(beta, i)) {
-                            let j = j as usize;
-                            let x = Extra { beta: b, c: if SOL { mirror[j] } else { 0.0 }, weight: 0.5 };
-                            pair::<S, D, G, SHIFT, true, SOL>(&mut s, &me, &w.states[j], x, shape, &image, prm, cut);
-                        }
+                        let b = w.nfw.values_of(beta, i);
+                        let x = |n: usize, j| Extra { beta: b[n], c: wall(j), weight: 0.5 };
+                        pairs::<S, D, G, SHIFT, SOL>(&mut s, &me, list, w.states, x, &ctx, mode);
                     }
                 }
             }

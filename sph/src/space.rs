@@ -109,6 +109,13 @@ impl<const D: usize> MinImage<D> {
         (0..D).all(|k| x[k] - self.lo[k] >= reach && self.hi[k] - x[k] >= reach)
     }
 
+    /// True when the (wrapped) point x is closer than `reach` (m) to a periodic face of `axis`
+    /// (never on an open axis). Only then can a pair within `reach` of x straddle that face.
+    #[inline(always)]
+    pub fn near_face(&self, x: &[f64; D], axis: usize, reach: f64) -> bool {
+        x[axis] - self.lo[axis] < reach || self.hi[axis] - x[axis] < reach
+    }
+
     /// [`MinImage::delta`] when `WRAP`, else the plain difference a − b, which equals it for
     /// pairs within `reach` of an [`interior`](MinImage::interior) point a. Pairs farther
     /// apart get a wrong separation, so callers use this only where such pairs contribute

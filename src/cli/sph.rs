@@ -72,6 +72,10 @@ struct BenchArgs {
     /// Solid fraction of the array cases (default 0.2 cylinders, 0.125 spheres).
     #[arg(allow_hyphen_values = true, long)]
     solid_fraction: Option<f64>,
+    /// Péclet numbers of the solute cases with a flow (ogata-banks, taylor-aris-plates,
+    /// taylor-aris-tube; repeatable or comma-separated; default: the case's own list).
+    #[arg(allow_hyphen_values = true, long, value_delimiter = ',')]
+    peclet: Vec<f64>,
     /// Write the JSON report to PATH, or to stdout with `-`.
     #[arg(long, value_name = "PATH|-")]
     json: Option<String>,
@@ -284,6 +288,11 @@ fn bench(args: BenchArgs, global: &Global) -> anyhow::Result<()> {
     if let Some(case) = SoluteCase::parse(&args.case) {
         return solute_bench(case, &args, global);
     }
+    anyhow::ensure!(
+        args.peclet.is_empty(),
+        "--peclet applies to the solute cases ogata-banks, taylor-aris-plates and taylor-aris-tube, not to {}",
+        args.case
+    );
     if let Some(case) = SolidCase::parse(&args.case) {
         anyhow::ensure!(
             args.solid_fraction.is_none(),
@@ -404,9 +413,21 @@ fn solute_bench(case: SoluteCase, args: &BenchArgs, global: &Global) -> anyhow::
     );
     let resolutions =
         if args.resolution.is_empty() { vec![case.default_resolution()] } else { args.resolution.clone() };
+    if let Some(bad) = args.peclet.iter().find(|pe| !(pe.is_finite() && **pe > 0.0)) {
+        anyhow::bail!("--peclet must be positive numbers, got {bad}");
+    }
+    let mut plan = Vec::new();
+    for &n in &resolutions {
+        if args.peclet.is_empty() {
+            plan.extend(case.runs(n));
+        } else {
+            let runs = case.runs_at_peclet(n, &args.peclet);
+            plan.extend(runs.with_context(|| format!("--peclet does not apply to {}: it has no flow", case.name()))?);
+        }
+    }
     let bar = Spinner::start(global, "starting");
     let mut runs: Vec<SoluteBenchRun> = Vec::new();
-    for run in resolutions.iter().flat_map(|&n| case.runs(n)) {
+    for run in plan {
         bar.stage(format!("{} {}-D at resolution {}, Pe {}", case.name(), run.dimension, run.resolution, run.peclet));
         let r = run_solute_case(case, run)
             .with_context(|| format!("bench {} at resolution {}, Pe {}", case.name(), run.resolution, run.peclet))?;

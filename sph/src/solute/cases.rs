@@ -105,6 +105,18 @@ impl SoluteCase {
             SoluteCase::TaylorArisTube => [5.0, 10.0, 20.0].map(|pe| run(3, pe, None)).to_vec(),
         }
     }
+
+    /// [`Self::runs`] at the Péclet numbers `peclets` instead of the case's own: each of its
+    /// dimension and inlet variants at every one, in that order; `None` for the Gaussian, which
+    /// has no flow.
+    pub fn runs_at_peclet(&self, resolution: usize, peclets: &[f64]) -> Option<Vec<SoluteRun>> {
+        if *self == SoluteCase::DiffusionGaussian {
+            return None;
+        }
+        let mut variants = self.runs(resolution);
+        variants.dedup_by(|a, b| a.dimension == b.dimension && a.inlet == b.inlet);
+        Some(variants.iter().flat_map(|v| peclets.iter().map(move |&peclet| SoluteRun { peclet, ..*v })).collect())
+    }
 }
 
 /// A released Gaussian: fluid at rest on a periodic lattice of `n` spacings per axis
@@ -287,4 +299,21 @@ pub fn dispersion<const D: usize>(
         (-(p[0] - x0).powi(2) / (2.0 * sigma0 * sigma0)).exp()
     })?;
     Ok(Dispersion { simulation, length: len, mean_velocity: u, x0, t_end, t_fit })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_at_peclet_keep_each_variant_in_order() {
+        let r = SoluteCase::OgataBanks.runs_at_peclet(50, &[7.0]).unwrap();
+        let inlets: Vec<_> = r.iter().map(|r| r.inlet).collect();
+        assert_eq!(inlets, [Some(InletBoundary::Reservoir), Some(InletBoundary::Flux)]);
+        assert!(r.iter().all(|r| (r.dimension, r.resolution, r.peclet) == (2, 50, 7.0)));
+        let t = SoluteCase::TaylorArisTube.runs_at_peclet(8, &[5.0, 15.0]).unwrap();
+        let got: Vec<_> = t.iter().map(|r| (r.dimension, r.resolution, r.peclet, r.inlet)).collect();
+        assert_eq!(got, [(3, 8, 5.0, None), (3, 8, 15.0, None)]);
+        assert!(SoluteCase::DiffusionGaussian.runs_at_peclet(4, &[1.0]).is_none());
+    }
 }

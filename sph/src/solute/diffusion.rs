@@ -114,12 +114,15 @@ fn pass<S: Shape, const D: usize, const REG: bool, const CUT: bool>(
     let image = input.space.min_image();
     let reach = shape.support();
     let (axis, half) = input.cut.unwrap_or((0, f64::INFINITY));
-    // (Σ_j k_ij (v_j − v_i), Σ_j k_ij) of `me` against `other`.
+    // (Σ_j k_ij (v_j − v_i), Σ_j k_ij) of `me` against `other`; only a particle within the
+    // support of the cut face has pairs across it within the support.
     let sums = |me: &PairState<D>, vi: f64, list: &[u32], other: &Side<'_, D>| {
         if image.interior(&me.x, reach) {
             row::<S, D, REG, false, false>(shape, &image, me, vi, other, list, eta2, axis, half)
+        } else if CUT && image.near_face(&me.x, axis, reach) {
+            row::<S, D, REG, true, true>(shape, &image, me, vi, other, list, eta2, axis, half)
         } else {
-            row::<S, D, REG, true, CUT>(shape, &image, me, vi, other, list, eta2, axis, half)
+            row::<S, D, REG, true, false>(shape, &image, me, vi, other, list, eta2, axis, half)
         }
     };
     let fluid = Side { pack: input.pack, values: input.c, lists: input.nff };
