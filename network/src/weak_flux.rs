@@ -37,7 +37,7 @@ use std::collections::HashMap;
 /// pores still has a band inside the fluid.
 pub const MOLLIFIER_HALF_WIDTH: usize = 1;
 
-/// The extra regions beyond the flow axis's end faces.
+/// A region of the extended image: a pore, or the fluid beyond one of the flow axis's end faces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Region {
     /// Pore region id (≥ 1, the watershed's numbering).
