@@ -14,9 +14,23 @@
 //!   those at depth L + 1 are clamped (they tie the elastic skin to the frame), deeper ones are
 //!   left out (no particle: they would carry no load the fluid sees). Its in-box nodes next to a
 //!   mirror face hold only their displacement normal to the face: a symmetry plane lets the
-//!   solid slip along it (`SolidParticles::held_axes`). A frame grain with no node at depth
-//!   L + 1 (thinner than that wherever it meets the box) would then be held by nothing along
-//!   the plane and drift with the drag, so its nodes on the plane are clamped instead.
+//!   solid slip along it (`SolidParticles::held_axes`).
+//! - a frame must be **held against rigid-body motion**. Its planes hold its translation
+//!   normal to them; along an axis that none of its planes holds (on an image crop the flow
+//!   axis, periodic and tangent to every lateral plane: the direction of the drag) only the
+//!   clamps hold it. They hold it as the rock does when they are at least the frame's mean
+//!   cross-section normal to that axis, in nodes: n_clamped · n_a ≥ n_frame (n_a the
+//!   lattice's nodes along the axis, n_frame the grain's nodes, left-out ones included).
+//!   With fewer, the load the frame carries along the axis (the fluid's whole drag on it plus
+//!   the driving gradient on its volume) reaches the clamps at a mean stress above the frame's
+//!   own (load / cross-section): the translation is held by the few deep nodes the crop
+//!   happens to contain, a mode softer than the frame itself, and the damping relaxes such a
+//!   slow mode only at ω²/γ (overdamped), so the frame creeps down the flow as a whole and the
+//!   fluid sees its walls move. Damping it at its own slowest mode would not help: the static
+//!   state it relaxes to still hangs the frame on those nodes. So such a frame (and one with no
+//!   clamp at all, which holds neither its translations nor its rotations) is held on its
+//!   planes instead: its nodes on them are clamped, bonded to the rock beyond the plane, which
+//!   stands still (the fixed walls the fluid sees there).
 //! - every other grain **floats**: a free body, all its nodes elastic, nothing clamped (never
 //!   glued to the frame).
 //! - nodes beyond a mirror face stand for the reflection of the sample's solid and fluid: they
@@ -111,6 +125,32 @@ fn neighbours<const D: usize>() -> Vec<[isize; D]> {
         })
         .filter(|o: &[isize; D]| o.iter().any(|&x| x != 0))
         .collect()
+}
+
+/// How a grain is held: its clamped and total nodes and the axes of its symmetry planes.
+#[derive(Clone, Copy)]
+struct FrameHold<const D: usize> {
+    clamps: usize,
+    /// Elastic and left-out nodes.
+    nodes: usize,
+    /// Axes normal to a symmetry plane the grain has particles on.
+    planes: [bool; D],
+}
+
+impl<const D: usize> Default for FrameHold<D> {
+    fn default() -> Self {
+        FrameHold { clamps: 0, nodes: 0, planes: [false; D] }
+    }
+}
+
+impl<const D: usize> FrameHold<D> {
+    /// Whether the clamps hold the grain against rigid-body motion (module docs): some clamp,
+    /// and along every axis none of its planes holds at least its mean cross-section normal to
+    /// the axis in clamped nodes, `clamps · dims[a] ≥ nodes` (`dims` the lattice's nodes per
+    /// axis). A floating grain has no clamp but no node on a plane either: nothing changes.
+    fn clamps_hold(&self, dims: &[usize; D]) -> bool {
+        self.clamps > 0 && (0..D).filter(|&a| !self.planes[a]).all(|a| self.clamps * dims[a] >= self.nodes)
+    }
 }
 
 /// Union–find root with path halving.
@@ -216,7 +256,7 @@ pub fn seed_solid<const D: usize>(
     };
     let mut grain_id = std::collections::HashMap::<u32, (u32, bool)>::new();
     let mut particles = SolidParticles::<D>::default();
-    let mut left_out = 0;
+    let mut left_out_of = std::collections::HashMap::<u32, usize>::new();
     let volume = dx.powi(D as i32);
     for k in 0..nodes {
         if !solid[k] {
@@ -231,7 +271,7 @@ pub fn seed_solid<const D: usize>(
         let is_frame = frame[r as usize];
         let d = depth[k];
         if is_frame && d as usize > reach {
-            left_out += 1;
+            *left_out_of.entry(r).or_insert(0) += 1;
             continue;
         }
         let n = grain_id.len() as u32;
@@ -246,15 +286,27 @@ pub fn seed_solid<const D: usize>(
     if particles.is_empty() {
         return Err(SeedError::NoSolid { spacing: dx });
     }
-    let mut clamps = vec![0usize; grain_id.len()];
-    for (g, &c) in particles.grain.iter().zip(&particles.clamped) {
-        clamps[*g as usize] += c as usize;
-    }
+    let mut holds = vec![FrameHold::<D>::default(); grain_id.len()];
     for i in 0..particles.len() {
-        if clamps[particles.grain[i] as usize] == 0 && particles.held_axes[i].iter().any(|&h| h) {
+        let h = &mut holds[particles.grain[i] as usize];
+        h.clamps += particles.clamped[i] as usize;
+        h.nodes += 1;
+        for (plane, &held) in h.planes.iter_mut().zip(&particles.held_axes[i]) {
+            *plane |= held;
+        }
+    }
+    for (r, &n) in &left_out_of {
+        if let Some(&(g, _)) = grain_id.get(r) {
+            holds[g as usize].nodes += n;
+        }
+    }
+    let held_on_planes: Vec<bool> = holds.iter().map(|h| !h.clamps_hold(&dims)).collect();
+    for i in 0..particles.len() {
+        if held_on_planes[particles.grain[i] as usize] && particles.held_axes[i].iter().any(|&h| h) {
             particles.clamped[i] = true;
         }
     }
+    let left_out = left_out_of.values().sum();
     let floating_grains = grain_id.values().filter(|(_, f)| !f).count();
     let fixed_walls = seeding.walls.as_ref().and_then(|w| {
         let keep: Vec<usize> = (0..w.len()).filter(|&i| beyond_mirror(w[i])).collect();
@@ -376,6 +428,30 @@ mod tests {
         let c = s.counts;
         assert_eq!((c.grains, c.particles, c.clamped, c.on_symmetry_plane), (1, 20, 10, 0));
         assert!(s.particles.clamped.iter().zip(&s.particles.positions).all(|(&cl, x)| cl == (x[1] < 0.1)));
+    }
+
+    #[test]
+    fn a_frame_its_clamps_hold_thinly_is_held_on_its_planes() {
+        // 2 m × 1 m, x periodic (20 nodes), mirror faces at y = 0 and 1: a floor y < 0.2 with a
+        // block 0.6 ≤ x < 1.3, y < 0.5 on it. Only the block's nodes (0.95, 0.05) and (0.95,
+        // 0.15) lie 4 nodes (L + 1) from the fluid: 2 clamps against the frame's mean
+        // cross-section normal to x, 61 nodes / 20 = 3.05. Its translation along x (no plane
+        // holds it) would hang on them, so its 20 nodes on the plane y = 0 are clamped.
+        struct FloorAndBlock;
+        impl Occupancy<2> for FloorAndBlock {
+            fn is_solid(&self, p: [f64; 2]) -> bool {
+                p[1] < 0.2 || ((0.6..1.3).contains(&p[0]) && p[1] < 0.5)
+            }
+        }
+        let space = PoreSpace::new(Domain::new([2.0, 1.0], [true, false]).unwrap(), &FloorAndBlock)
+            .with_mirror_faces([false, true]);
+        let s = seed_solid(&space, &seed(&space, 0.1, 0.3).unwrap(), &|_| 2000.0).unwrap();
+        let c = s.counts;
+        assert_eq!((c.grains, c.particles, c.left_out, c.on_symmetry_plane), (1, 61, 0, 0));
+        let p = &s.particles;
+        let deep = |x: &[f64; 2]| (x[0] - 0.95).abs() < 1e-9 && x[1] < 0.2;
+        assert!((0..p.len()).all(|i| p.clamped[i] == (p.positions[i][1] < 0.1 || deep(&p.positions[i]))));
+        assert_eq!(c.clamped, 21, "the 20 plane nodes and the deep node above the plane");
     }
 
     #[test]
