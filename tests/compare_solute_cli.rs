@@ -37,6 +37,8 @@ fn duct_breakthrough_of_both_models_at_one_peclet_number() {
         "1e-9",
         "--peclet",
         "10",
+        "--solute-pore-volumes",
+        "4",
         "--json",
         json.to_str().unwrap(),
         "--report",
@@ -64,6 +66,12 @@ fn duct_breakthrough_of_both_models_at_one_peclet_number() {
     assert_eq!(net["diffusivity_m2_s"].as_f64().unwrap(), 1e-9);
     let cstr = net["variance_s2"].as_f64().unwrap() / net["expected_arrival_s"].as_f64().unwrap().powi(2);
     assert!((cstr - 1.0).abs() < 1e-3, "one well-mixed pore: σ²/(V/Q)² = {cstr}");
+    // The SPH stage lasts --solute-pore-volumes: its last outlet sample is half a sample
+    // interval (V/Q / 100) short of 4 V/Q, give or take the mean velocity's drift.
+    let sph = &s["sph"];
+    let last = sph["breakthrough"].as_array().unwrap().last().unwrap()[0].as_f64().unwrap();
+    let pv = last / sph["expected_arrival_s"].as_f64().unwrap();
+    assert!((pv - 4.0).abs() < 0.05, "stage of {pv} pore volumes");
     let pe_sph = s["sph"]["peclet"].as_f64().unwrap();
     assert!((pe_sph / 10.0 - 1.0).abs() < 0.02, "{pe_sph}");
     let page = std::fs::read_to_string(&md).unwrap();
@@ -79,4 +87,9 @@ fn solute_without_peclet_is_one_line_exit_2() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--solute D_M and --peclet PE go together") && err.lines().count() == 1, "{err}");
+    let args = [raw.to_str().unwrap(), "--models", "network", "--solute", "1e-9", "--peclet", "1"];
+    let out = compare(&[&args[..], &["--solute-pore-volumes", "-1"]].concat());
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--solute-pore-volumes must be a positive number") && err.lines().count() == 1, "{err}");
 }

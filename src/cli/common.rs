@@ -5,7 +5,6 @@ use anyhow::Context;
 use clap::Args as ClapArgs;
 use poresph_network::conductance::{ConductanceModel, SeedAlpha};
 use poresph_network::grid::{Axis, Grid};
-use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -34,11 +33,6 @@ impl Global {
             rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
         }
         Ok(())
-    }
-
-    /// Whether progress bars should be drawn: not quiet and stderr is a terminal.
-    pub fn show_progress(&self) -> bool {
-        !self.quiet && std::io::stderr().is_terminal()
     }
 
     /// Prints `text` (a summary, table or "wrote" line) to stdout unless `--quiet`.

@@ -9,7 +9,7 @@ use super::progress::Spinner;
 use super::Global;
 use crate::comparison::axis::{compare_axis, ComparisonEvent, ComparisonParams, ThroatTable};
 use crate::comparison::reference::analytic_per_axis;
-use crate::comparison::solute::SoluteParams;
+use crate::comparison::solute::{SoluteParams, SoluteProgress};
 use crate::comparison::Model;
 use crate::hybrid::crop::Crop;
 use crate::hybrid::scene::BOUNDARY;
@@ -73,6 +73,10 @@ pub struct Args {
     /// Peak Reynolds number of the solute's SPH run (a similar flow: its D_m is set for --peclet).
     #[arg(allow_hyphen_values = true, long, value_name = "RE", default_value_t = SoluteParams::new(1.0, 1.0).sph_reynolds)]
     pub solute_reynolds: f64,
+    /// Length of the SPH solute stage in pore volumes V/Q (the network runs until 1e-5 of the
+    /// tracer is left): the tail beyond it is missing from SPH's mean arrival and variance.
+    #[arg(allow_hyphen_values = true, long, value_name = "PV", default_value_t = SoluteParams::new(1.0, 1.0).sph_pore_volumes)]
+    pub solute_pore_volumes: f64,
 }
 
 impl Args {
@@ -87,7 +91,9 @@ impl Args {
         anyhow::ensure!(pe.is_finite() && pe > 0.0, "--peclet must be a positive number, got {pe}");
         let re = self.solute_reynolds;
         anyhow::ensure!(re.is_finite() && re > 0.0, "--solute-reynolds must be a positive number, got {re}");
-        Ok(Some(SoluteParams { sph_reynolds: re, ..SoluteParams::new(d, pe) }))
+        let pv = self.solute_pore_volumes;
+        anyhow::ensure!(pv.is_finite() && pv > 0.0, "--solute-pore-volumes must be a positive number, got {pv}");
+        Ok(Some(SoluteParams { sph_reynolds: re, sph_pore_volumes: pv, ..SoluteParams::new(d, pe) }))
     }
 }
 
@@ -144,11 +150,18 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
                 progress.stage(format!("SPH along {axis}, K = {k}: step {}, Mach {:.1e}", st.step, st.mach))
             }
             ComparisonEvent::Sph { .. } => {}
-            ComparisonEvent::Solute { progress: Progress::Stage(s) } => {
-                progress.stage(format!("solute along {axis}: {s}"))
+            ComparisonEvent::Solute { progress: SoluteProgress::Flow(Progress::Stage(s)) } => {
+                progress.stage(format!("solute along {axis}: SPH flow: {s}"))
             }
-            ComparisonEvent::Solute { progress: Progress::Step(st) } if st.step % 50 == 0 => {
-                progress.stage(format!("solute along {axis}: SPH step {}, t = {:.4e} s", st.step, st.time))
+            ComparisonEvent::Solute { progress: SoluteProgress::Flow(Progress::Step(st)) } if st.step % 50 == 0 => {
+                progress.stage(format!(
+                    "solute along {axis}: SPH flow: step {}, ū = {:.4e} m/s",
+                    st.step,
+                    st.mean_velocity[axis.xyz_index()]
+                ))
+            }
+            ComparisonEvent::Solute { progress: SoluteProgress::Stage(p) } if p.steps % 50 == 0 => {
+                progress.stage(format!("solute along {axis}: SPH {p}"))
             }
             ComparisonEvent::Solute { .. } => {}
             ComparisonEvent::Lbm { nodes_per_voxel: n, step, m2, change } => progress.stage(format!(

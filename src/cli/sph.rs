@@ -244,9 +244,9 @@ fn run_dim<const D: usize>(
                 value_m: spec.characteristic_length(),
                 definition: "the scene's characteristic length (plates: the gap, tube: the diameter, duct: the smaller side, arrays: the cell)".into(),
             };
-            let out = run_solute_stage(sim, request, 0, scale, |st| {
-                if st.step % every == 0 {
-                    bar.stage(format!("solute stage: step {} t = {:.4e} s", st.step, st.time));
+            let out = run_solute_stage(sim, request, 0, scale, |p| {
+                if p.steps % every == 0 {
+                    bar.stage(p.to_string());
                 }
             })
             .with_context(|| format!("{origin}: solute stage"))?;

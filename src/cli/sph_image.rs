@@ -220,9 +220,9 @@ pub fn run_on(
                 value_m: out.report.driving.reference_length_m,
                 definition: "twice the largest pore radius of the network (the driving's reference length)".into(),
             };
-            let s = run_solute_stage(&mut out.simulation, request, axis.xyz_index(), scale, |st| {
-                if st.step % 50 == 0 {
-                    bar.stage(format!("solute stage: step {} t = {:.4e} s", st.step, st.time));
+            let s = run_solute_stage(&mut out.simulation, request, axis.xyz_index(), scale, |p| {
+                if p.steps % 50 == 0 {
+                    bar.stage(p.to_string());
                 }
             })
             .with_context(|| format!("{origin}: solute stage"))?;

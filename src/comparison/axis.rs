@@ -7,7 +7,7 @@
 use super::lbm_run::lbm_run;
 use super::network_run::network_run;
 use super::reference::{best, Candidate, ReferenceSource};
-use super::solute::{solute_on_axis, SoluteCompareError, SoluteParams};
+use super::solute::{solute_on_axis, SoluteCompareError, SoluteParams, SoluteProgress};
 use super::sph_run::sph_run;
 use super::Model;
 use crate::hybrid::advisor::advise;
@@ -54,7 +54,7 @@ pub enum ComparisonEvent<'a> {
     /// The solute's SPH run (its flow, then its stage).
     Solute {
         /// The run's report.
-        progress: Progress<'a>,
+        progress: SoluteProgress<'a>,
     },
     /// A convergence check of the lattice Boltzmann solve on N nodes per voxel edge.
     Lbm {
@@ -214,7 +214,7 @@ pub fn compare_axis(
             let sph = models
                 .contains(&Model::Sph)
                 .then(|| ImageRunParams { per_voxel: params.sph_per_voxel[0], ..params.sph.clone() });
-            let mut progress = |p: Progress| on_event(ComparisonEvent::Solute { progress: p });
+            let mut progress = |p: SoluteProgress| on_event(ComparisonEvent::Solute { progress: p });
             Some(
                 solute_on_axis(pore, (h, params.sph.viscosity), axis, &network, sph.as_ref(), sp, &mut progress)
                     .map_err(|source| ComparisonError::Solute { axis, source })?,

@@ -16,7 +16,7 @@ use crate::hybrid::network_flow::NetworkFlow;
 use crate::hybrid::{run_image, ImageRunError, ImageRunParams, Progress};
 use crate::report::compare_solute::{SoluteModel, SoluteOnAxis};
 use crate::report::transport::{network_breakthrough, NETWORK_LENGTH_SCALE};
-use crate::sph_io::solute_run::{run_solute_stage, SoluteRunError};
+use crate::sph_io::solute_run::{run_solute_stage, SoluteRunError, StageProgress};
 use poresph_network::error::NetworkError;
 use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::FlowParams;
@@ -44,6 +44,14 @@ impl SoluteParams {
     }
 }
 
+/// What the solute's SPH run reports as it runs.
+pub enum SoluteProgress<'a> {
+    /// Its flow run (stages and steps up to the steady flow).
+    Flow(Progress<'a>),
+    /// Its solute stage.
+    Stage(&'a StageProgress<'a, 3>),
+}
+
 /// Why the solute could not be compared.
 #[derive(Debug, thiserror::Error)]
 pub enum SoluteCompareError {
@@ -63,7 +71,7 @@ pub enum SoluteCompareError {
 
 /// The solute through `network` (of `pore`, voxel edge `h` m, viscosity `mu` Pa·s) along
 /// `axis`, and with `sph` (SPH at its first K) through the particles; `progress` sees the SPH
-/// stages and steps.
+/// flow's stages and steps, then the solute stage's progress.
 pub fn solute_on_axis(
     pore: &Grid<bool>,
     (h, mu): (f64, f64),
@@ -71,7 +79,7 @@ pub fn solute_on_axis(
     network: &NetworkFlow,
     sph: Option<&ImageRunParams>,
     params: &SoluteParams,
-    progress: &mut (dyn FnMut(Progress) + Send),
+    progress: &mut (dyn FnMut(SoluteProgress) + Send),
 ) -> Result<SoluteOnAxis, SoluteCompareError> {
     let clock = std::time::Instant::now();
     let flow_params =
@@ -98,17 +106,16 @@ fn sph_solute(
     base: &ImageRunParams,
     spacing: f64,
     params: &SoluteParams,
-    progress: &mut (dyn FnMut(Progress) + Send),
+    progress: &mut (dyn FnMut(SoluteProgress) + Send),
 ) -> Result<SoluteModel, SoluteCompareError> {
     let clock = std::time::Instant::now();
     let run_params = ImageRunParams { axis, reynolds: params.sph_reynolds, ..base.clone() };
-    let mut out = run_image(pore, h, &run_params, progress)?;
+    let mut out = run_image(pore, h, &run_params, &mut |p| progress(SoluteProgress::Flow(p)))?;
     let sim = &mut out.simulation;
     let a = axis.xyz_index();
     let u = sim.fluid_velocities().iter().map(|v| v[a]).sum::<f64>() / (sim.fluid_len().max(1) as f64);
     let spec = SoluteSpec { pore_volumes: params.sph_pore_volumes, ..SoluteSpec::new(u * spacing / params.peclet) };
     let scale = LengthScale { value_m: spacing, definition: NETWORK_LENGTH_SCALE.into() };
-    progress(Progress::Stage("SPH solute stage"));
-    let s = run_solute_stage(sim, &spec, a, scale, |st| progress(Progress::Step(st)))?;
+    let s = run_solute_stage(sim, &spec, a, scale, |p| progress(SoluteProgress::Stage(p)))?;
     Ok(SoluteModel { breakthrough: s.report.breakthrough, wall_s: clock.elapsed().as_secs_f64() })
 }

@@ -112,6 +112,41 @@ pub struct SoluteOutcome {
     pub paths: Option<PolyData>,
 }
 
+/// How far a solute stage has come, handed to the observer after every step.
+#[derive(Clone, Copy, Debug)]
+pub struct StageProgress<'a, const D: usize> {
+    /// The step just taken (its `time` is the run's clock, s).
+    pub stats: &'a StepStats<D>,
+    /// Steps of the stage so far.
+    pub steps: u64,
+    /// Stage time so far in pore volumes V/Q (the flow's mean transit time at the start).
+    pub pore_volumes_done: f64,
+    /// Length of the whole stage in pore volumes.
+    pub pore_volumes: f64,
+}
+
+impl<const D: usize> StageProgress<'_, D> {
+    /// Steps the whole stage will take at the pace so far (`None` before any stage time).
+    pub fn expected_steps(&self) -> Option<u64> {
+        (self.pore_volumes_done > 0.0)
+            .then(|| (self.steps as f64 * self.pore_volumes / self.pore_volumes_done).round() as u64)
+    }
+}
+
+impl<const D: usize> std::fmt::Display for StageProgress<'_, D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "solute stage: step {}", self.steps)?;
+        if let Some(n) = self.expected_steps() {
+            write!(f, " of about {n}")?;
+        }
+        write!(
+            f,
+            ", {:.2} of {:.2} pore volumes, dt {:.3e} s",
+            self.pore_volumes_done, self.pore_volumes, self.stats.dt
+        )
+    }
+}
+
 /// The breakthrough module's injection for the solver's.
 fn injection(i: solute::Injection) -> Injection {
     match i {
@@ -121,14 +156,14 @@ fn injection(i: solute::Injection) -> Injection {
 }
 
 /// Runs the solute stage `spec` on `sim` (whose flow has settled) along the flow axis `axis`,
-/// whose periodic box face is the inlet and the outlet, calling `observe` after every step, and
-/// analyses it. ℓ of the Péclet number is `length_scale`.
+/// whose periodic box face is the inlet and the outlet, calling `observe` after every step with
+/// the stage's progress, and analyses it. ℓ of the Péclet number is `length_scale`.
 pub fn run_solute_stage<const D: usize>(
     sim: &mut Simulation<D>,
     spec: &SoluteSpec,
     axis: usize,
     length_scale: LengthScale,
-    mut observe: impl FnMut(&StepStats<D>) + Send,
+    mut observe: impl FnMut(&StageProgress<D>) + Send,
 ) -> Result<SoluteOutcome, SoluteRunError> {
     let length = match &sim.config().domain {
         Some(d) if d.periodic.get(axis).copied().unwrap_or(false) => d.max[axis] - d.min[axis],
@@ -147,7 +182,9 @@ pub fn run_solute_stage<const D: usize>(
         ut += st.mean_velocity[axis] * st.dt;
         tt += st.dt;
         diffusive += (st.dt_limit == poresph_sph::DtLimit::Diffusive) as u64;
-        observe(st);
+        let done = (st.time - start) / stage.pore_volume_time;
+        let pore_volumes = stage.duration / stage.pore_volume_time;
+        observe(&StageProgress { stats: st, steps: st.step - steps0, pore_volumes_done: done, pore_volumes });
         ControlFlow::Continue(())
     })?;
     let wall_s = clock.elapsed().as_secs_f64();
@@ -221,5 +258,28 @@ mod tests {
         assert_eq!(t.min_median_max_s, Some([1.0, 2.0, 3.0]));
         assert!((t.mean_s.unwrap() - 2.0).abs() < 1e-15 && (t.std_s.unwrap() - 1.0).abs() < 1e-15);
         assert!(TravelTimes::new(2, vec![]).mean_s.is_none());
+    }
+
+    #[test]
+    fn stage_progress_says_how_far_and_how_long() {
+        let stats = StepStats::<3> {
+            step: 1250,
+            time: 3.0,
+            dt: 2.5e-3,
+            dt_limit: poresph_sph::DtLimit::Acoustic,
+            kinetic_energy: 0.0,
+            mean_velocity: [1.0, 0.0, 0.0],
+            max_speed: 1.0,
+            max_density_deviation: 0.0,
+            max_deviation_particle: 0,
+            mach: 0.1,
+            density_warning: false,
+        };
+        let p = StageProgress { stats: &stats, steps: 250, pore_volumes_done: 0.5, pore_volumes: 3.0 };
+        assert_eq!(p.expected_steps(), Some(1500));
+        assert_eq!(p.to_string(), "solute stage: step 250 of about 1500, 0.50 of 3.00 pore volumes, dt 2.500e-3 s");
+        let first = StageProgress { pore_volumes_done: 0.0, steps: 0, ..p };
+        assert_eq!(first.expected_steps(), None);
+        assert!(first.to_string().starts_with("solute stage: step 0, 0.00 of 3.00"));
     }
 }
