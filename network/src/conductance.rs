@@ -9,11 +9,22 @@
 //! that layer, a length l, in two parts (the pore-body/throat split of maximal-ball networks,
 //! Valvatne & Blunt 2004):
 //! - the pore body, the first min(l, r_p) with r_p the pore's inscribed radius: the throat
-//!   section magnified to the pore's mean cross-section A_p = max(V / extent along the throat
-//!   axis, A_t) (the pore is at least as open as its throat, a constriction by construction);
-//!   for a face contact A_p = V / extent itself, smaller than the face section where the box
-//!   cuts a pore at a wide place: the box cuts a pore wherever it lies, and the flow inside
-//!   sees the pore's own section, not the cut's;
+//!   section magnified to the pore's mean cross-section A_p = max(A_m, A_t) (the pore is at
+//!   least as open as its throat, a constriction by construction); for a face contact A_p =
+//!   A_m itself, smaller than the face section where the box cuts a pore at a wide place: the
+//!   box cuts a pore wherever it lies, and the flow inside sees the pore's own section, not
+//!   the cut's. A_m ([`Pores::mean_section`](crate::extract::Pores::mean_section)) is the
+//!   pore's faces normal to the axis between two of its voxels over the planes between its
+//!   layers (extent − 1): the section flow and current cross from one voxel layer to the
+//!   next, as a throat's section is its interface's faces. A staircase wall's steps (voxels
+//!   whose neighbour along the axis is solid) add volume but no such face, so V / extent
+//!   counts them as open section where their no-slip face across the flow closes them. The
+//!   coarser the staircase, the more it counts: V / extent is 1.31× A_m on Finney's packing
+//!   at 5 voxels per sphere radius (volume-weighted geometric mean), 1.14× on Ketton 48³,
+//!   1.05× on Leopard, 1.02× on the SC arrays at 24 voxels per cell. Charged at V / extent,
+//!   the pore bodies and cones put the network's formation factor at 0.72–0.78 of the direct
+//!   voxel solve's on Finney 40³ (0.81–0.87 at A_m), 0.76–0.85 on Ketton 48³ (0.80–0.87)
+//!   and 0.88–0.91 on Ketton 256³ (0.93–0.97); bench/archive/2026-12-24-network-through-section.md;
 //! - the neck, the remaining l − r_p outside the inscribed sphere, where the pore narrows from
 //!   A_p down to A_t: taken as a cone, the section's linear size s(x) = √(A(x)/A_t) going
 //!   linearly from √(A_p/A_t) to 1, so ∫ dx/g′(x) = (l − r_p) · ρ (1 + ρ + ρ²) / 3 / g′_t with

@@ -54,7 +54,7 @@ fn thin_throat_caveat(throat_areas: &[f64]) -> Option<String> {
              lattice node per voxel overestimates their flux (by 50 % for a channel one voxel wide) and is not a \
              reference for this image; use `poresph lbm --refine 1,2,3` (or `compare --refine 1,2,3`) and read k \
              against the extrapolated value. The network itself overestimates such throats: on rock crops with \
-             this many its k is 1.2–1.8 times the converged direct solve's",
+             this many its k is 1.1–1.6 times the converged direct solve's",
             100.0 * share,
             2.0 * THIN_THROAT_RADIUS
         )

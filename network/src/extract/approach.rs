@@ -374,6 +374,7 @@ mod tests {
             faces: vec![0; 2],
             extent: vec![[13.0, 41.0, 41.0], [1.0, 1.0, 1.0]],
             lower: vec![[1, 0, 0], [0, 20, 20]],
+            through_faces: vec![[0.0; 3]; 2],
         };
         let t = Throats { conns: vec![[0, 1]], conduit_lengths: vec![[10.0, 1.0, 0.0]], ..Default::default() };
         let mask = Grid::from_fn(d, |_, _, _| true);

@@ -72,6 +72,9 @@ pub struct Pores {
     pub extent: Vec<[f64; 3]>,
     /// Lowest voxel coordinate `[x, y, z]` of the pore's bounding box.
     pub lower: Vec<[usize; 3]>,
+    /// Faces normal to each axis `[x, y, z]` between two voxels of the pore (voxel²): the
+    /// planes between the pore's voxel layers as flow along that axis crosses them.
+    pub through_faces: Vec<[f64; 3]>,
 }
 
 impl Pores {
@@ -83,9 +86,22 @@ impl Pores {
     pub fn is_empty(&self) -> bool {
         self.volume.is_empty()
     }
-    /// Mean cross-section of pore `p` normal to `axis`: volume / extent (voxel²).
+    /// Mean cross-section of pore `p` normal to `axis` (voxel²): its faces normal to `axis`
+    /// over the planes between its layers, [`Pores::through_faces`] / (extent − 1), the
+    /// section flow along `axis` crosses between one voxel layer and the next. A voxel whose
+    /// neighbour along the axis is solid (a step of a staircase wall) adds volume but no such
+    /// face: the no-slip face across the flow closes it, and the flow and current pass from
+    /// layer to layer only through the faces two layers share, as through a throat's section.
+    /// On a straight channel this is its section; volume / extent for a pore one layer thick
+    /// along `axis` or without such faces.
     pub fn mean_section(&self, p: usize, axis: Axis) -> f64 {
-        self.volume[p] / self.extent[p][axis.xyz_index()]
+        let k = axis.xyz_index();
+        let (extent, faces) = (self.extent[p][k], self.through_faces.get(p).map_or(0.0, |f| f[k]));
+        if extent > 1.0 && faces > 0.0 {
+            faces / (extent - 1.0)
+        } else {
+            self.volume[p] / extent
+        }
     }
 }
 

@@ -15,10 +15,12 @@ struct Acc {
     hi: [usize; 3],
     surface: u64,
     faces: u8,
+    through: [u64; 3],
 }
 
 impl Acc {
-    const EMPTY: Acc = Acc { n: 0, sum: [0.0; 3], rmax: 0.0, lo: [usize::MAX; 3], hi: [0; 3], surface: 0, faces: 0 };
+    const EMPTY: Acc =
+        Acc { n: 0, sum: [0.0; 3], rmax: 0.0, lo: [usize::MAX; 3], hi: [0; 3], surface: 0, faces: 0, through: [0; 3] };
     fn merge(&mut self, o: &Acc) {
         self.n += o.n;
         for k in 0..3 {
@@ -29,10 +31,14 @@ impl Acc {
         self.rmax = self.rmax.max(o.rmax);
         self.surface += o.surface;
         self.faces |= o.faces;
+        for k in 0..3 {
+            self.through[k] += o.through[k];
+        }
     }
 }
 
-/// Volume, centroid, radii, surface and touched faces of every region.
+/// Volume, centroid, radii, surface, touched faces and faces between the region's own
+/// voxels of every region.
 pub(super) fn measure(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> Pores {
     let d = mask.dims();
     let [nz, ny, nx] = d.zyx();
@@ -69,6 +75,9 @@ pub(super) fn measure(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> P
                             } else if !m[i - stride[k]] {
                                 a.surface += 1;
                             }
+                            if c[k] + 1 < ext[k] && reg[i + stride[k]] == r {
+                                a.through[k] += 1;
+                            }
                             if c[k] + 1 == ext[k] {
                                 a.faces |= Face { axis: Axis::ALL[k], high: true }.bit();
                             } else if !m[i + stride[k]] {
@@ -100,6 +109,7 @@ pub(super) fn measure(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> P
         p.faces.push(a.faces);
         p.extent.push([0, 1, 2].map(|k| (a.hi[k] + 1 - a.lo[k]) as f64));
         p.lower.push(a.lo);
+        p.through_faces.push(a.through.map(|t| t as f64));
     }
     p
 }
@@ -167,4 +177,27 @@ fn layer_voxels(d: crate::grid::Dims, axis: Axis, layer: usize) -> impl Iterator
             Axis::Z => d.index(layer, i, j),
         })
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Dims;
+
+    #[test]
+    fn mean_section_counts_the_faces_between_layers_not_a_steps_volume() {
+        // A 3 × 4 duct along x, 8 long, and one voxel beside it at x = 3 whose neighbours
+        // along x are solid: a step of the wall, open to the duct only sideways.
+        let d = Dims::new(6, 5, 8).unwrap();
+        let duct = |z: usize, y: usize| (1..5).contains(&z) && (1..4).contains(&y);
+        let mask = Grid::from_fn(d, |z, y, x| duct(z, y) || (z, y, x) == (0, 2, 3));
+        let regions = Regions { grid: Grid::from_fn(d, |z, y, x| *mask.get(z, y, x) as u32), count: 1 };
+        let dt = crate::distance_transform::distance_transform(&mask);
+        let p = measure(&mask, &dt, &regions);
+        assert_eq!(p.volume[0], 97.0);
+        // 12 faces normal to x on each of the 7 planes between the 8 layers: the duct's own
+        // section, where volume / extent would count the step (97 / 8).
+        assert_eq!(p.through_faces[0][0], 84.0);
+        assert_eq!(p.mean_section(0, Axis::X), 12.0);
+    }
 }
