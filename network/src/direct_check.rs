@@ -44,11 +44,13 @@ impl<'a> ResolvedFlow<'a> {
     /// `regions` (`pores` of them) partition, flow along `axis`; the flows between regions and
     /// the pores' mean pressures are taken once here.
     pub fn new(velocity: &[[f32; 3]], pressure: &'a [f32], regions: &Regions, pores: usize, axis: Axis) -> Self {
-        ResolvedFlow {
-            fluxes: pair_fluxes(&regions.grid, pores, velocity, axis),
-            pressure,
-            pore_pressure: mean_per_region(&regions.grid, pressure, pores),
-        }
+        Self::with_fluxes(pair_fluxes(&regions.grid, pores, velocity, axis), pressure, regions, pores)
+    }
+
+    /// A resolved flow whose flows between regions are already extracted (from particles,
+    /// [`crate::point_flux`]), with its `pressure` field on the image of `regions`.
+    pub fn with_fluxes(fluxes: PairFluxes, pressure: &'a [f32], regions: &Regions, pores: usize) -> Self {
+        ResolvedFlow { fluxes, pressure, pore_pressure: mean_per_region(&regions.grid, pressure, pores) }
     }
 }
 

@@ -28,6 +28,7 @@ pub mod labeling;
 mod lines;
 pub mod permeability;
 pub mod pipeline;
+pub mod point_flux;
 pub mod solve;
 pub mod transport;
 pub mod trim;

@@ -70,6 +70,18 @@ impl PairFluxes {
         }
     }
 
+    /// Every pair's flow, keyed by the two region codes in increasing order (pores by their
+    /// id, then the inlet and the outlet), from the first to the second.
+    pub fn flows(&self) -> impl Iterator<Item = (&[u32; 2], &f64)> {
+        self.flows.iter()
+    }
+
+    /// Flows keyed by region-code pairs in increasing order (the first to the second), with
+    /// `inlet` the inlet's code.
+    pub(crate) fn from_flows(flows: HashMap<[u32; 2], f64>, inlet: u32) -> Self {
+        PairFluxes { flows, inlet }
+    }
+
     fn code(&self, r: Region) -> u32 {
         match r {
             Region::Pore(p) => p,
@@ -82,64 +94,93 @@ impl PairFluxes {
 /// The pairwise flows of `velocity` (per voxel, C order, zero in solid) between the regions of
 /// `regions` (0 solid, pores numbered from 1, at most `pores` of them), flow along `axis`.
 pub fn pair_fluxes(regions: &Grid<u32>, pores: usize, velocity: &[[f32; 3]], axis: Axis) -> PairFluxes {
-    let w = MOLLIFIER_HALF_WIDTH;
-    let inlet = pores as u32 + 1;
-    let ext = Extended::new(regions.dims(), axis, 2 * w + 2);
-    let labels: Vec<u32> = (0..ext.len()).map(|e| ext.label(regions, e, inlet)).collect();
-    let phi = Indicators::new(&ext, &labels, w);
-    let strides = ext.strides();
-    let mut flows: HashMap<[u32; 2], f64> = HashMap::new();
-    let mut near: Vec<u32> = Vec::new();
-    for e in 0..ext.len() {
-        if labels[e] == 0 || !ext.summed(e, w + 1) {
-            continue;
-        }
-        // Every region whose indicator is non-zero here or at a face neighbour.
-        near.clear();
-        for &(r, _) in phi.at(e) {
-            near.push(r);
-        }
-        for s in strides {
-            for &(r, _) in phi.at(e + s).iter().chain(phi.at(e - s)) {
-                if !near.contains(&r) {
-                    near.push(r);
-                }
-            }
-        }
-        if near.len() < 2 {
-            continue;
-        }
-        near.sort_unstable();
-        let u = ext.velocity(velocity, e);
-        let grad = |r: u32| -> [f64; 3] {
-            let mut g = [0.0; 3];
-            for (d, &s) in strides.iter().enumerate() {
-                g[d] = 0.5 * (phi.value(e + s, r) - phi.value(e - s, r));
-            }
-            g
-        };
-        let dot = |g: [f64; 3]| u[0] * g[0] + u[1] * g[1] + u[2] * g[2];
-        for (i, &a) in near.iter().enumerate() {
-            let (pa, ga) = (phi.value(e, a), dot(grad(a)));
-            for &b in &near[i + 1..] {
-                let q = pa * dot(grad(b)) - phi.value(e, b) * ga;
-                if q != 0.0 {
-                    *flows.entry([a, b]).or_insert(0.0) += q;
-                }
-            }
-        }
+    RegionIndicators::new(regions, pores, axis).voxel_fluxes(velocity)
+}
+
+/// Every region's smooth indicator φ_r on the extended image (module docs): the test functions
+/// of the weak form, built once per partition and shared by the voxel-field estimator here and
+/// the particle estimator of [`crate::point_flux`].
+pub struct RegionIndicators {
+    pub(crate) ext: Extended,
+    /// Region code per extended voxel (0 solid; the inlet's and outlet's codes follow the
+    /// pores').
+    pub(crate) labels: Vec<u32>,
+    pub(crate) phi: Indicators,
+    /// Code of the inlet region; the outlet is one more.
+    pub(crate) inlet: u32,
+}
+
+impl RegionIndicators {
+    /// The indicators of the regions of `regions` (0 solid, pores numbered from 1, at most
+    /// `pores` of them), flow along `axis`.
+    pub fn new(regions: &Grid<u32>, pores: usize, axis: Axis) -> Self {
+        let w = MOLLIFIER_HALF_WIDTH;
+        let inlet = pores as u32 + 1;
+        let ext = Extended::new(regions.dims(), axis, 2 * w + 2);
+        let labels: Vec<u32> = (0..ext.len()).map(|e| ext.label(regions, e, inlet)).collect();
+        let phi = Indicators::new(&ext, &labels, w);
+        RegionIndicators { ext, labels, phi, inlet }
     }
-    PairFluxes { flows, inlet }
+
+    /// The pairwise flows of `velocity` (per voxel of the image, C order, zero in solid): the
+    /// weak-form integral as a sum over voxels, ∇φ by central differences.
+    pub fn voxel_fluxes(&self, velocity: &[[f32; 3]]) -> PairFluxes {
+        let (ext, labels, phi) = (&self.ext, &self.labels, &self.phi);
+        let w = MOLLIFIER_HALF_WIDTH;
+        let strides = ext.strides();
+        let mut flows: HashMap<[u32; 2], f64> = HashMap::new();
+        let mut near: Vec<u32> = Vec::new();
+        for e in 0..ext.len() {
+            if labels[e] == 0 || !ext.summed(e, w + 1) {
+                continue;
+            }
+            // Every region whose indicator is non-zero here or at a face neighbour.
+            near.clear();
+            for &(r, _) in phi.at(e) {
+                near.push(r);
+            }
+            for s in strides {
+                for &(r, _) in phi.at(e + s).iter().chain(phi.at(e - s)) {
+                    if !near.contains(&r) {
+                        near.push(r);
+                    }
+                }
+            }
+            if near.len() < 2 {
+                continue;
+            }
+            near.sort_unstable();
+            let u = ext.velocity(velocity, e);
+            let grad = |r: u32| -> [f64; 3] {
+                let mut g = [0.0; 3];
+                for (d, &s) in strides.iter().enumerate() {
+                    g[d] = 0.5 * (phi.value(e + s, r) - phi.value(e - s, r));
+                }
+                g
+            };
+            let dot = |g: [f64; 3]| u[0] * g[0] + u[1] * g[1] + u[2] * g[2];
+            for (i, &a) in near.iter().enumerate() {
+                let (pa, ga) = (phi.value(e, a), dot(grad(a)));
+                for &b in &near[i + 1..] {
+                    let q = pa * dot(grad(b)) - phi.value(e, b) * ga;
+                    if q != 0.0 {
+                        *flows.entry([a, b]).or_insert(0.0) += q;
+                    }
+                }
+            }
+        }
+        PairFluxes { flows, inlet: self.inlet }
+    }
 }
 
 /// The image padded by `pad` voxels on every side under the shared boundary condition.
-struct Extended {
-    image: Dims,
+pub(crate) struct Extended {
+    pub(crate) image: Dims,
     /// Flow axis as an x, y, z index.
-    axis: usize,
-    pad: usize,
+    pub(crate) axis: usize,
+    pub(crate) pad: usize,
     /// Extended extents (x, y, z).
-    n: [usize; 3],
+    pub(crate) n: [usize; 3],
 }
 
 impl Extended {
@@ -148,16 +189,16 @@ impl Extended {
         Extended { image, axis: axis.xyz_index(), pad, n }
     }
 
-    fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.n[0] * self.n[1] * self.n[2]
     }
 
-    fn strides(&self) -> [usize; 3] {
+    pub(crate) fn strides(&self) -> [usize; 3] {
         [1, self.n[0], self.n[0] * self.n[1]]
     }
 
     /// Extended coordinates (x, y, z) of `e`.
-    fn coords(&self, e: usize) -> [usize; 3] {
+    pub(crate) fn coords(&self, e: usize) -> [usize; 3] {
         [e % self.n[0], (e / self.n[0]) % self.n[1], e / (self.n[0] * self.n[1])]
     }
 
@@ -224,7 +265,7 @@ impl Extended {
 }
 
 /// Each region's smooth indicator per extended voxel, stored sparsely.
-struct Indicators {
+pub(crate) struct Indicators {
     start: Vec<u32>,
     entries: Vec<(u32, f64)>,
 }
@@ -268,11 +309,11 @@ impl Indicators {
         Indicators { start, entries }
     }
 
-    fn at(&self, e: usize) -> &[(u32, f64)] {
+    pub(crate) fn at(&self, e: usize) -> &[(u32, f64)] {
         &self.entries[self.start[e] as usize..self.start[e + 1] as usize]
     }
 
-    fn value(&self, e: usize, r: u32) -> f64 {
+    pub(crate) fn value(&self, e: usize, r: u32) -> f64 {
         self.at(e).iter().find(|(l, _)| *l == r).map_or(0.0, |&(_, v)| v)
     }
 }

@@ -11,6 +11,7 @@ use poresph_lbm::study::{refinement_study, StudyEvent};
 use poresph_lbm::{Lateral, LbmError, LbmParams};
 use poresph_network::direct_check::coarsened;
 use poresph_network::grid::{Axis, Grid};
+use poresph_network::weak_flux::pair_fluxes;
 use poresph_sph::scene::bench::process_cpu_seconds;
 use std::time::Instant;
 
@@ -67,7 +68,8 @@ pub fn lbm_run(
         let n = finest.nodes_per_voxel;
         if let (Some(v), Some(p)) = (finest.result.field.take(), finest.result.pressure.take()) {
             let (v, p) = one_copy(pore, &image, n, axis, &v, &p);
-            throats = Some(check(net, axis, &v, &p));
+            let fluxes = pair_fluxes(&net.regions.grid, net.network.pores.len(), &v, axis);
+            throats = Some(check(net, axis, fluxes, &p));
         }
     }
     Ok((ModelResult::from_levels(SizeUnit::FluidNodes, levels), throats, history))

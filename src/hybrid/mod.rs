@@ -8,8 +8,9 @@
 //! [`initial_field`] (the network's flow mapped onto the particles) → [`solid`] (rigid, or an
 //! elastic solid coupled to the fluid, chosen from the expected strain) → the solver
 //! ([`deformation_k`]: with an elastic solid, optionally k re-measured against it frozen) →
-//! [`voxel_field`] (the particles' steady flow on the voxels) → [`throat_check`] (throat by
-//! throat against the network) and [`advisor`] (is K enough for the throats that carry the flow).
+//! [`voxel_field`] (the particles' steady flow on the voxels) and [`particle_flux`] (their
+//! flows between the network's pores, step by step) → [`throat_check`] (throat by throat
+//! against the network) and [`advisor`] (is K enough for the throats that carry the flow).
 
 pub mod advisor;
 pub mod crop;
@@ -18,6 +19,7 @@ pub mod driving;
 pub mod fluid;
 pub mod initial_field;
 pub mod network_flow;
+pub mod particle_flux;
 pub mod run;
 pub mod scene;
 pub mod solid;

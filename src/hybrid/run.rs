@@ -8,6 +8,7 @@ use super::driving::{choose, Driving};
 use super::fluid::{select_fluid, DeadEnds, FluidCounts};
 use super::initial_field::{FaceFluxes, FieldError};
 use super::network_flow::NetworkFlow;
+use super::particle_flux::ParticleFluxes;
 use super::scene::{Boundary, ImageScene, BOUNDARY};
 use super::solid::choose as choose_solid;
 use super::solid::{elastic_setup, SolidParams, SolidRun, StressSamples};
@@ -17,6 +18,7 @@ use poresph_network::conductance::ConductanceModel;
 use poresph_network::error::{NetworkError, NoFlowPath};
 use poresph_network::grid::{Axis, Grid};
 use poresph_network::permeability::millidarcy;
+use poresph_network::weak_flux::RegionIndicators;
 use poresph_sph::scene::bench::process_cpu_seconds;
 use poresph_sph::scene::SeedError;
 use poresph_sph::solid::SolidModel;
@@ -414,14 +416,22 @@ pub fn run_image(
     // the next window's first sample comes, so at the end it holds the last (steady) window.
     let mut sampler =
         VoxelSampler::new(pore.dims(), axis, h, scene.spacing(), params.density, driving.gradient_pa_per_m);
+    let indicators = RegionIndicators::new(&network.regions.grid, network.network.pores.len(), axis);
+    let mut fluxes = ParticleFluxes::new(&indicators, axis, pore.dims().extent(axis), h, scene.spacing());
     let mut stress = StressSamples::default();
     let every = ((window / dt) / 16.0).max(1.0) as u64;
-    let (mut window_start, mut pending_clear) = (None::<f64>, false);
+    let (mut window_start, mut pending_clear, mut new_window) = (None::<f64>, false, false);
     let (clock, cpu0) = (Instant::now(), process_cpu_seconds());
     let summary = sim.run_observed(stop, |sim, st| {
         progress(Progress::Step(st));
         let start = *window_start.get_or_insert(st.time);
         let boundary = st.time - start >= window;
+        // The flows are integrated over every step of the window (the balance of a pore is then
+        // its content's change, [`poresph_network::point_flux`]).
+        if std::mem::take(&mut new_window) {
+            fluxes.clear();
+        }
+        fluxes.add(sim.fluid_positions(), sim.fluid_velocities());
         if st.step % every == 0 || boundary {
             if pending_clear {
                 sampler.clear();
@@ -432,7 +442,7 @@ pub fn run_image(
         }
         if boundary {
             window_start = Some(st.time);
-            pending_clear = true;
+            (pending_clear, new_window) = (true, true);
         }
         ControlFlow::Continue(())
     })?;
@@ -448,7 +458,10 @@ pub fn run_image(
     };
     progress(Progress::Stage("checking against the network, throat by throat"));
     let voxel_field = sampler.field(params.viscosity);
-    let throats = voxel_field.as_ref().map(|(v, p)| check(&network, axis, v, p));
+    let throats = voxel_field
+        .as_ref()
+        .zip(fluxes.fluxes(params.viscosity, driving.gradient_pa_per_m))
+        .map(|((_, p), q)| check(&network, axis, q, p));
     let total = (particles.fluid + particles.wall) as u64;
     let rate = total as f64 * summary.steps as f64 / wall_s.max(1e-12);
     let advice = advise(&network.flowing_conduits(), params.per_voxel, total, Some((summary.steps, rate)));

@@ -1,6 +1,6 @@
 //! The network checks the particle run throat by throat: the particles' time-averaged volume
 //! flux through each throat's interface against the network's throat flow under the same
-//! driving, and the mass balance of every pore in the particle field.
+//! driving, and the mass balance of every pore in the particle flow.
 //!
 //! Both flows are per unit driving ([`poresph_network::direct_check`] units). The summaries are
 //! those `poresph compare` gives for the lattice Boltzmann solve: per class of the size ratio,
@@ -13,6 +13,7 @@ use poresph_network::direct_check::{
     SizeClass,
 };
 use poresph_network::grid::Axis;
+use poresph_network::weak_flux::PairFluxes;
 use serde::Serialize;
 
 /// The throat-by-throat check of one run.
@@ -51,16 +52,18 @@ pub struct MassBalance {
     pub pores_above_1_percent: usize,
 }
 
-/// Checks the particle field (`velocity` in voxel², `pressure` in voxel per voxel of the
-/// image, [`super::voxel_field`]) against the network's flow along `axis`.
-pub fn check(network: &NetworkFlow, axis: Axis, velocity: &[[f32; 3]], pressure: &[f32]) -> ThroatCheck {
+/// Checks a resolved flow against the network's along `axis`: its flows between regions
+/// (`fluxes`, voxel³: the particles' [`super::particle_flux`], or a voxel field's
+/// [`poresph_network::weak_flux::pair_fluxes`]) and its pressure field (voxel per voxel of the
+/// image, [`super::voxel_field`] for particles).
+pub fn check(network: &NetworkFlow, axis: Axis, fluxes: PairFluxes, pressure: &[f32]) -> ThroatCheck {
     let net = &network.network;
     let result = &network.result;
     let n = net.dims.extent(axis) as f64;
     let scale = n / result.dp_pa;
     let pores: Vec<Option<f64>> = result.pore_pressure_pa.iter().map(|p| p.map(|p| p * scale)).collect();
     let network_p = NetworkPressures { pores: &pores, faces: [result.dp_pa * scale, 0.0] };
-    let resolved = ResolvedFlow::new(velocity, pressure, &network.regions, net.pores.len(), axis);
+    let resolved = ResolvedFlow::with_fluxes(fluxes, pressure, &network.regions, net.pores.len());
     let inner = check_throats(net, &resolved, &network_p, &network.model);
     let faces = check_face_contacts(net, &network.regions, &resolved, &network_p, axis, &network.model);
     let flow_classes = summarise_by(&inner, |c| (c.direct_q != 0.0).then(|| c.network_q / c.direct_q));

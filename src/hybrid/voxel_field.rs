@@ -77,23 +77,17 @@ impl VoxelSampler {
         let dx = self.vol0.cbrt();
         let ext = [self.dims.nx, self.dims.ny, self.dims.nz];
         for i in 0..pos.len() {
-            let x = pos[i];
-            let drive = p[i] - self.gradient * x[a];
-            if (x[a] - len).abs() < 0.5 * dx {
+            let drive = p[i] - self.gradient * pos[i][a];
+            if (pos[i][a] - len).abs() < 0.5 * dx {
                 self.plane.0 += drive;
                 self.plane.1 += 1;
             }
-            let folded = x[a] >= len;
-            let mut c = [0usize; 3];
-            for d in 0..3 {
-                let s = if d == a && folded { 2.0 * len - x[d] } else { x[d] };
-                c[d] = ((s / self.h).floor().max(0.0) as usize).min(ext[d] - 1);
-            }
+            let (x, u, folded) = fold(pos[i], vel[i], a, len);
+            let c: [usize; 3] = std::array::from_fn(|d| ((x[d] / self.h).floor().max(0.0) as usize).min(ext[d] - 1));
             let v = self.dims.index(c[2], c[1], c[0]);
             let vol = self.vol0 * self.rho0 / rho[i];
-            for (d, (f, u)) in self.flux[v].iter_mut().zip(vel[i].iter()).enumerate() {
-                let sign = if folded && d != a { -1.0 } else { 1.0 };
-                *f += sign * vol * u;
+            for (f, u) in self.flux[v].iter_mut().zip(u) {
+                *f += vol * u;
             }
             let slot = if folded { &mut self.second[v] } else { &mut self.first[v] };
             slot.0 += drive;
@@ -129,6 +123,24 @@ impl VoxelSampler {
             .collect();
         Some((velocity, pressure))
     }
+}
+
+/// A particle at `x` (m) moving at `v` (m/s) in the doubled period [0, 2L) along axis `a`
+/// (index x, y, z), as seen in the first copy of the image (`len` = L, m): in the mirrored copy
+/// the position is reflected, x' → 2L − x', and the lateral velocity reversed (module docs). The
+/// flag says whether it was in the mirrored copy.
+pub(super) fn fold(x: [f64; 3], v: [f64; 3], a: usize, len: f64) -> ([f64; 3], [f64; 3], bool) {
+    if x[a] < len {
+        return (x, v, false);
+    }
+    let (mut xf, mut vf) = (x, v);
+    xf[a] = 2.0 * len - x[a];
+    for (d, c) in vf.iter_mut().enumerate() {
+        if d != a {
+            *c = -*c;
+        }
+    }
+    (xf, vf, true)
 }
 
 #[cfg(test)]
