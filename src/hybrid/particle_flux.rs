@@ -72,10 +72,11 @@ mod tests {
     use poresph_network::weak_flux::Region;
 
     /// A straight channel of 1 × 1 voxels, 8 long along x, split into pores 1 and 2 at x = 4
-    /// (their bands do not overlap), with particles at the voxel centres of both copies of the
-    /// period (16 voxels) moving at u:
-    /// the flow through each interface is the section's, u μ / (G h²) per unit driving, from
-    /// the mirrored copy as from the first.
+    /// (their bands do not overlap), with particles on a 2³ sub-lattice of every voxel of both
+    /// copies of the period (16 voxels) moving at u: the flow through each interface is the
+    /// section's, u μ / (G h²) per unit driving, from the mirrored copy as from the first. (The
+    /// sub-lattice keeps the points off the voxel centres, where the trilinear indicators have
+    /// their kinks and a rounding would move a point into the next cell.)
     #[test]
     fn both_copies_carry_the_section_flux_per_unit_driving() {
         let dims = Dims::new(1, 1, 8).unwrap();
@@ -83,11 +84,14 @@ mod tests {
         let indicators = RegionIndicators::new(&regions, 2, Axis::X);
         let (h, u, mu, g) = (2.0e-6, 3.0e-4, 1.0e-3, 50.0);
         let per_unit = u * mu / (g * h * h);
+        let c = |j: usize| (j as f64 + 0.5) * 0.5 * h;
         for copies in [&[0usize][..], &[1], &[0, 1]] {
-            let mut f = ParticleFluxes::new(&indicators, Axis::X, 8, h, h);
+            let mut f = ParticleFluxes::new(&indicators, Axis::X, 8, h, 0.5 * h);
             let pos: Vec<[f64; 3]> = copies
                 .iter()
-                .flat_map(|&c| (0..8).map(move |i| [(8 * c + i) as f64 * h + 0.5 * h, 0.5 * h, 0.5 * h]))
+                .flat_map(|&copy| {
+                    (0..16 * 4).map(move |i| [16.0 * copy as f64 * 0.5 * h + c(i % 16), c((i / 16) % 2), c(i / 32)])
+                })
                 .collect();
             let vel = vec![[u, 0.0, 0.0]; pos.len()];
             f.add(&pos, &vel);
