@@ -1,6 +1,8 @@
 //! The particles' flow brought onto the image's voxels, time-averaged, in the units of
 //! [`poresph_network::direct_check`] (per unit driving: mean pressure gradient 1 and μ = 1, so
-//! velocities in voxel² and pressures in voxel), for the throat-by-throat check.
+//! velocities in voxel² and pressures in voxel): the pores' mean pressures of the
+//! throat-by-throat check (its flows come from the particles themselves,
+//! [`super::particle_flux`]) and the field `--vtk` writes.
 //!
 //! Per voxel of one copy of the image: the superficial velocity Σ V_i v_i / h³ over the
 //! particles in the voxel (V_i = Δx³ ρ0/ρ_i), and the mean driving pressure
