@@ -3,7 +3,7 @@
 //! [`poresph_network::direct_check`] (per unit driving: mean pressure gradient 1 and μ = 1).
 //!
 //! Every step adds every particle, as seen in the first copy of the image
-//! ([`super::voxel_field::fold`]), with its volume m/ρ0 = Δx³: the volume flux is the mass flux
+//! (`voxel_field::fold`), with its volume m/ρ0 = Δx³: the volume flux is the mass flux
 //! over ρ0, so that a pore's balance is the change of its particle content over the window.
 //! Both copies of the image fall on one, so each counts half.
 
