@@ -247,7 +247,7 @@ impl PointFluxes {
 mod tests {
     use super::*;
     use crate::grid::{Axis, Dims, Grid};
-    use crate::weak_flux::Region;
+    use crate::weak_flux::{assert_duct_section_flux, test_duct};
 
     /// The duct of the voxel estimator's test (2 × 3 voxels, 8 long along x, pores 1 and 2
     /// split at x = 4) filled with points on a 2³ sub-lattice per voxel, weight 1/8 each,
@@ -256,9 +256,7 @@ mod tests {
     /// faces through the points' mirror images.
     #[test]
     fn lattice_points_in_a_uniform_duct_carry_the_section_flux() {
-        let dims = Dims::new(2, 3, 8).unwrap();
-        let regions = Grid::from_fn(dims, |_, _, x| if x < 4 { 1 } else { 2 });
-        let mut points = PointFluxes::new(&RegionIndicators::new(&regions, 2, Axis::X));
+        let mut points = PointFluxes::new(&RegionIndicators::new(&test_duct(), 2, Axis::X));
         let k = 2;
         let (nx, ny, nz) = (8 * k, 3 * k, 2 * k);
         let at = |i: usize| {
@@ -267,16 +265,7 @@ mod tests {
             ([c(x), c(y), c(z)], [1.0, 0.0, 0.0])
         };
         points.add(nx * ny * nz, 1.0 / (k * k * k) as f64, at);
-        let f = points.fluxes(1.0);
-        let (p1, p2) = (Region::Pore(1), Region::Pore(2));
-        for (q, name) in [
-            (f.flow(Region::Inlet, p1), "inlet → 1"),
-            (f.flow(p1, p2), "1 → 2"),
-            (f.flow(p2, Region::Outlet), "2 → outlet"),
-        ] {
-            assert!((q - 6.0).abs() < 1e-12, "{name}: {q}");
-        }
-        assert_eq!(f.flow(Region::Inlet, p2), 0.0);
+        assert_duct_section_flux(&points.fluxes(1.0));
     }
 
     /// Points circling through a patchwork of regions, some loops reaching within a voxel of

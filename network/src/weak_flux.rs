@@ -318,28 +318,41 @@ impl Indicators {
     }
 }
 
+/// The test duct along x, 2 × 3 voxels, 8 long, split into pores 1 (x < 4) and 2.
+#[cfg(test)]
+pub(crate) fn test_duct() -> Grid<u32> {
+    Grid::from_fn(Dims::new(2, 3, 8).unwrap(), |_, _, x| if x < 4 { 1 } else { 2 })
+}
+
+/// Asserts that `f` carries the test duct's section flow of 6 (a uniform velocity 1 along x)
+/// from the inlet into pore 1, from 1 into 2 and from 2 into the outlet (to 1e-12), and nothing
+/// from the inlet straight into pore 2.
+#[cfg(test)]
+pub(crate) fn assert_duct_section_flux(f: &PairFluxes) {
+    let (p1, p2) = (Region::Pore(1), Region::Pore(2));
+    for (q, name) in [
+        (f.flow(Region::Inlet, p1), "inlet → 1"),
+        (f.flow(p1, p2), "1 → 2"),
+        (f.flow(p2, Region::Outlet), "2 → outlet"),
+    ] {
+        assert!((q - 6.0).abs() < 1e-12, "{name}: {q}");
+    }
+    assert_eq!(f.flow(Region::Inlet, p2), 0.0);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// A straight duct along x, 2 × 3 voxels, 8 long, split into pores 1 (x < 4) and 2, with a
-    /// uniform velocity 1 along x: every plane carries the section's flow of 6.
+    /// The test duct with a uniform velocity 1 along x: every plane carries the section's flow
+    /// of 6.
     #[test]
     fn a_uniform_duct_flow_is_the_section_flux_at_every_interface() {
-        let dims = Dims::new(2, 3, 8).unwrap();
-        let regions = Grid::from_fn(dims, |_, _, x| if x < 4 { 1 } else { 2 });
-        let velocity = vec![[1.0f32, 0.0, 0.0]; dims.len()];
+        let regions = test_duct();
+        let velocity = vec![[1.0f32, 0.0, 0.0]; regions.dims().len()];
         let f = pair_fluxes(&regions, 2, &velocity, Axis::X);
-        let (p1, p2) = (Region::Pore(1), Region::Pore(2));
-        for (q, name) in [
-            (f.flow(Region::Inlet, p1), "inlet → 1"),
-            (f.flow(p1, p2), "1 → 2"),
-            (f.flow(p2, Region::Outlet), "2 → outlet"),
-        ] {
-            assert!((q - 6.0).abs() < 1e-12, "{name}: {q}");
-        }
-        assert!((f.flow(p2, p1) + 6.0).abs() < 1e-12);
-        assert_eq!(f.flow(Region::Inlet, p2), 0.0);
+        assert_duct_section_flux(&f);
+        assert!((f.flow(Region::Pore(2), Region::Pore(1)) + 6.0).abs() < 1e-12);
     }
 
     /// A circulation inside a random pore space, u = ∇ × A by central differences with A zero
