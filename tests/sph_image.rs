@@ -116,6 +116,43 @@ fn the_network_seed_halves_the_steps_on_a_voxelised_channel() {
 }
 
 #[test]
+fn the_ladder_seed_cuts_the_fine_steps_on_a_voxelised_channel() {
+    // The duct of the seed test, K = 2 seeded from its own steady run at K = 1 (8 particles
+    // across), beside the same K = 2 run from rest, same tolerance. Four voxels long: the
+    // mirrored period must hold twice the kernel support at K = 1 (3 voxels).
+    let pore = channel(&square(10, 8), Axis::X, 4);
+    let params = ImageRunParams { per_voxel: 2, seed: Seed::Ladder, rest_baseline: true, ..ImageRunParams::default() };
+    let r = run_image(&pore, H, &params, &mut |_| {}).unwrap().report;
+    let c = &r.seed_cost;
+    let (coarse, rest, flux) = (c.coarse.unwrap(), c.rest.unwrap(), c.ladder_flux.unwrap());
+    eprintln!(
+        "duct 8x8 ladder: coarse K = 1 {} steps (k {:.5e}), lattice ratio {:.4}, seed k {:.5e}; fine {} steps \
+         (k {:.5e}); rest {} steps (k {:.5e}): {:.2}x steps, {:.2}x particle-steps",
+        coarse.steps,
+        coarse.permeability.m2,
+        flux.lattice_ratio,
+        flux.target_m2,
+        r.steps,
+        r.permeability.m2,
+        rest.steps,
+        rest.permeability.m2,
+        c.step_gain.unwrap(),
+        c.particle_step_gain.unwrap()
+    );
+    assert!(coarse.steady && r.steady && rest.steady);
+    assert_eq!((coarse.per_voxel, coarse.seed, c.run.seed, rest.seed), (1, Seed::Network, Seed::Ladder, Seed::Rest));
+    assert!(c.k_difference.unwrap().abs() < 5e-3, "{:?}", c.k_difference);
+    assert!(rest.steps >= 2 * r.steps, "rest {} vs ladder fine stage {}", rest.steps, r.steps);
+}
+
+#[test]
+fn the_ladder_needs_a_coarser_stage() {
+    let pore = channel(&square(10, 8), Axis::X, 2);
+    let e = run(&pore, Axis::X, 1, Seed::Ladder).unwrap_err();
+    assert!(matches!(e, ImageRunError::LadderPerVoxel(1)), "{e}");
+}
+
+#[test]
 fn images_without_a_path_are_refused_before_any_step() {
     // A channel along x blocked by one solid layer; and a dead end from the x− face only.
     let blocked =

@@ -29,9 +29,13 @@ pub struct Args {
     /// Sub-volume Z0:Z1,Y0:Y1,X0:X1 (half-open voxel ranges).
     #[arg(long)]
     pub crop: Option<Crop>,
-    /// Initial velocity field: the network's flow mapped onto the particles, or rest.
+    /// Initial velocity field: the network's flow mapped onto the particles, rest, or the
+    /// ladder (a coarse stage at K/2 seeded by the network, run to steady, interpolated).
     #[arg(long, value_enum, default_value_t = Seed::Network)]
     pub seed: Seed,
+    /// Also run the same set-up from rest and report both step and particle-step counts.
+    #[arg(long)]
+    pub rest_baseline: bool,
     /// Keep dead-end pores (touching a face, not spanning the axis) as stagnant fluid.
     #[arg(long)]
     pub keep_blind: bool,
@@ -148,6 +152,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         pressure_drop: args.pressure_drop,
         solid,
         reynolds: args.reynolds,
+        rest_baseline: args.rest_baseline,
         ..ImageRunParams::default()
     };
     let grey = match (args.grey, args.density_calibration.as_deref()) {
@@ -333,6 +338,7 @@ fn print_flow(r: &Report, o: &ImageRun) {
         o.sound_speed_m_per_s,
         o.max_density_deviation
     );
+    print_seed_cost(&o.seed_cost);
     print_solid(&o.solid, o.steady);
     println!(
         "  wall time {:.2} s (+ {:.2} s set-up), {:.3e} particle-steps/s",
@@ -377,6 +383,41 @@ fn print_flow(r: &Report, o: &ImageRun) {
             "warning: {:.0} % of the flow runs through throats fewer than 8 particles across at K = {}; {at}",
             a.unresolved_flow_share * 100.0,
             a.per_voxel
+        );
+    }
+}
+
+fn print_seed_cost(c: &crate::hybrid::seed_cost::SeedCost) {
+    let stage = |name: &str, s: &crate::hybrid::seed_cost::StageCost| {
+        println!(
+            "  {name}: K = {}, seed {}, {} steps × {} particles = {:.4e} particle-steps, k {:.4} mD (initial field {:.4} mD){}",
+            s.per_voxel,
+            s.seed,
+            s.steps,
+            s.particles,
+            s.particle_steps,
+            s.permeability.md,
+            s.initial_permeability.md,
+            if s.steady { "" } else { ", not steady" }
+        )
+    };
+    if let Some(coarse) = &c.coarse {
+        stage("ladder coarse stage", coarse);
+        if let Some(f) = &c.ladder_flux {
+            println!(
+                "  ladder flux: coarse k × lattice-Darcy ratio {:.4} = {:.4} mD for the fine seed",
+                f.lattice_ratio,
+                poresph_network::permeability::millidarcy(f.target_m2)
+            );
+        }
+        stage("ladder fine stage", &c.run);
+    }
+    if let (Some(rest), Some(steps), Some(ps), Some(dk)) = (&c.rest, c.step_gain, c.particle_step_gain, c.k_difference)
+    {
+        stage("from rest", rest);
+        println!(
+            "  seed gain: {steps:.2}× fewer steps, {ps:.2}× fewer particle-steps (all stages), k {:+.3} % of the run from rest",
+            dk * 100.0
         );
     }
 }

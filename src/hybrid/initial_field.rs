@@ -12,15 +12,14 @@
 //! centres of wide channels, avoids narrow gaps, and is divergence-free voxel by voxel.
 //!
 //! At a particle the velocity is interpolated trilinearly between the centre velocities of the
-//! voxel and its neighbours (the mean of each voxel's two face velocities along each axis), a
-//! solid neighbour standing in with the opposite of the voxel's own velocity, so the field
-//! vanishes on the voxel faces of the solid (no slip) and follows the profile inside a voxel.
+//! voxels (the mean of each voxel's two face velocities along each axis, [`FaceFluxes::cells`];
+//! the interpolation, no slip on solid faces and the fold of the mirrored copy:
+//! [`super::cell_velocity`]).
 //!
 //! Only the 6-connected fluid clusters that reach the inlet or the outlet face get a flow; the
-//! rest starts at rest. The field lives on one copy of the image; [`FaceFluxes::velocity`]
-//! folds positions in the mirrored copy back onto it (flow-axis velocity kept, lateral
-//! components reversed, the exact symmetry of Stokes flow through a mirrored medium).
+//! rest starts at rest.
 
+use super::cell_velocity::CellVelocities;
 use poresph_network::grid::{Axis, Dims, Grid};
 use poresph_network::labeling::{label, Connectivity};
 use poresph_network::solve::{solve_flow, solve_graph, SolveParams};
@@ -38,6 +37,8 @@ pub struct FaceFluxes {
     /// Flux through the high face of every voxel in the last layer along the flow axis, indexed
     /// by the voxel's linear index (0 elsewhere).
     outlet: Vec<f64>,
+    /// Q μ / Δp of the unscaled voxel graph (m³).
+    lattice_conductance_m3: f64,
 }
 
 /// Why no initial field could be built.
@@ -138,26 +139,35 @@ impl FaceFluxes {
                 outlet[i] = scale * 2.0 * kappa(i) * p(i);
             }
         }
-        Ok(FaceFluxes { dims, axis, h, low, outlet })
+        // The graph solves in voxel units (κ in voxel², unit pressure drop): a face of
+        // conductance g carries g Δp h³ / μ (m³/s) at pressure difference Δp (Pa).
+        let lattice_conductance_m3 = sol.q * h.powi(3);
+        Ok(FaceFluxes { dims, axis, h, low, outlet, lattice_conductance_m3 })
     }
 
-    /// Velocity at the centre of voxel `i` (m/s): the mean of its two face velocities per axis.
-    fn centre(&self, i: usize) -> [f64; 3] {
-        let (z, y, x) = self.dims.coords(i);
-        let c = [x, y, z];
+    /// The centre velocity of every voxel (m/s): the mean of its two face velocities per axis,
+    /// interpolated between the centres by [`CellVelocities::velocity`].
+    pub fn cells(&self) -> CellVelocities {
         let a = self.axis.xyz_index();
         let strides = [1, self.dims.nx, self.dims.slice_len()];
         let extents = [self.dims.nx, self.dims.ny, self.dims.nz];
-        std::array::from_fn(|d| {
-            let hi = if c[d] + 1 < extents[d] {
-                self.low[i + strides[d]][d]
-            } else if d == a {
-                self.outlet[i]
-            } else {
-                0.0
-            };
-            0.5 * (self.low[i][d] + hi) / (self.h * self.h)
-        })
+        let centre = (0..self.dims.len())
+            .map(|i| {
+                let (z, y, x) = self.dims.coords(i);
+                let c = [x, y, z];
+                std::array::from_fn(|d| {
+                    let hi = if c[d] + 1 < extents[d] {
+                        self.low[i + strides[d]][d]
+                    } else if d == a {
+                        self.outlet[i]
+                    } else {
+                        0.0
+                    };
+                    0.5 * (self.low[i][d] + hi) / (self.h * self.h)
+                })
+            })
+            .collect();
+        CellVelocities::new(self.dims, self.axis, self.h, centre)
     }
 
     /// Total flux through the inlet face (m³/s).
@@ -172,71 +182,11 @@ impl FaceFluxes {
             .sum()
     }
 
-    /// Velocity (m/s) at `p` (m, SPH axis order x, y, z) in the mirror-doubled box whose first
-    /// copy along the flow axis is this image (module docs: trilinear between voxel centres,
-    /// no slip on solid faces).
-    pub fn velocity(&self, fluid: &Grid<bool>, p: [f64; 3]) -> [f64; 3] {
-        let a = self.axis.xyz_index();
-        let len = self.dims.extent(self.axis) as f64 * self.h;
-        let mut q = p;
-        let folded = q[a] >= len;
-        if folded {
-            q[a] = 2.0 * len - q[a];
-        }
-        let extents = [self.dims.nx, self.dims.ny, self.dims.nz];
-        let mut c = [0usize; 3];
-        let mut t = [0.0; 3];
-        let mut side = [0i64; 3];
-        for d in 0..3 {
-            let s = (q[d] / self.h).clamp(0.0, extents[d] as f64 - 1e-9);
-            c[d] = s.floor() as usize;
-            let f = s - c[d] as f64;
-            // Towards the nearer neighbour centre: weight |f − ½| on it.
-            side[d] = if f >= 0.5 { 1 } else { -1 };
-            t[d] = (f - 0.5).abs();
-        }
-        let i = self.dims.index(c[2], c[1], c[0]);
-        let own = self.centre(i);
-        let mut u = [0.0; 3];
-        for corner in 0..8u8 {
-            let mut w = 1.0;
-            let mut n = [c[0] as i64, c[1] as i64, c[2] as i64];
-            for d in 0..3 {
-                if corner & (1 << d) != 0 {
-                    w *= t[d];
-                    n[d] += side[d];
-                } else {
-                    w *= 1.0 - t[d];
-                }
-            }
-            if w == 0.0 {
-                continue;
-            }
-            // Beyond the image: the mirror faces (flow-axis ends and lateral planes) reflect.
-            let m: [usize; 3] = std::array::from_fn(|d| {
-                let e = extents[d] as i64;
-                (if n[d] < 0 {
-                    -1 - n[d]
-                } else if n[d] >= e {
-                    2 * e - 1 - n[d]
-                } else {
-                    n[d]
-                }) as usize
-            });
-            let j = self.dims.index(m[2], m[1], m[0]);
-            let v = if *fluid.as_slice().get(j).unwrap_or(&false) { self.centre(j) } else { own.map(|x| -x) };
-            for d in 0..3 {
-                u[d] += w * v[d];
-            }
-        }
-        if folded {
-            for (d, x) in u.iter_mut().enumerate() {
-                if d != a {
-                    *x = -*x;
-                }
-            }
-        }
-        u
+    /// The voxel graph's own flow rate per unit pressure drop and viscosity, Q μ / Δp (m³),
+    /// before the scaling to the requested flow rate: the lattice-Darcy conductance of the
+    /// image at this voxel edge.
+    pub fn lattice_conductance_m3(&self) -> f64 {
+        self.lattice_conductance_m3
     }
 }
 
@@ -296,17 +246,31 @@ mod tests {
         let fluid = Grid::from_fn(dims, |z, y, _| (1..4).contains(&z) && (1..4).contains(&y));
         let h = 1e-6;
         let f = FaceFluxes::new(&fluid, Axis::X, h, 3e-12).unwrap();
+        let cells = f.cells();
         assert!((f.inlet_flow() / 3e-12 - 1.0).abs() < 1e-12);
         // Uniform along x, fastest in the centre and zero across; zero on the solid faces.
-        let centre = f.velocity(&fluid, [1.5 * h, 2.5 * h, 2.5 * h]);
-        let side = f.velocity(&fluid, [1.5 * h, 1.5 * h, 2.5 * h]);
+        let centre = cells.velocity(&fluid, [1.5 * h, 2.5 * h, 2.5 * h]);
+        let side = cells.velocity(&fluid, [1.5 * h, 1.5 * h, 2.5 * h]);
         assert!(centre[0] > side[0] && side[0] > 0.0);
         assert!(centre[1].abs() < 1e-9 * centre[0] && centre[2].abs() < 1e-9 * centre[0]);
-        let wall = f.velocity(&fluid, [1.5 * h, 1.0 * h, 2.5 * h]);
+        let wall = cells.velocity(&fluid, [1.5 * h, 1.0 * h, 2.5 * h]);
         assert!(wall[0].abs() < 1e-12 * centre[0], "{wall:?}");
         // The mirrored copy carries the same flow along x.
-        let mirrored = f.velocity(&fluid, [6.5 * h, 2.5 * h, 2.5 * h]);
+        let mirrored = cells.velocity(&fluid, [6.5 * h, 2.5 * h, 2.5 * h]);
         assert!((mirrored[0] / centre[0] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_one_voxel_slot_conducts_the_lattice_value() {
+        // A slot one voxel thick (z = 1 between solid layers), 3 wide (y, mirror faces) and 4
+        // long: ∇²w = −1 with w = 0 half a voxel each side gives w = 1/4 voxel² (−4 w = −1;
+        // Poiseuille's mean is 1/12), and each of the 3 columns conducts w / 4 per voxel edge.
+        let dims = Dims::new(3, 3, 4).unwrap();
+        let fluid = Grid::from_fn(dims, |z, _, _| z == 1);
+        let h = 2e-6;
+        let f = FaceFluxes::new(&fluid, Axis::X, h, 1e-12).unwrap();
+        let expected = 3.0 * 0.25 / 4.0 * h.powi(3);
+        assert!((f.lattice_conductance_m3() / expected - 1.0).abs() < 1e-9, "{}", f.lattice_conductance_m3());
     }
 
     #[test]

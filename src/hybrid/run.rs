@@ -7,9 +7,11 @@ use super::deformation_k::FrozenRuns;
 use super::driving::{choose, Driving};
 use super::fluid::{select_fluid, DeadEnds, FluidCounts};
 use super::initial_field::{FaceFluxes, FieldError};
+use super::ladder::CoarseField;
 use super::network_flow::NetworkFlow;
 use super::particle_flux::ParticleFluxes;
 use super::scene::{Boundary, ImageScene, BOUNDARY};
+use super::seed_cost::{SeedCost, StageCost};
 use super::solid::choose as choose_solid;
 use super::solid::{elastic_setup, SolidParams, SolidRun, StressSamples};
 use super::throat_check::{check, ThroatCheck};
@@ -37,6 +39,9 @@ pub enum Seed {
     Network,
     /// At rest.
     Rest,
+    /// A coarse stage at ⌊K/2⌋ particles per voxel edge seeded by the network, run to steady,
+    /// its particle field interpolated onto this run's particles ([`super::ladder`]).
+    Ladder,
 }
 
 impl std::fmt::Display for Seed {
@@ -44,6 +49,7 @@ impl std::fmt::Display for Seed {
         f.write_str(match self {
             Seed::Network => "network",
             Seed::Rest => "rest",
+            Seed::Ladder => "ladder",
         })
     }
 }
@@ -92,6 +98,8 @@ pub struct ImageRunParams {
     /// [`super::driving::TARGET_REYNOLDS`] (creeping flow). Larger runs a pore volume in
     /// fewer steps (a solute stage), with inertia growing as Re.
     pub reynolds: f64,
+    /// Also run the same set-up from rest and report both costs ([`SeedCost`]).
+    pub rest_baseline: bool,
 }
 
 impl Default for ImageRunParams {
@@ -109,6 +117,7 @@ impl Default for ImageRunParams {
             pressure_drop: None,
             solid: SolidParams::default(),
             reynolds: super::driving::TARGET_REYNOLDS,
+            rest_baseline: false,
         }
     }
 }
@@ -127,6 +136,9 @@ pub enum ImageRunError {
     /// `per_voxel` is 0.
     #[error("--per-voxel must be at least 1, got {0}")]
     PerVoxel(usize),
+    /// The ladder has no coarser stage below one particle per voxel edge.
+    #[error("--seed ladder needs --per-voxel at least 2 (its coarse stage runs at K/2), got {0}")]
+    LadderPerVoxel(usize),
     /// The per-voxel grain densities do not cover the image.
     #[error("the grain density field is {field:?} voxels (z, y, x), the image {image:?}")]
     DensityField {
@@ -252,6 +264,8 @@ pub struct ImageRun {
     pub advice: Advice,
     /// The solid: rigid or elastic, why, and the elastic solid's displacement and stresses.
     pub solid: SolidRun,
+    /// Steps and particle-steps of every stage, and of the same run from rest when asked.
+    pub seed_cost: SeedCost,
 }
 
 /// A finished run: its report, the solver at its final state (particles for VTK), and the
@@ -273,11 +287,65 @@ pub enum Progress<'a> {
     Step(&'a StepStats<3>),
 }
 
-/// Runs the particle model on `pore` (`true` = pore; a crop of an image) of voxel edge `h` (m).
+/// Runs the particle model on `pore` (`true` = pore; a crop of an image) of voxel edge `h` (m):
+/// with [`Seed::Ladder`] its coarse stage first, and with `rest_baseline` the same run from rest
+/// after it ([`SeedCost`]).
 pub fn run_image(
     pore: &Grid<bool>,
     h: f64,
     params: &ImageRunParams,
+    progress: &mut (dyn FnMut(Progress) + Send),
+) -> Result<ImageRunOutput, ImageRunError> {
+    let coarse = match params.seed {
+        Seed::Ladder if params.per_voxel < 2 => return Err(ImageRunError::LadderPerVoxel(params.per_voxel)),
+        Seed::Ladder => {
+            let k = params.per_voxel / 2;
+            progress(Progress::Stage(&format!("ladder: coarse stage at K = {k}, seeded by the network")));
+            let solid = SolidParams { permeability_check: false, ..params.solid.clone() };
+            let coarse = ImageRunParams { per_voxel: k, seed: Seed::Network, solid, ..params.clone() };
+            Some(run_stage(pore, h, &coarse, Start::Network, progress)?)
+        }
+        Seed::Network | Seed::Rest => None,
+    };
+    let start = match (&coarse, params.seed) {
+        (Some(c), _) => Start::Coarse(c),
+        (None, Seed::Rest) => Start::Rest,
+        (None, _) => Start::Network,
+    };
+    let mut out = run_stage(pore, h, params, start, progress)?;
+    let rest = if params.rest_baseline && params.seed != Seed::Rest {
+        progress(Progress::Stage("the same run from rest, for its cost"));
+        let solid = SolidParams { permeability_check: false, ..params.solid.clone() };
+        Some(run_stage(pore, h, &ImageRunParams { seed: Seed::Rest, solid, ..params.clone() }, Start::Rest, progress)?)
+    } else {
+        None
+    };
+    let own = &out.report.seed_cost;
+    out.report.seed_cost = SeedCost::new(
+        coarse.map(|c| c.report.seed_cost.run),
+        own.ladder_flux,
+        own.run,
+        rest.map(|r| r.report.seed_cost.run),
+    );
+    Ok(out)
+}
+
+/// Where a stage's particles start.
+enum Start<'a> {
+    /// At rest.
+    Rest,
+    /// The network's flow ([`super::initial_field`]).
+    Network,
+    /// The finished coarse stage of a ladder ([`super::ladder`]).
+    Coarse(&'a ImageRunOutput),
+}
+
+/// One stage of [`run_image`], its particles starting from `start`.
+fn run_stage(
+    pore: &Grid<bool>,
+    h: f64,
+    params: &ImageRunParams,
+    start: Start,
     progress: &mut (dyn FnMut(Progress) + Send),
 ) -> Result<ImageRunOutput, ImageRunError> {
     let setup = Instant::now();
@@ -323,23 +391,34 @@ pub fn run_image(
     // The solver's default kernel (quintic spline, h = Δx: 1 % at 20 particles across a channel).
     let support = poresph_sph::config::DEFAULT_KERNEL.support_radius(poresph_sph::config::DEFAULT_H_OVER_DX);
     let scene = ImageScene::new(selection.fluid, h, axis, params.per_voxel, support)?;
-    let velocities = match params.seed {
-        Seed::Rest => vec![[0.0; 3]; scene.seeding.fluid.len()],
-        Seed::Network => {
+    let mut ladder_flux = None;
+    let (velocities, initial_m2) = match start {
+        Start::Rest => (vec![[0.0; 3]; scene.seeding.fluid.len()], 0.0),
+        Start::Coarse(coarse) => {
+            progress(Progress::Stage("initial field from the coarse stage"));
+            let c = &coarse.simulation;
+            let field = CoarseField::new(
+                &scene.fluid,
+                h,
+                axis,
+                coarse.report.per_voxel,
+                c.fluid_positions(),
+                c.fluid_velocities(),
+            )?;
+            let (v, flux) = field.seed(&scene, coarse.report.permeability.m2)?;
+            ladder_flux = Some(flux);
+            (scaled_to(v, &scene, flux.target_m2 * driving.gradient_pa_per_m / params.viscosity), flux.target_m2)
+        }
+        Start::Network => {
             progress(Progress::Stage("initial field from the network"));
             // On the particle lattice itself (the fluid image refined K times): every particle
             // sits at a cell centre, and a channel gets its Poiseuille profile at particle spacing.
             let k = params.per_voxel;
             let lattice = scene.fluid.refined(k).ok_or(FieldError::Memory { cells: scene.fluid.dims().len(), k })?;
-            let field = FaceFluxes::new(&lattice, axis, h / k as f64, driving.network_flow_rate_m3_per_s)?;
-            let mut v: Vec<[f64; 3]> = scene.seeding.fluid.iter().map(|&p| field.velocity(&lattice, p)).collect();
-            // The particles carry the network's flow rate: q = Σ Δx³ v / V_box = k G / μ.
-            let dx3 = scene.spacing().powi(3);
-            let q: f64 = v.iter().map(|u| u[axis.xyz_index()]).sum::<f64>() * dx3 / scene.domain.volume();
-            let target = network.k_m2() * driving.gradient_pa_per_m / params.viscosity;
-            let scale = if q > 0.0 { target / q } else { 0.0 };
-            v.iter_mut().for_each(|u| *u = u.map(|c| c * scale));
-            v
+            let field = FaceFluxes::new(&lattice, axis, h / k as f64, driving.network_flow_rate_m3_per_s)?.cells();
+            let v = scene.seeding.fluid.iter().map(|&p| field.velocity(&lattice, p)).collect();
+            // The particles carry the network's k.
+            (scaled_to(v, &scene, network.k_m2() * driving.gradient_pa_per_m / params.viscosity), network.k_m2())
         }
     };
     let a = axis.xyz_index();
@@ -465,6 +544,18 @@ pub fn run_image(
     let total = (particles.fluid + particles.wall) as u64;
     let rate = total as f64 * summary.steps as f64 / wall_s.max(1e-12);
     let advice = advise(&network.flowing_conduits(), params.per_voxel, total, Some((summary.steps, rate)));
+    let stage = StageCost {
+        per_voxel: params.per_voxel,
+        seed: params.seed,
+        particles: total as usize,
+        steps: summary.steps,
+        particle_steps: total as f64 * summary.steps as f64,
+        steady: summary.steady,
+        initial_permeability: Permeability::new(initial_m2),
+        permeability: Permeability::new(k),
+        wall_s,
+        cpu_s,
+    };
     let report = ImageRun {
         axis,
         per_voxel: params.per_voxel,
@@ -493,6 +584,17 @@ pub fn run_image(
         throats,
         advice,
         solid: SolidRun::new(choice, &params.solid, pore, counts, &sim, &stress, permeability_change),
+        seed_cost: SeedCost::new(None, ladder_flux, stage, None),
     };
     Ok(ImageRunOutput { report, simulation: sim, voxel_field })
+}
+
+/// `v` scaled so the fluid particles of `scene` carry the superficial velocity `q` (m/s):
+/// q = Σ Δx³ v / V_box along the flow axis (= k G / μ). A field without flow stays at rest.
+fn scaled_to(mut v: Vec<[f64; 3]>, scene: &ImageScene, q: f64) -> Vec<[f64; 3]> {
+    let a = scene.axis.xyz_index();
+    let now: f64 = v.iter().map(|u| u[a]).sum::<f64>() * scene.spacing().powi(3) / scene.domain.volume();
+    let scale = if now > 0.0 { q / now } else { 0.0 };
+    v.iter_mut().for_each(|u| *u = u.map(|c| c * scale));
+    v
 }

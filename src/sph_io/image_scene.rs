@@ -124,6 +124,7 @@ struct Flow {
     keep_blind: bool,
     walls: WallModel,
     pressure_drop: Option<f64>,
+    rest_baseline: bool,
 }
 
 impl Default for Flow {
@@ -136,6 +137,7 @@ impl Default for Flow {
             keep_blind: false,
             walls: d.walls,
             pressure_drop: d.pressure_drop,
+            rest_baseline: d.rest_baseline,
         }
     }
 }
@@ -230,6 +232,7 @@ pub fn parse_image_scene(text: &str, origin: &Path) -> Result<ImageScene, SceneF
         viscosity,
         pressure_drop,
         solid,
+        rest_baseline: file.flow.rest_baseline,
         ..ImageRunParams::default()
     };
     Ok(ImageScene { image, crop, params, grey })
