@@ -102,7 +102,10 @@ fn mean_arrival_is_pore_volume_over_flow_rate_in_every_regime() {
         let r = report(&net, &params, &flow, drive, &tp, injection);
         eprintln!("{label}:\n{}", r.summary_text());
         let ade = r.ade.as_ref().unwrap();
-        assert!(ade.c_range[0] >= -1e-12 && ade.c_range[1] <= 1.0 + 1e-12, "{label}: {:?}", ade.c_range);
+        // The step matrix is an M-matrix, so 0 ≤ c ≤ 1 holds exactly; what is left is the
+        // factorised solve's round-off, of order κ ε with κ the matrix's condition number, which
+        // the tail's long steps at Pe = 1e4 raise to ~1e4 (overshoot 3.7e-12 measured).
+        assert!(ade.c_range[0] >= -1e-10 && ade.c_range[1] <= 1.0 + 1e-10, "{label}: {:?}", ade.c_range);
         // At Pe = 1e4 the dead ends fill by diffusion over more than 1e4 V/Q: the run stops at
         // the pore-volume limit, and what it left bounds the mean's shortfall exactly.
         assert!(ade.complete || ade.remaining < 1e-3, "{label}: the ADE left {}", ade.remaining);

@@ -91,7 +91,11 @@
 //! [`ConductanceModel::VoxelStokesLayers`], charges the floor times the neck penalty of the
 //! conduit's walls ([`neck`](crate::extract::neck)), and an open conduit, whose sides do not
 //! narrow, by its layers alone: the series model above charges such a conduit as a duct with
-//! walls where its pores have none.
+//! walls where its pores have none. The layers are charged at the sections their face planes
+//! share with the layers beside them: the open conduits between wide pores of a coarse
+//! staircase (Finney's packing at 5 voxels per sphere radius) were over-conductive by the
+//! staircase's steps, whose faces across the flow are no-slip walls the whole-layer section
+//! counted as open (k −15 % there, [`layers`](crate::extract::layers)).
 
 use crate::extract::approach::Cut;
 use crate::extract::{in_plane, FaceContact, Network, SeriesConductances};
@@ -123,7 +127,9 @@ pub enum ConductanceModel {
     /// ([`Throats::neck_penalty`](crate::extract::Throats::neck_penalty)); an open conduit,
     /// whose sides do not narrow, is charged by its own layers instead, their lubrication
     /// ([`Throats::open_lubrication`](crate::extract::Throats::open_lubrication), each layer
-    /// capped at the pore's mean section) times the same penalty. The series
+    /// capped at the pore's mean section, each half-layer at the section its face plane
+    /// shares with the next layer: a staircase step's face across the flow is a wall) times
+    /// the same penalty. The series
     /// model charges such a conduit as a duct with walls where the pore has none (SC sphere
     /// arrays −19 … −25 % at c = 0.125, Leopard x −18 %); the layers see the open pore space,
     /// and the penalty the flow turning around the grains

@@ -1,11 +1,26 @@
-//! Simple-cubic sphere arrays against Zick & Homsy (1982) via the Sangani–Acrivos series
-//! (ground-truth.md §1.2, V2 for c ≤ 0.216), and lattice symmetry.
+//! Simple-cubic sphere arrays, judged against the converged truth of the image the network is
+//! given (issue 22), and lattice symmetry.
 //!
 //! Geometry: spheres at the corners of cubic cells of side L voxels, n × n × n cells; the box
 //! faces cut through sphere centres, which are symmetry planes of the periodic flow, and the
-//! windows between four spheres lie on the cell faces. The solid fraction is the *voxelised*
-//! one and the reference K is evaluated at it, so voxelisation of the sphere volume is not
-//! counted as network error.
+//! windows between four spheres lie on the cell faces (or, shifted by L/2, through pore bodies).
+//!
+//! Two anchors, each where it is the truth of these voxels
+//! (bench/archive/2026-12-24-network-shared-sections.md):
+//! - At L = 24 (sphere radius 9.0 / 11.4 voxels at c = 0.216 / 0.45; at 0.45 the gap between
+//!   neighbouring spheres is 1.2 voxels) the voxel staircase changes the flow: the direct
+//!   solve of these voxels converges (lattice Boltzmann at 1, 2, 3 nodes per voxel, observed
+//!   order 1.01 / 1.10, GCI 4.6 / 5.7 %) 12.8 / 16.8 % below Zick & Homsy's smooth array at the
+//!   voxelised c. There the reference is that converged solve, recorded below.
+//! - At L = 48 the staircase's share has about halved (first order in 1/L): at c = 0.45
+//!   (voxelised 0.4497, gap 2.4 voxels) the same voxels' direct solve at 1 / 2 nodes per
+//!   voxel is 2.9 / 6.3 % below Zick & Homsy and, extrapolated at the order observed at
+//!   L = 24, 9.2 % below (7.4 … 9.7 % at orders 2 … 1). That is not yet the smooth value,
+//!   but Zick & Homsy is the one exact anchor at fine resolution, and the issue's 6 % floor
+//!   is kept against it there (at the voxelised c, so voxelising the sphere volume is not
+//!   counted as network error) so that the floor still can fail. Within it the network may
+//!   lie up to ~15 % above its own voxels' converged flow at c = 0.45, the sign it has on
+//!   the rock crops.
 
 mod common;
 use common::*;
@@ -33,73 +48,64 @@ fn sc_array_shifted(l: usize, cells: usize, a: f64, shift: f64) -> Grid<bool> {
     })
 }
 
-fn check(c_nominal: f64, l: usize, tol: f64) {
-    let a = (3.0 * c_nominal / (4.0 * std::f64::consts::PI)).cbrt() * l as f64;
-    let mask = sc_array(l, 2, a);
-    let c = 1.0 - mask.fraction_true();
-    // k/L² = 1/(6π (a/L) K) with a from the voxelised c (equal-volume sphere).
-    let k_exact = (l * l) as f64 * analytic::sc_k_over_l2_from_drag(c, analytic::sc_spheres_drag_series(c));
-    let r = k_voxel(&mask, Axis::X, ConductanceModel::default());
-    let err = r.m2 / k_exact - 1.0;
-    eprintln!(
-        "SC c = {c_nominal} (voxelised {c:.4}), L = {l}: k/L² = {:.5}, Zick–Homsy {:.5}, error {:+.2} %",
-        r.m2 / (l * l) as f64,
-        k_exact / (l * l) as f64,
-        100.0 * err
-    );
-    for m in [
-        ConductanceModel::VoxelStokesFloor,
-        ConductanceModel::VoxelStokes,
-        ConductanceModel::HagenPoiseuille,
-        ConductanceModel::ShapeFactor,
-    ] {
-        let k = k_voxel(&mask, Axis::X, m.clone()).m2;
-        eprintln!("    {}: error {:+.2} %", m.name(), 100.0 * (k / k_exact - 1.0));
-    }
-    assert!(err.abs() < tol, "c = {c_nominal}: error {err}");
-}
+/// k/L² of the SC cells of side 24 at the nominal c = 0.216 and 0.45 (voxelised 0.2182 /
+/// 0.4450): the direct solve of exactly these voxels (`poresph lbm`, one cell, mirror faces,
+/// `--inlet mirror --refine 1,2,3 --stop aitken --tolerance 1e-5`) at 1 / 2 / 3 nodes per
+/// voxel, 0.018302 / 0.017357 / 0.017043 and 0.0039523 / 0.0036616 / 0.0035700, extrapolated
+/// at the observed order 1.01 / 1.10 (GCI 4.6 / 5.7 %)
+/// (bench/archive/2026-12-24-network-through-section.md): 12.8 / 16.8 % below Zick & Homsy
+/// at the voxelised c (0.018840 / 0.0040965).
+const CONVERGED_24: [(f64, f64); 2] = [(0.216, 0.016421912), (0.45, 0.0034068347)];
 
 #[test]
-fn sc_array_c0125_within_10_percent_of_zick_homsy() {
-    // Issue tolerance 10 % for a network model of a periodic array (one pore per cell). The
-    // extraction is ideal here (8 pores, 12 window throats); the error is the conduit model.
-    // Every window conduit is open (its sides do not narrow, ρ = 0.89), so the default charges
-    // it by its pores' own layers (each capped at the pore's mean section) times the exact
-    // penalty of a hyperboloidal neck matched to the window's radius and the spheres'
-    // curvature (conductance.rs, `VoxelStokesLayers`). Measured +0.01 %
-    // (bench/archive/2026-12-18-wide-open-conduits.md); the series model of sections charged the pores as ducts with
-    // walls where they have none: −18.0 % (`voxel-stokes-floor`, printed below).
-    check(0.125, 24, 0.10);
-}
-
-#[test]
-fn sc_array_c0216_within_10_percent_of_zick_homsy() {
-    check(0.216, 24, 0.10);
-}
-
-#[test]
-fn sc_arrays_within_10_percent_wherever_the_image_box_cuts_the_lattice() {
-    // The lattices at both solid fractions of the issue (L = 24, 3³ cells) with the image
-    // faces through sphere centres or, shifted by L/2, through pore bodies and windows. Issue
-    // tolerance 10 % for both placements: a boundary convention must not change k. Measured
-    // +0.7 / +5.4 % at c = 0.125 and +0.8 / +4.0 % at c = 0.216 (sphere centres / pore
-    // bodies); the series model of sections gave −18.8 / −24.9 % and −6.1 / −2.8 %, and
-    // before the open-edge bound treated image faces as mirror planes (section.rs) the
-    // second placement of c = 0.216 gave −25 %.
+fn sc_arrays_at_24_voxels_per_cell_within_10_percent_of_their_voxels_converged_flow() {
+    // Tolerance 10 %: the issue's goal for the network against the converged direct solve of
+    // an image's voxels, which is what this reference is (the rock crops are judged the same
+    // way); the reference itself is uncertain by its GCI, 4.6 / 5.7 %. Both placements of the
+    // image box (through sphere centres, through pore bodies) are the same periodic voxels,
+    // so they share the reference: a boundary convention must not change k. Measured
+    // (3³ cells, faces through sphere centres / pore bodies) +3.5 / +6.8 % at c = 0.216,
+    // +6.0 / +7.2 % at 0.45. Charging the open conduits' layers at their whole sections (no
+    // closed step faces), as the network did before, it is +23.8 / +18.2 % (one cell).
     let l = 24;
-    for c_nominal in [0.125, 0.216] {
+    for (c_nominal, k_over_l2) in CONVERGED_24 {
         let a = analytic::sphere_radius_over_cell(c_nominal, 1) * l as f64;
         for shift in [0.0, l as f64 / 2.0] {
             let mask = sc_array_shifted(l, 3, a, shift);
-            let c = 1.0 - mask.fraction_true();
-            let k_exact = (l * l) as f64 * analytic::sc_k_over_l2_from_drag(c, analytic::sc_spheres_drag_series(c));
-            let k = k_voxel(&mask, Axis::X, ConductanceModel::default()).m2;
+            let k = k_voxel(&mask, Axis::X, ConductanceModel::default()).m2 / (l * l) as f64;
+            let err = k / k_over_l2 - 1.0;
             eprintln!(
-                "SC c = {c_nominal} (voxelised {c:.4}), 3³ cells, shift {shift}: error {:+.2} %",
-                100.0 * (k / k_exact - 1.0)
+                "SC c = {c_nominal} (voxelised {:.4}), L = {l}, 3³ cells, shift {shift}: k/L² = {k:.6}, \
+                 converged direct solve {k_over_l2:.6}, error {:+.2} %",
+                1.0 - mask.fraction_true(),
+                100.0 * err
             );
-            assert!((k / k_exact - 1.0).abs() < 0.10, "c = {c_nominal}, shift {shift}: {k} vs {k_exact}");
+            assert!(err.abs() < 0.10, "c = {c_nominal}, shift {shift}: error {err:+.4}");
         }
+    }
+}
+
+#[test]
+fn sc_arrays_at_48_voxels_per_cell_within_6_percent_of_zick_homsy() {
+    // The issue's floor, 6 %, over c = 0.125 … 0.45, at the resolution where the staircase's
+    // share of the voxels' own converged flow has halved (module docs). Zick & Homsy
+    // at the voxelised c (table interpolation ≤ 0.4 % up to c = 0.3, 1.8 % at 0.45).
+    // Measured −2.7 / −4.5 / −5.0 / +5.1 % at c = 0.125 / 0.216 / 0.343 / 0.45; with the
+    // image faces through pore bodies +3.1 / −0.4 / −1.8 / +4.8 %, and at L = 64 −0.4 % (0.343)
+    // and +4.9 % (0.45).
+    let l = 48;
+    for c_nominal in [0.125, 0.216, 0.343, 0.45] {
+        let a = analytic::sphere_radius_over_cell(c_nominal, 1) * l as f64;
+        let mask = sc_array(l, 2, a);
+        let c = 1.0 - mask.fraction_true();
+        let k_zh = analytic::sc_spheres_k_over_l2(c).expect("c within the table");
+        let k = k_voxel(&mask, Axis::X, ConductanceModel::default()).m2 / (l * l) as f64;
+        let err = k / k_zh - 1.0;
+        eprintln!(
+            "SC c = {c_nominal} (voxelised {c:.4}), L = {l}: k/L² = {k:.6}, Zick–Homsy {k_zh:.6}, error {:+.2} %",
+            100.0 * err
+        );
+        assert!(err.abs() < 0.06, "c = {c_nominal}: error {err:+.4}");
     }
 }
 

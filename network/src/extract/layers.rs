@@ -25,7 +25,20 @@
 //! the series model charges it as a duct with walls where the pores have none. Its
 //! lubrication is the sum over all its layers from the centroids to the throat, each layer
 //! wider than its pore's mean section taken as shrunk to it (the pore's other throats share
-//! its wide layers), solved converged near the throat (`CONVERGED`).
+//! its wide layers), solved converged near the throat (`CONVERGED`). Each of those layers is
+//! charged half at the section of each of its two face planes (`face_section`): flow along
+//! the axis enters a one-voxel layer only through the faces it shares with the layer before
+//! and leaves only through those it shares with the layer after. A step of a staircase wall
+//! (a voxel whose neighbour along the axis is solid) is open pore space in the layer, but its
+//! face across the flow is a no-slip wall: over the half-layer on that side it is closed (a
+//! wall to its neighbours in the section), over the other half open. Charged at the whole
+//! layer section over the whole voxel, the open conduits were too conductive by those closed
+//! faces, the more the coarser the staircase: Finney 40³ (spheres 5 voxels in radius) −15 %
+//! in k by this, Ketton 48³ −0.3 … −4 %, SC c = 0.45 at 24 voxels per cell from +18 % to
+//! +6 … +7 % of the converged direct solve of its voxels
+//! (bench/archive/2026-12-24-network-shared-sections.md). The floor keeps the layers' whole
+//! sections: every plane inside a layer crosses all of it, which is what makes it a lower
+//! bound; the face-plane halves are an estimate, not a bound.
 //!
 //! A layer with a wall-free piece (open pore space cut across) resists nothing; R = 0 when
 //! every layer is such, and then there is no cap. To keep the cost within the extraction's,
@@ -45,6 +58,7 @@ use super::{to_plane, Network, Pores};
 use crate::grid::{Axis, Grid};
 use crate::watershed::Regions;
 use rayon::prelude::*;
+use std::collections::HashSet;
 
 /// Layers wider than `WIDE` × the conduit's end section (throat or face contact) are left out
 /// of its sum. Leaving layers out only lowers R, so it stays a floor; a layer of k× the end's
@@ -364,7 +378,7 @@ fn bounded_layers(
                 } else if layer.len() as f64 > need.widest {
                     f64::NAN
                 } else {
-                    1.0 / layer_section(axis, layer).layer_conductance_lower_bound()
+                    1.0 / face_section(axis, layer, 0).layer_conductance_lower_bound()
                 }
             })
             .collect();
@@ -409,25 +423,27 @@ fn solve_wanted(
                 let idx = first + j - stack.first;
                 let w = wanted[k][idx];
                 (w != 0).then(|| {
-                    let sec = (!layer.is_empty()).then(|| layer_section(axis, layer));
-                    let inv = |wanted: bool, solve: fn(&Section, &SectionWorkspaces) -> f64| match &sec {
-                        _ if !wanted => f64::NAN,
-                        Some(sec) => 1.0 / solve(sec, ws),
-                        None => 0.0,
-                    };
-                    // An open conduit takes the converged value where any wants it; a layer a
-                    // floor and an open conduit both want at one level is solved once.
+                    // A floor is a bound: the layer's whole section. An open conduit's layers
+                    // are its resistance: each at its face planes' sections, converged where
+                    // any conduit wants it so.
                     let (floor, converged) = (w & FOR_FLOOR != 0, w & FOR_OPEN_CONVERGED != 0);
-                    let open_one_level = w & FOR_OPEN != 0 && !converged;
-                    let one_level = inv(floor || open_one_level, Section::layer_conductance_in);
-                    let open = if converged {
-                        inv(true, Section::layer_conductance_converged_in)
-                    } else if open_one_level {
-                        one_level
-                    } else {
-                        f64::NAN
+                    let solve_open: Option<fn(&Section, &SectionWorkspaces) -> f64> =
+                        match (converged, w & FOR_OPEN != 0) {
+                            (true, _) => Some(Section::layer_conductance_converged_in),
+                            (false, true) => Some(Section::layer_conductance_in),
+                            (false, false) => None,
+                        };
+                    let exact = match floor {
+                        false => f64::NAN,
+                        true if layer.is_empty() => 0.0,
+                        true => 1.0 / face_section(axis, layer, 0).layer_conductance_in(ws),
                     };
-                    (idx, if floor { one_level } else { f64::NAN }, open)
+                    let open = match solve_open {
+                        None => f64::NAN,
+                        Some(_) if layer.is_empty() => 0.0,
+                        Some(solve) => layer_inverse(axis, layer, |sec| solve(sec, ws)),
+                    };
+                    (idx, exact, open)
                 })
             })
             .collect();
@@ -438,10 +454,28 @@ fn solve_wanted(
     }
 }
 
-/// The section of one layer of a region: a wall where the in-plane neighbour is solid inside
-/// the image; elsewhere an edge is open or interior (the layer solve does not tell them apart:
-/// both are free of walls).
-fn layer_section(axis: Axis, voxels: &[LayerVoxel]) -> Section {
+/// 1/S of one layer of a region, S from `solve`: the mean of 1/S over the layer's two
+/// halves, each charged at the section of its own face plane ([`face_section`]; module docs).
+/// Where neither face is closed anywhere the two sections are the layer's and it is solved once.
+fn layer_inverse(axis: Axis, voxels: &[LayerVoxel], solve: impl Fn(&Section) -> f64) -> f64 {
+    let k = axis.xyz_index();
+    let (below, above) = (1u8 << (2 * k), 1u8 << (2 * k + 1));
+    if voxels.iter().all(|v| (v.solid & below != 0) == (v.solid & above != 0)) {
+        1.0 / solve(&face_section(axis, voxels, below | above))
+    } else {
+        0.5 / solve(&face_section(axis, voxels, below)) + 0.5 / solve(&face_section(axis, voxels, above))
+    }
+}
+
+/// The section a layer of a region offers at one of its face planes: its voxels whose
+/// neighbour across that face is not solid (`closed`: the neighbour bits of
+/// [`LayerVoxel::solid`] along the axis that close a voxel), a wall where the in-plane
+/// neighbour is solid inside the image or a closed voxel of the layer; elsewhere an edge is open
+/// or interior (the layer solve does not tell them apart: both are free of walls). A closed
+/// voxel, a step of a staircase wall, is open pore space in the layer but the flow along the
+/// axis cannot cross its closed face. A layer closed everywhere (reached only sideways) keeps
+/// all its voxels.
+fn face_section(axis: Axis, voxels: &[LayerVoxel], closed: u8) -> Section {
     // Section edges −u, +u, −v, +v as neighbour bits of [`LayerVoxel::solid`], following
     // `to_plane`: x-normal (u, v) = (z, y), y-normal (z, x), z-normal (y, x).
     let bits = match axis {
@@ -449,12 +483,22 @@ fn layer_section(axis: Axis, voxels: &[LayerVoxel]) -> Section {
         Axis::Y => [4, 5, 0, 1],
         Axis::Z => [2, 3, 0, 1],
     };
-    let mut sec = Section::default();
-    for v in voxels {
+    let plane = |v: &LayerVoxel| {
         let [x, y, z] = v.xyz;
         let (u, w, _) = to_plane(axis, z, y, x);
+        (u, w)
+    };
+    let shut: HashSet<(i32, i32)> = voxels.iter().filter(|v| v.solid & closed != 0).map(plane).collect();
+    let shut = if shut.len() == voxels.len() { HashSet::new() } else { shut };
+    let mut sec = Section::default();
+    for v in voxels {
+        let (u, w) = plane(v);
+        if shut.contains(&(u, w)) {
+            continue;
+        }
+        let beside = [(u - 1, w), (u + 1, w), (u, w - 1), (u, w + 1)];
         sec.cells.push((u, w));
-        sec.walls.push(bits.map(|b| v.solid & (1 << b) != 0));
+        sec.walls.push(std::array::from_fn(|e| v.solid & (1 << bits[e]) != 0 || shut.contains(&beside[e])));
     }
     sec
 }
@@ -488,5 +532,49 @@ mod tests {
         assert_eq!(s.resistance(4.0, 4.25, 10.0, &inverse), 0.25 * 2.0);
         let between: Vec<usize> = s.between(3.0, 7.5, 10.0).map(|(k, _)| k).collect();
         assert_eq!(between, [0, 1, 2, 4]);
+    }
+
+    /// A 3 × 3 layer normal to x walled all round, at x = 5.
+    fn square_layer() -> Vec<LayerVoxel> {
+        let mut layer = Vec::new();
+        for z in 0..3 {
+            for y in 0..3 {
+                // Solid across the square's outline (bits −y, +y, −z, +z).
+                let solid = (y == 0) as u8 * 4 | (y == 2) as u8 * 8 | (z == 0) as u8 * 16 | (z == 2) as u8 * 32;
+                layer.push(LayerVoxel { xyz: [5, y + 1, z + 1], solid });
+            }
+        }
+        layer
+    }
+
+    #[test]
+    fn a_layer_with_no_closed_face_is_its_whole_section() {
+        // A straight duct's layers: neither face plane closes a voxel, so 1/S is the whole
+        // section's (straight channels keep their exact conductance).
+        let layer = square_layer();
+        let whole = face_section(Axis::X, &layer, 0).layer_conductance();
+        assert_eq!(layer_inverse(Axis::X, &layer, Section::layer_conductance), 1.0 / whole);
+    }
+
+    #[test]
+    fn a_step_voxel_is_charged_closed_over_the_half_layer_at_its_closed_face() {
+        // The corner voxel has solid behind it along x (−x, bit 0): a step of a staircase wall.
+        // The half-layer towards −x sees the other 8 voxels, walled where they meet the step;
+        // the half towards +x the whole square.
+        let mut layer = square_layer();
+        layer[0].solid |= 1;
+        let lower = face_section(Axis::X, &layer, 1);
+        assert_eq!(lower.cells.len(), 8);
+        let walls: usize = lower.walls.iter().map(|w| w.iter().filter(|&&b| b).count()).sum();
+        assert_eq!(walls, 12, "the 8-voxel L's outline is walled all round");
+        let (s_lower, s_whole) = (lower.layer_conductance(), face_section(Axis::X, &layer, 0).layer_conductance());
+        assert!(s_lower < s_whole);
+        let inv = layer_inverse(Axis::X, &layer, Section::layer_conductance);
+        assert!((inv - (0.5 / s_lower + 0.5 / s_whole)).abs() < 1e-12 * inv);
+        // Closed on both faces (a pocket): out of both halves.
+        layer[0].solid |= 2;
+        let both = face_section(Axis::X, &layer, 1 | 2).layer_conductance();
+        assert_eq!(layer_inverse(Axis::X, &layer, Section::layer_conductance), 1.0 / both);
+        assert_eq!(both, s_lower);
     }
 }
