@@ -540,7 +540,9 @@ mod tests {
         for z in 0..3 {
             for y in 0..3 {
                 // Solid across the square's outline (bits −y, +y, −z, +z).
-                let solid = (y == 0) as u8 * 4 | (y == 2) as u8 * 8 | (z == 0) as u8 * 16 | (z == 2) as u8 * 32;
+                let solid = [(y == 0, 4u8), (y == 2, 8), (z == 0, 16), (z == 2, 32)]
+                    .iter()
+                    .fold(0, |bits, &(wall, bit)| if wall { bits | bit } else { bits });
                 layer.push(LayerVoxel { xyz: [5, y + 1, z + 1], solid });
             }
         }
