@@ -72,6 +72,12 @@ fn duct_breakthrough_of_both_models_at_one_peclet_number() {
     let last = sph["breakthrough"].as_array().unwrap().last().unwrap()[0].as_f64().unwrap();
     let pv = last / sph["expected_arrival_s"].as_f64().unwrap();
     assert!((pv - 4.0).abs() < 0.05, "stage of {pv} pore volumes");
+    // The flow run before the stage ended on one of its steady tests, and says which.
+    let flow = &sph["flow"];
+    eprintln!("SPH flow run: {flow}");
+    assert!(flow["steady_by"].is_string() && flow["steps"].as_u64().unwrap() > 0, "{flow}");
+    assert!(flow["stage_steps"].as_u64().unwrap() > 0 && flow["steady_scatter"]["mean_standard_error"].is_number());
+    assert!(text.contains("flow run ") && text.contains("stage steps"), "{text}");
     let pe_sph = s["sph"]["peclet"].as_f64().unwrap();
     assert!((pe_sph / 10.0 - 1.0).abs() < 0.02, "{pe_sph}");
     let page = std::fs::read_to_string(&md).unwrap();

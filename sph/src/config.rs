@@ -11,6 +11,7 @@ use crate::domain::Domain;
 use crate::error::SphError;
 use crate::kernel::KernelKind;
 use crate::problem::{finite_vector, require, ConfigError, ConfigProblem, Requirement};
+use crate::steady::StatisticalRule;
 
 /// Viscous force model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -63,7 +64,9 @@ impl Default for SoundSpeed {
 
 /// Steady-state criterion: the run is steady when the mean fluid velocity ū changes by less
 /// than `tolerance`·|ū| over a window of `window` seconds (and, with `extrapolate`, the change
-/// still to come is below it too).
+/// still to come is below it too), or, with `statistical`, when the drift of its mean is within
+/// that rule's tolerance of its own scatter ([`crate::steady`]; checked at the end of every
+/// window).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SteadyRule {
     /// Relative change of |ū| allowed over one window (default 1e-4).
@@ -79,11 +82,15 @@ pub struct SteadyRule {
     /// short. Default false (the one-window test).
     #[serde(default)]
     pub extrapolate: bool,
+    /// The drift test against the flow's own scatter, for flows whose ū keeps a noise (Re ≈ 1);
+    /// default `None` (the relative change alone).
+    #[serde(default)]
+    pub statistical: Option<StatisticalRule>,
 }
 
 impl Default for SteadyRule {
     fn default() -> Self {
-        SteadyRule { tolerance: 1e-4, window: None, extrapolate: false }
+        SteadyRule { tolerance: 1e-4, window: None, extrapolate: false, statistical: None }
     }
 }
 
@@ -100,8 +107,8 @@ pub struct StopRule {
 
 impl StopRule {
     /// Checks that the rule can fire: at least one criterion, a finite positive end time and
-    /// window, and a finite positive steady tolerance (a NaN would never compare true, so the
-    /// run would never end).
+    /// window, a finite positive steady tolerance (a NaN would never compare true, so the
+    /// run would never end) and a statistical rule within its invariants.
     pub fn validate(&self) -> Result<(), SphError> {
         if self.end_time.is_none() && self.max_steps.is_none() && self.steady.is_none() {
             return Err(SphError::config("stop", ConfigProblem::NoStopRule));
@@ -113,6 +120,9 @@ impl StopRule {
             positive("stop.steady.tolerance", s.tolerance)?;
             if let Some(w) = s.window {
                 positive("stop.steady.window", w)?;
+            }
+            if let Some(r) = &s.statistical {
+                r.validate()?;
             }
         }
         Ok(())

@@ -1,11 +1,12 @@
 //! Per-step diagnostics (energy, mean velocity, density deviation, Mach number), blow-up
-//! detection, steady-state detection and the run summary.
+//! detection and the run summary (steady-state detection: [`crate::steady`]).
 
 use rayon::prelude::*;
 
 use crate::error::{Quantity, SphError};
 use crate::neighbours::CHUNK;
 use crate::particles::Fluid;
+use crate::steady::{Scatter, SteadyCriterion};
 
 /// What one step did. Units SI; in 2-D, "energy" is per metre of depth.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,6 +60,11 @@ pub struct RunSummary<const D: usize> {
     pub time: f64,
     /// True when the steady-state rule fired.
     pub steady: bool,
+    /// Which of its tests fired (`None`: not steady).
+    pub steady_by: Option<SteadyCriterion>,
+    /// The drift test's last evaluation, steady or not (`None`: no statistical rule, or the run
+    /// too short to judge).
+    pub scatter: Option<Scatter>,
     /// Mean fluid velocity at the end (m/s).
     pub mean_velocity: [f64; D],
     /// Superficial (Darcy) velocity q = Σ V_f v_f / V_box, V_f = Δx^D ρ0/ρ_f (m/s); needs a
@@ -219,96 +225,4 @@ pub(crate) fn check<const D: usize>(
         });
     }
     Ok(())
-}
-
-/// Steady-state detector: compares ū now with ū one window ago (and, when extrapolating,
-/// the change to come, see [`crate::SteadyRule::extrapolate`]).
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct SteadyDetector<const D: usize> {
-    tolerance: f64,
-    window: f64,
-    extrapolate: bool,
-    t_ref: f64,
-    u_ref: Option<[f64; D]>,
-    /// |ū − ū_ref| of the last completed window.
-    last_change: Option<f64>,
-    /// Whether the last window already passed the extrapolated test.
-    passed: bool,
-}
-
-impl<const D: usize> SteadyDetector<D> {
-    pub fn new(tolerance: f64, window: f64, extrapolate: bool, t0: f64) -> Self {
-        SteadyDetector { tolerance, window, extrapolate, t_ref: t0, u_ref: None, last_change: None, passed: false }
-    }
-
-    /// Feeds the mean velocity at time t; true once |ū − ū_ref| ≤ tol·|ū| over a full window.
-    pub fn update(&mut self, t: f64, u: &[f64; D]) -> bool {
-        let Some(u_ref) = self.u_ref else {
-            self.u_ref = Some(*u);
-            self.t_ref = t;
-            return false;
-        };
-        if t - self.t_ref < self.window {
-            return false;
-        }
-        let du: f64 = (0..D).map(|k| (u[k] - u_ref[k]).powi(2)).sum::<f64>().sqrt();
-        let un: f64 = u.iter().map(|x| x * x).sum::<f64>().sqrt();
-        self.u_ref = Some(*u);
-        self.t_ref = t;
-        let previous = self.last_change.replace(du);
-        if !self.extrapolate {
-            return du <= self.tolerance * un;
-        }
-        let to_come = match previous {
-            Some(prev) if du < prev => du * (du / prev) / (1.0 - du / prev),
-            _ => f64::INFINITY,
-        };
-        // Two windows in a row, so a lull between two modes of the start-up does not pass.
-        let pass = du + to_come <= self.tolerance * un;
-        let steady = pass && self.passed;
-        self.passed = pass;
-        steady
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn steady_detector_waits_a_window_and_compares() {
-        let mut s = SteadyDetector::<2>::new(1e-3, 1.0, false, 0.0);
-        assert!(!s.update(0.0, &[1.0, 0.0]));
-        assert!(!s.update(0.5, &[1.0, 0.0]), "inside the first window");
-        assert!(!s.update(1.0, &[1.01, 0.0]), "1 % change is not steady at tol 1e-3");
-        assert!(s.update(2.0, &[1.0105, 0.0]));
-    }
-
-    #[test]
-    fn extrapolating_detector_waits_for_the_tail_of_a_slow_approach() {
-        // ū = 1 − e^{−t/τ} sampled once per window: with τ = 50 windows each window changes ū
-        // by ~2 % of what is left, so the one-window test fires once e^{−t/τ}/τ < tol while
-        // the change to come is 50 times larger.
-        let tau = 50.0;
-        let u = |t: f64| [1.0 - (-t / tau).exp(), 0.0];
-        let fire = |extrapolate: bool| {
-            let mut s = SteadyDetector::<2>::new(1e-3, 1.0, extrapolate, 0.0);
-            (0..2000).map(|n| n as f64).find(|&t| s.update(t, &u(t))).unwrap()
-        };
-        let (one, extrapolated) = (fire(false), fire(true));
-        // One window: e^{−t/τ}(e^{1/τ} − 1) ≤ 1e-3 (1 − e^{−t/τ}) from t = τ ln(21.2) = 152.7:
-        // fires at 153 with e^{−t/τ} ≈ 4.7 % still to come.
-        assert_eq!(one, 153.0);
-        // Extrapolated: the last window's change plus its tail, e^{−(t−1)/τ}, ≤ 1e-3 (1 − e^{−t/τ})
-        // from t = 1 + τ ln(1001) = 346.4, so t = 347 passes first and 348, the second, fires.
-        assert_eq!(extrapolated, 348.0);
-        // A run that starts at its limit plus a decaying wiggle is not stopped by the first
-        // quiet window if the change then grows.
-        let mut s = SteadyDetector::<2>::new(1e-3, 1.0, true, 0.0);
-        assert!(!s.update(0.0, &[1.0, 0.0]));
-        assert!(!s.update(1.0, &[1.0001, 0.0]), "no earlier window to extrapolate from");
-        assert!(!s.update(2.0, &[1.0004, 0.0]), "the change grew");
-        assert!(!s.update(3.0, &[1.00041, 0.0]), "first passing window");
-        assert!(s.update(4.0, &[1.000411, 0.0]));
-    }
 }

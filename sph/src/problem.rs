@@ -16,6 +16,8 @@ pub enum Requirement {
     NonNegative,
     /// At least 1 (a count).
     AtLeastOne,
+    /// An even count of at least 4.
+    EvenAtLeastFour,
 }
 
 impl Requirement {
@@ -26,6 +28,7 @@ impl Requirement {
             Requirement::Positive => value.is_finite() && value > 0.0,
             Requirement::NonNegative => value.is_finite() && value >= 0.0,
             Requirement::AtLeastOne => value >= 1.0,
+            Requirement::EvenAtLeastFour => value >= 4.0 && value % 2.0 == 0.0,
         }
     }
 }
@@ -37,6 +40,7 @@ impl fmt::Display for Requirement {
             Requirement::Positive => "finite and > 0",
             Requirement::NonNegative => "finite and ≥ 0",
             Requirement::AtLeastOne => "≥ 1",
+            Requirement::EvenAtLeastFour => "an even count ≥ 4",
         })
     }
 }

@@ -6,7 +6,9 @@
 mod common;
 
 use common::*;
-use poresph_sph::{Kernel, KernelKind, SimConfig, Simulation, StopRule, WallParticles};
+use poresph_sph::{
+    Kernel, KernelKind, SimConfig, Simulation, StatisticalRule, SteadyCriterion, SteadyRule, StopRule, WallParticles,
+};
 
 const L: f64 = 1e-3;
 const NU: f64 = 1e-6;
@@ -25,7 +27,8 @@ struct Outcome {
     max_density_deviation: f64,
 }
 
-fn poiseuille<const D: usize>(kernel: KernelKind, h_over_dx: f64) -> Outcome {
+/// The 2-D or 3-D channel of Morris's case at rest, 20 particles across.
+fn channel<const D: usize>(kernel: KernelKind, h_over_dx: f64) -> Simulation<D> {
     // Periodic lengths of 6 Δx: the minimum for the quintic's 3 Δx support (two supports).
     let (nx, nz) = if D == 2 { (8, 1) } else { (6, 6) };
     let mut f = vec![0.0; D];
@@ -45,9 +48,11 @@ fn poiseuille<const D: usize>(kernel: KernelKind, h_over_dx: f64) -> Outcome {
             w.iter().map(|p| std::array::from_fn(|k| p[k])).collect(),
         )
     };
-    let mut sim =
-        Simulation::<D>::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None, mirror: None }))
-            .unwrap();
+    Simulation::<D>::new(cfg, fluid, Some(WallParticles { positions: walls, velocities: None, mirror: None })).unwrap()
+}
+
+fn poiseuille<const D: usize>(kernel: KernelKind, h_over_dx: f64) -> Outcome {
+    let mut sim = channel::<D>(kernel, h_over_dx);
     let peak = F * L * L / (8.0 * NU);
     let mut transient = Vec::new();
     for t in [0.02, 0.05, 0.1] {
@@ -119,4 +124,42 @@ fn poiseuille_2d_wendland_error_is_lattice_factor_plus_wall_extrapolation() {
     assert!(wall_part > 0.0 && wall_part < 0.025, "mean ratio {} vs 1/S = {}", o.mean_ratio, 1.0 / s);
     assert!(o.steady < 0.05, "steady error {}", o.steady);
     assert!(o.max_density_deviation < 0.01);
+}
+
+/// The drift test alone (relative tolerance 1e-12, no minimum duration) on the channel started
+/// from rest, whose mean velocity approaches its limit as ū(t)/ū∞ = 1 − (96/π⁴) Σ_{n odd} n⁻⁴
+/// e^{−n²π²νt/L²} (the profile series above averaged over the gap): the slowest mode decays in
+/// τ = L²/(π²ν) = 0.101 s, and the transient is down to the drift tolerance 1e-2 from
+/// t = τ ln(0.9855/1e-2) = 0.465 s. The test must not stop before that, and at its stop the
+/// particles' ū must be within 1e-2 of their own limit (the run continued to t = 3 s, 30 τ).
+#[test]
+fn drift_test_stops_a_channel_started_from_rest_only_after_its_transient() {
+    let mut sim = channel::<2>(KernelKind::QuinticSpline, 1.0);
+    let rule = StatisticalRule { min_duration: Some(0.0), ..StatisticalRule::default() };
+    let steady = SteadyRule { tolerance: 1e-12, statistical: Some(rule), ..SteadyRule::default() };
+    let s = sim.run(StopRule { end_time: Some(3.0), max_steps: None, steady: Some(steady) }, |_| {}).unwrap();
+    assert_eq!(s.steady_by, Some(SteadyCriterion::Drift), "{s:?}");
+    let tau = L * L / (std::f64::consts::PI.powi(2) * NU);
+    let left = |t: f64| {
+        (0..200).map(|n| (2 * n + 1) as f64).map(|m| m.powi(-4) * (-m * m * t / tau).exp()).sum::<f64>() * 96.0
+            / std::f64::consts::PI.powi(4)
+    };
+    let u_stop = s.mean_velocity[0];
+    let u_limit =
+        sim.run(StopRule { end_time: Some(3.0), max_steps: None, steady: None }, |_| {}).unwrap().mean_velocity[0];
+    let scatter = s.scatter.unwrap();
+    eprintln!(
+        "drift test stopped at t = {:.3} s ({} steps), exact transient left {:.2e}, SPH ū/ū(3 s) − 1 = {:.2e}, {scatter:?}",
+        s.time,
+        s.steps,
+        left(s.time),
+        u_stop / u_limit - 1.0
+    );
+    assert!(
+        left(s.time) <= rule.tolerance,
+        "stopped at t = {} s with {:.2e} of the transient left",
+        s.time,
+        left(s.time)
+    );
+    assert!((u_stop / u_limit - 1.0).abs() <= rule.tolerance, "ū at the stop {u_stop}, at 3 s {u_limit}");
 }

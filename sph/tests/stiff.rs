@@ -7,7 +7,8 @@ mod common;
 
 use common::*;
 use poresph_sph::{
-    Domain, KernelKind, SimConfig, Simulation, SoundSpeed, SphError, SteadyRule, StopRule, WallParticles,
+    Domain, KernelKind, SimConfig, Simulation, SoundSpeed, SphError, StatisticalRule, SteadyRule, StopRule,
+    WallParticles,
 };
 
 const L: f64 = 1e-3;
@@ -236,11 +237,24 @@ fn nan_stop_rule_is_refused_not_run_for_ever() {
             StopRule {
                 end_time: None,
                 max_steps: None,
-                steady: Some(SteadyRule { tolerance: f64::NAN, window: None, extrapolate: false }),
+                steady: Some(SteadyRule { tolerance: f64::NAN, ..SteadyRule::default() }),
             },
             "stop.steady.tolerance",
         ),
     ];
+    let statistical = |r: StatisticalRule| StopRule {
+        end_time: None,
+        max_steps: None,
+        steady: Some(SteadyRule { statistical: Some(r), ..SteadyRule::default() }),
+    };
+    let rules = rules.into_iter().chain([
+        (
+            statistical(StatisticalRule { tolerance: f64::NAN, ..Default::default() }),
+            "stop.steady.statistical.tolerance",
+        ),
+        (statistical(StatisticalRule { blocks: 5, ..Default::default() }), "stop.steady.statistical.blocks"),
+        (statistical(StatisticalRule { min_duration: Some(-1.0), ..Default::default() }), "min_duration"),
+    ]);
     for (rule, field) in rules {
         match sim.run(rule, |_| {}) {
             Err(e @ SphError::Config(_)) => assert!(e.to_string().contains(field), "{e}"),

@@ -39,6 +39,10 @@ pub struct Args {
     /// extrapolated).
     #[arg(allow_hyphen_values = true, long, default_value_t = ImageRunParams::default().steady_tolerance)]
     pub sph_tolerance: f64,
+    /// SPH: also steady when the mean velocity moved by less than this fraction between the
+    /// third and the fourth quarter of the run, at two standard errors of its own scatter.
+    #[arg(allow_hyphen_values = true, long, default_value_t = ImageRunParams::default().steady_drift)]
+    pub sph_drift_tolerance: f64,
     /// SPH step limit.
     #[arg(long, default_value_t = ImageRunParams::default().max_steps)]
     pub sph_max_steps: u64,
@@ -124,6 +128,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     };
     let sph_params = ImageRunParams {
         steady_tolerance: args.sph_tolerance,
+        steady_drift: args.sph_drift_tolerance,
         max_steps: args.sph_max_steps,
         ..ImageRunParams::default()
     };

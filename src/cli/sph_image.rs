@@ -16,6 +16,7 @@ use crate::sph_io::solute_run::{run_solute_stage, SphSolute};
 use crate::sph_io::{density_field, particles_polydata, GreyDensity, ParticleView};
 use anyhow::Context;
 use poresph_sph::solid::{ElasticMaterial, ModelRequest};
+use poresph_sph::SteadyCriterion;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `poresph sph image`.
@@ -47,6 +48,11 @@ pub struct Args {
     /// extrapolation.
     #[arg(allow_hyphen_values = true, long, default_value_t = ImageRunParams::default().steady_tolerance)]
     pub tolerance: f64,
+    /// Also steady when the mean velocity moved by less than this fraction between the third
+    /// and the fourth quarter of the run, at two standard errors of its own scatter (flows at
+    /// Re ≈ 1, whose ū keeps a noise).
+    #[arg(allow_hyphen_values = true, long, default_value_t = ImageRunParams::default().steady_drift)]
+    pub drift_tolerance: f64,
     /// Step limit.
     #[arg(long, default_value_t = ImageRunParams::default().max_steps)]
     pub max_steps: u64,
@@ -148,6 +154,7 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         dead_ends: if args.keep_blind { DeadEnds::Keep } else { DeadEnds::Drop },
         walls: args.walls,
         steady_tolerance: args.tolerance,
+        steady_drift: args.drift_tolerance,
         max_steps: args.max_steps,
         pressure_drop: args.pressure_drop,
         solid,
@@ -192,6 +199,11 @@ pub fn run_on(
         params.steady_tolerance.is_finite() && params.steady_tolerance > 0.0,
         "--tolerance must be a finite number > 0, got {}",
         params.steady_tolerance
+    );
+    anyhow::ensure!(
+        params.steady_drift.is_finite() && params.steady_drift > 0.0,
+        "--drift-tolerance must be a finite number > 0, got {}",
+        params.steady_drift
     );
     let (image, h) = input.read_pore_image(path)?;
     let pore = match crop {
@@ -332,12 +344,13 @@ fn print_flow(r: &Report, o: &ImageRun) {
         "  {} steps to t = {:.4e} s ({}; seed {}), dt {:.4e} s, sound speed {:.4e} m/s, max density deviation {:.2e}",
         o.steps,
         o.t_final_s,
-        if o.steady { "steady" } else { "not steady: step limit reached" },
+        SteadyCriterion::ending(o.steady_by),
         o.seed,
         o.dt_s,
         o.sound_speed_m_per_s,
         o.max_density_deviation
     );
+    print_scatter(o);
     print_seed_cost(&o.seed_cost);
     print_solid(&o.solid, o.steady);
     println!(
@@ -418,6 +431,22 @@ fn print_seed_cost(c: &crate::hybrid::seed_cost::SeedCost) {
         println!(
             "  seed gain: {steps:.2}× fewer steps, {ps:.2}× fewer particle-steps (all stages), k {:+.3} % of the run from rest",
             dk * 100.0
+        );
+    }
+}
+
+/// The drift test's last look at ū, when it had one.
+fn print_scatter(o: &ImageRun) {
+    if let Some(s) = &o.steady_scatter {
+        println!(
+            "  ū over the last {:.3e} s: scatter {:.2} % per step, its mean ±{:.2} %, drift {:+.2} % (bound {:.2} %), \
+             correlation time {:.2e} s",
+            s.span_s[1] - s.span_s[0],
+            100.0 * s.sample_scatter,
+            100.0 * s.mean_standard_error,
+            100.0 * s.drift,
+            100.0 * s.drift_bound,
+            s.correlation_time_s
         );
     }
 }

@@ -14,7 +14,7 @@
 use crate::breakthrough::{BreakthroughError, DispersionRelation, Injection, LengthScale};
 use crate::hybrid::network_flow::NetworkFlow;
 use crate::hybrid::{run_image, ImageRunError, ImageRunParams, Progress};
-use crate::report::compare_solute::{SoluteModel, SoluteOnAxis};
+use crate::report::compare_solute::{SoluteModel, SoluteOnAxis, SphFlowRun};
 use crate::report::transport::{network_breakthrough, NETWORK_LENGTH_SCALE};
 use crate::sph_io::solute_run::{run_solute_stage, SoluteRunError, StageProgress};
 use poresph_network::error::NetworkError;
@@ -90,7 +90,7 @@ pub fn solute_on_axis(
     let setup = (Injection::Step, params.diffusivity_m2_s, DispersionRelation::ClosedVessel);
     let b = network_breakthrough(&run, setup, ade.curve.clone(), ade.time_step_s)?;
     let spacing = run.system.throat_spacing_m;
-    let net = SoluteModel { breakthrough: b, wall_s: clock.elapsed().as_secs_f64() };
+    let net = SoluteModel { breakthrough: b, wall_s: clock.elapsed().as_secs_f64(), flow: None };
     let sph = match sph {
         Some(base) => Some(sph_solute(pore, h, axis, base, spacing, params, progress)?),
         None => None,
@@ -117,5 +117,14 @@ fn sph_solute(
     let spec = SoluteSpec { pore_volumes: params.sph_pore_volumes, ..SoluteSpec::new(u * spacing / params.peclet) };
     let scale = LengthScale { value_m: spacing, definition: NETWORK_LENGTH_SCALE.into() };
     let s = run_solute_stage(sim, &spec, a, scale, |p| progress(SoluteProgress::Stage(p)))?;
-    Ok(SoluteModel { breakthrough: s.report.breakthrough, wall_s: clock.elapsed().as_secs_f64() })
+    let r = &out.report;
+    let flow = SphFlowRun {
+        steps: r.steps,
+        t_final_s: r.t_final_s,
+        wall_s: r.wall_s,
+        steady_by: r.steady_by,
+        steady_scatter: r.steady_scatter,
+        stage_steps: s.report.stage.steps,
+    };
+    Ok(SoluteModel { breakthrough: s.report.breakthrough, wall_s: clock.elapsed().as_secs_f64(), flow: Some(flow) })
 }

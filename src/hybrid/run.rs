@@ -25,7 +25,10 @@ use poresph_sph::scene::bench::process_cpu_seconds;
 use poresph_sph::scene::SeedError;
 use poresph_sph::solid::SolidModel;
 use poresph_sph::wall_surface::WallSurface;
-use poresph_sph::{SimConfig, Simulation, SoundSpeed, SphError, SteadyRule, StepStats, StopRule, WallParticles};
+use poresph_sph::{
+    Scatter, SimConfig, Simulation, SoundSpeed, SphError, StatisticalRule, SteadyCriterion, SteadyRule, StepStats,
+    StopRule, WallParticles,
+};
 use serde::Serialize;
 use std::ops::ControlFlow;
 use std::time::Instant;
@@ -82,6 +85,10 @@ pub struct ImageRunParams {
     /// Relative change of the mean velocity per steady window, also for the change still to
     /// come ([`SteadyRule::extrapolate`]). Default 1e-3.
     pub steady_tolerance: f64,
+    /// The drift test's tolerance ([`StatisticalRule::tolerance`]): also steady when the mean
+    /// velocity moved by less than this fraction between the third and the fourth quarter of
+    /// the run at two standard errors of its own scatter. Default 1e-2.
+    pub steady_drift: f64,
     /// Step limit (default 200 000).
     pub max_steps: u64,
     /// Fluid density ρ0 (kg/m³); default 1000.
@@ -111,6 +118,7 @@ impl Default for ImageRunParams {
             dead_ends: DeadEnds::Drop,
             walls: WallModel::Morris,
             steady_tolerance: 1e-3,
+            steady_drift: StatisticalRule::default().tolerance,
             max_steps: 200_000,
             density: 1000.0,
             viscosity: 1.0e-3,
@@ -250,6 +258,12 @@ pub struct ImageRun {
     pub particle_steps_per_s: f64,
     /// Whether the steady rule fired (else the step limit ended the run).
     pub steady: bool,
+    /// Which of its tests fired: `relative-change` (ū per window) or `drift` (against its own
+    /// scatter); `None`: not steady.
+    pub steady_by: Option<SteadyCriterion>,
+    /// The drift test's last evaluation: the scatter of ū over the run's second half, its
+    /// standard error and drift (fractions of ū), its correlation time (s).
+    pub steady_scatter: Option<Scatter>,
     /// Largest |ρ − ρ0|/ρ0 seen.
     pub max_density_deviation: f64,
     /// The particles' permeability k = μ q / (ρ0 f) along the axis.
@@ -489,7 +503,12 @@ fn run_stage(
     let stop = StopRule {
         end_time: None,
         max_steps: Some(params.max_steps),
-        steady: Some(SteadyRule { tolerance: params.steady_tolerance, window: Some(window), extrapolate: true }),
+        steady: Some(SteadyRule {
+            tolerance: params.steady_tolerance,
+            window: Some(window),
+            extrapolate: true,
+            statistical: Some(StatisticalRule { tolerance: params.steady_drift, ..StatisticalRule::default() }),
+        }),
     };
     // The sampler follows the steady detector's windows: a window's samples are dropped when
     // the next window's first sample comes, so at the end it holds the last (steady) window.
@@ -577,6 +596,8 @@ fn run_stage(
         setup_s,
         particle_steps_per_s: rate,
         steady: summary.steady,
+        steady_by: summary.steady_by,
+        steady_scatter: summary.scatter,
         max_density_deviation: summary.max_density_deviation,
         permeability: Permeability::new(k),
         network: NetworkSide { m2: network.k_m2(), md: millidarcy(network.k_m2()), wall_s: network.time_s },

@@ -6,6 +6,7 @@ use crate::breakthrough::Breakthrough;
 use crate::report::breakthrough::{breakthrough_png, markdown_table, TimeAxis};
 use crate::report::plots::PlotError;
 use poresph_network::grid::Axis;
+use poresph_sph::{Scatter, SteadyCriterion};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -19,6 +20,26 @@ pub struct SoluteModel {
     pub breakthrough: Breakthrough,
     /// Wall time of the model's solute run, its flow included for SPH (s).
     pub wall_s: f64,
+    /// SPH: the flow run before the stage (`None` for the network).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flow: Option<SphFlowRun>,
+}
+
+/// How SPH's flow run before the solute stage ended.
+#[derive(Clone, Debug, Serialize)]
+pub struct SphFlowRun {
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time (s).
+    pub t_final_s: f64,
+    /// Wall time of its time loop (s).
+    pub wall_s: f64,
+    /// Which steady test ended it (`None`: the step limit).
+    pub steady_by: Option<SteadyCriterion>,
+    /// The drift test's last look at ū: scatter, standard error, drift (fractions of ū).
+    pub steady_scatter: Option<Scatter>,
+    /// Steps of the solute stage after it.
+    pub stage_steps: u64,
 }
 
 /// The solute on one axis (JSON `axes.<axis>.solute`).
@@ -70,6 +91,23 @@ impl SoluteOnAxis {
                 b.diffusivity_m2_s,
                 m.wall_s
             );
+            if let Some(f) = &m.flow {
+                let ended =
+                    f.steady_by.map_or_else(|| "not steady: step limit reached".into(), |c| format!("steady: {c}"));
+                let scatter = f.steady_scatter.map_or_else(String::new, |c| {
+                    format!(
+                        ", ū scatter {:.2} %, its mean ±{:.2} %, drift {:+.2} %",
+                        100.0 * c.sample_scatter,
+                        100.0 * c.mean_standard_error,
+                        100.0 * c.drift
+                    )
+                });
+                let _ = writeln!(
+                    s,
+                    "           flow run {} steps ({ended}{scatter}, {:.1} s), then {} stage steps",
+                    f.steps, f.wall_s, f.stage_steps
+                );
+            }
         }
         s
     }

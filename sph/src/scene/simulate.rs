@@ -63,6 +63,7 @@ pub fn stop_rule(spec: &SceneSpec) -> StopRule {
             tolerance: spec.run.steady_tolerance,
             window: None,
             extrapolate: false,
+            statistical: None,
         }),
     }
 }

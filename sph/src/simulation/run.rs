@@ -3,7 +3,8 @@
 use super::Simulation;
 use crate::config::StopRule;
 use crate::error::SphError;
-use crate::monitor::{RunSummary, SteadyDetector, StepStats};
+use crate::monitor::{RunSummary, StepStats};
+use crate::steady::{DriftTest, RelativeChange, SteadyCriterion, SteadyDetector};
 use std::ops::ControlFlow;
 
 impl<const D: usize> Simulation<D> {
@@ -47,11 +48,19 @@ impl<const D: usize> Simulation<D> {
         stop: StopRule,
         mut observer: impl FnMut(&Self, &StepStats<D>) -> ControlFlow<()>,
     ) -> Result<RunSummary<D>, SphError> {
+        let viscous_time = self.reference_length * self.reference_length / self.nu;
+        let e = self.forces.body;
+        let en = e.iter().map(|x| x * x).sum::<f64>().sqrt();
+        // The box length along the force, when the box is periodic wherever the force points.
+        let transit = (self.box_volume.is_some() && en > 0.0 && (0..D).all(|k| e[k] == 0.0 || self.space.periodic[k]))
+            .then(|| (0..D).map(|k| e[k].abs() / en * self.space.len[k]).sum::<f64>());
         let mut detector = stop.steady.map(|s| {
-            let window = s.window.unwrap_or(0.05 * self.reference_length * self.reference_length / self.nu);
-            SteadyDetector::new(s.tolerance, window, s.extrapolate, self.time)
+            let window = s.window.unwrap_or(0.05 * viscous_time);
+            let drift = s.statistical.map(|r| DriftTest::new(r, Some(e), viscous_time, transit));
+            SteadyDetector::new(RelativeChange::new(s.tolerance, window, s.extrapolate, self.time), drift)
         });
-        let (mut steps, mut warn_steps, mut max_dev, mut steady) = (0u64, 0u64, self.totals.dev, false);
+        let (mut steps, mut warn_steps, mut max_dev) = (0u64, 0u64, self.totals.dev);
+        let mut steady_by: Option<SteadyCriterion> = None;
         loop {
             if let Some(t_end) = stop.end_time {
                 // Relative slack so round-off in the accumulated time cannot add a tiny step.
@@ -71,8 +80,8 @@ impl<const D: usize> Simulation<D> {
                 break;
             }
             if let Some(d) = detector.as_mut() {
-                if d.update(s.time, &s.mean_velocity) {
-                    steady = true;
+                steady_by = d.update(s.time, &s.mean_velocity);
+                if steady_by.is_some() {
                     break;
                 }
             }
@@ -81,7 +90,9 @@ impl<const D: usize> Simulation<D> {
         Ok(RunSummary {
             steps,
             time: self.time,
-            steady,
+            steady: steady_by.is_some(),
+            steady_by,
+            scatter: detector.and_then(|d| d.scatter()),
             mean_velocity: self.totals.mean_velocity(),
             superficial_velocity: q,
             permeability: self.permeability(),
