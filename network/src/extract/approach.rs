@@ -67,7 +67,7 @@ pub(super) fn cuts(
             if sides.is_empty() {
                 return Vec::new();
             }
-            let b = PoreBox::new(mask, regions, pores, p);
+            let mut b = PoreBox::new(mask, regions, pores, p);
             let mut level = vec![u32::MAX; b.len()];
             sides
                 .iter()
@@ -167,20 +167,21 @@ fn interface_voxels(mask: &Grid<bool>, regions: &Regions, throats: &Throats) -> 
 }
 
 /// Solid voxels among the four in-plane neighbours of voxel `at` ([x, y, z], image
-/// coordinates) in the plane normal to `axis`: the walls along the edges of its face normal
-/// to `axis`. Voxels outside the image are not solid (the image faces are free-slip).
+/// coordinates, inside the image) in the plane normal to `axis`: the walls along the edges of
+/// its face normal to `axis`. Voxels outside the image are not solid (the image faces are
+/// free-slip).
 fn walls_beside(mask: &Grid<bool>, at: [i64; 3], axis: usize) -> usize {
     let d = mask.dims();
-    let n = [d.nx as i64, d.ny as i64, d.nz as i64];
+    let n = [d.nx, d.ny, d.nz];
+    let at = at.map(|c| c as usize);
+    debug_assert!((0..3).all(|k| at[k] < n[k]), "{at:?} outside the image");
+    let stride = [1, n[0], n[0] * n[1]];
+    let i = at[0] + at[1] * stride[1] + at[2] * stride[2];
+    let data = mask.as_slice();
     let mut count = 0;
     for b in (0..3).filter(|&b| b != axis) {
-        for step in [-1i64, 1] {
-            let mut p = at;
-            p[b] += step;
-            if (0..3).all(|k| (0..n[k]).contains(&p[k])) {
-                count += !*mask.get(p[2] as usize, p[1] as usize, p[0] as usize) as usize;
-            }
-        }
+        count += (at[b] > 0 && !data[i - stride[b]]) as usize;
+        count += (at[b] + 1 < n[b] && !data[i + stride[b]]) as usize;
     }
     count
 }
@@ -192,6 +193,9 @@ struct PoreBox<'a> {
     ext: [usize; 3],
     grid_dims: [usize; 3],
     inside: Vec<bool>,
+    /// [`walls_beside`] of each box voxel per axis, filled on first use (`u8::MAX` until
+    /// then): the searches of a pore's sides cross the same faces again and again.
+    walls: Vec<[u8; 3]>,
 }
 
 impl<'a> PoreBox<'a> {
@@ -210,7 +214,16 @@ impl<'a> PoreBox<'a> {
             }
         }
         let [nz, ny, nx] = d.zyx();
-        PoreBox { mask, lower, ext, grid_dims: [nx, ny, nz], inside }
+        let walls = vec![[u8::MAX; 3]; inside.len()];
+        PoreBox { mask, lower, ext, grid_dims: [nx, ny, nz], inside, walls }
+    }
+
+    /// [`walls_beside`] of local voxel `i` normal to `axis`, remembered.
+    fn walls_at(&mut self, i: usize, axis: usize) -> usize {
+        if self.walls[i][axis] == u8::MAX {
+            self.walls[i][axis] = walls_beside(self.mask, self.global(i), axis) as u8;
+        }
+        self.walls[i][axis] as usize
     }
 
     fn len(&self) -> usize {
@@ -254,7 +267,7 @@ impl<'a> PoreBox<'a> {
     /// Cut areas F_0 … F_{n−1} between the levels from `seeds` (local indices, level 0),
     /// module docs; fewer where the region ends. `level` (all `u32::MAX`, box-sized) is a
     /// workspace, left as found.
-    fn cuts(&self, seeds: &[u32], n: u32, level: &mut [u32]) -> Vec<Cut> {
+    fn cuts(&mut self, seeds: &[u32], n: u32, level: &mut [u32]) -> Vec<Cut> {
         let [ex, ey, ez] = self.ext;
         let step = [1usize, ex, ex * ey];
         let mut visited: Vec<u32> = Vec::new();
@@ -289,10 +302,7 @@ impl<'a> PoreBox<'a> {
                         }
                         if level[q] == k + 1 {
                             faces += 1;
-                            let at = self.global(i);
-                            let mut next_to = at;
-                            next_to[axis] += if q > i { 1 } else { -1 };
-                            walls += walls_beside(self.mask, at, axis) + walls_beside(self.mask, next_to, axis);
+                            walls += self.walls_at(i, axis) + self.walls_at(q, axis);
                         }
                     }
                 }

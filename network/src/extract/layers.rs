@@ -58,7 +58,6 @@ use super::{to_plane, Network, Pores};
 use crate::grid::{Axis, Grid};
 use crate::watershed::Regions;
 use rayon::prelude::*;
-use std::collections::HashSet;
 
 /// Layers wider than `WIDE` × the conduit's end section (throat or face contact) are left out
 /// of its sum. Leaving layers out only lowers R, so it stays a floor; a layer of k× the end's
@@ -488,19 +487,50 @@ fn face_section(axis: Axis, voxels: &[LayerVoxel], closed: u8) -> Section {
         let (u, w, _) = to_plane(axis, z, y, x);
         (u, w)
     };
-    let shut: HashSet<(i32, i32)> = voxels.iter().filter(|v| v.solid & closed != 0).map(plane).collect();
-    let shut = if shut.len() == voxels.len() { HashSet::new() } else { shut };
+    let n_shut = voxels.iter().filter(|v| v.solid & closed != 0).count();
+    let shut = (n_shut > 0 && n_shut < voxels.len())
+        .then(|| PlaneMarks::of(voxels.iter().filter(|v| v.solid & closed != 0).map(plane)));
+    let is_shut = |c: (i32, i32)| shut.as_ref().is_some_and(|m| m.contains(c));
     let mut sec = Section::default();
     for v in voxels {
         let (u, w) = plane(v);
-        if shut.contains(&(u, w)) {
+        if is_shut((u, w)) {
             continue;
         }
         let beside = [(u - 1, w), (u + 1, w), (u, w - 1), (u, w + 1)];
         sec.cells.push((u, w));
-        sec.walls.push(std::array::from_fn(|e| v.solid & (1 << bits[e]) != 0 || shut.contains(&beside[e])));
+        sec.walls.push(std::array::from_fn(|e| v.solid & (1 << bits[e]) != 0 || is_shut(beside[e])));
     }
     sec
+}
+
+/// A set of cells of a plane, as marks over their bounding rectangle.
+struct PlaneMarks {
+    lower: (i32, i32),
+    size: (i32, i32),
+    marks: Vec<bool>,
+}
+
+impl PlaneMarks {
+    /// The set of `cells` (at least one).
+    fn of(cells: impl Iterator<Item = (i32, i32)> + Clone) -> Self {
+        let (mut lo, mut hi) = ((i32::MAX, i32::MAX), (i32::MIN, i32::MIN));
+        for (u, w) in cells.clone() {
+            lo = (lo.0.min(u), lo.1.min(w));
+            hi = (hi.0.max(u), hi.1.max(w));
+        }
+        let size = (hi.0 - lo.0 + 1, hi.1 - lo.1 + 1);
+        let mut marks = vec![false; (size.0 * size.1) as usize];
+        for (u, w) in cells {
+            marks[((u - lo.0) * size.1 + (w - lo.1)) as usize] = true;
+        }
+        PlaneMarks { lower: lo, size, marks }
+    }
+
+    fn contains(&self, (u, w): (i32, i32)) -> bool {
+        let (a, b) = (u - self.lower.0, w - self.lower.1);
+        (0..self.size.0).contains(&a) && (0..self.size.1).contains(&b) && self.marks[(a * self.size.1 + b) as usize]
+    }
 }
 
 #[cfg(test)]

@@ -33,7 +33,9 @@ pub(super) struct LeafUpdate {
 /// The remembered updates, by leaf problem, and the key of the leaf at hand.
 #[derive(Default)]
 pub(super) struct LeafMemo {
-    updates: HashMap<Box<[u8]>, LeafUpdate>,
+    /// Keyed by a fast fixed-seed hash: the keys are our own bytes, so hash flooding is no
+    /// concern, and SipHash over them cost more than the lookups it serves.
+    updates: HashMap<Box<[u8]>, LeafUpdate, foldhash::fast::FixedState>,
     bytes: usize,
     key: Vec<u8>,
 }
