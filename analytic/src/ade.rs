@@ -134,6 +134,21 @@ pub fn closed_vessel_variance(pe: f64) -> f64 {
     2.0 * (pe + (-pe).exp_m1()) / (pe * pe)
 }
 
+/// σ²/t̄² of the residence time through `n` equal well-mixed cells in series with backflow:
+/// each cell passes (1 + α) Q forward and α Q back to its upstream neighbour, the ends closed
+/// (nothing diffuses back out of the first cell nor in past the last). The backflow cell model
+/// (Roemer & Durbin 1967, Ind. Eng. Chem. Fundam. 6:120; Levenspiel ch. 14):
+///
+///   σ²/t̄² = (1 + 2α)/n − 2α(1 + α)/n² · (1 − (α/(1 + α))ⁿ),   t̄ = n V/Q.
+///
+/// α = 0 is tanks in series, 1/n; for α → ∞ at fixed Pe = n/(α + ½) it tends to the closed
+/// vessel's [`closed_vessel_variance`]. A pore chain under the exponential scheme is this
+/// model with α = 1/(e^{Pe_c} − 1), Pe_c the conduit Péclet number q/G.
+pub fn backflow_cells_variance(n: usize, alpha: f64) -> f64 {
+    let n = n as f64;
+    (1.0 + 2.0 * alpha) / n - 2.0 * alpha * (1.0 + alpha) / (n * n) * (1.0 - (alpha / (1.0 + alpha)).powf(n))
+}
+
 /// Step response F(t) of `n` equal well-mixed tanks in series, each with residence time
 /// `tau` (the Erlang / gamma distribution, Levenspiel ch. 14):
 ///
@@ -266,6 +281,18 @@ mod tests {
         }
         assert!(rel(m1, n as f64 * tau) < 1e-6);
         assert!(rel(m2 - m1 * m1, n as f64 * tau * tau) < 1e-6);
+    }
+
+    /// Backflow cells: 1/n without backflow (tanks in series), 1 for one cell (well mixed
+    /// whatever α), and the closed vessel's σ²/t̄² at Pe = n/(α + ½) for many cells with a
+    /// large α (n = 2000, α = 200: Pe = 9.98, measured 6.9e-7 apart, falling as 1/n²; bound 1e-5).
+    #[test]
+    fn backflow_cells_limits() {
+        assert!(rel(backflow_cells_variance(7, 0.0), 1.0 / 7.0) < 1e-15);
+        assert!(rel(backflow_cells_variance(1, 3.7), 1.0) < 1e-14);
+        let (n, alpha) = (2000, 200.0);
+        let pe = n as f64 / (alpha + 0.5);
+        assert!(rel(backflow_cells_variance(n, alpha), closed_vessel_variance(pe)) < 1e-5);
     }
 
     /// The rows of `truth/taylor_aris_dispersion.csv` at Pe = 10.

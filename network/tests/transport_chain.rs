@@ -3,7 +3,9 @@
 //! column, tanks in series at D_m = 0 (the implicit step's moment bias, and the walk), and
 //! the stiff limits. Sources: ground-truth.md §5.2 and §10.
 
-use poresph_analytic::ade::{chain_exponential, chain_upwind, flux_inlet, ogata_banks, tanks_in_series_step};
+use poresph_analytic::ade::{
+    backflow_cells_variance, chain_exponential, chain_upwind, flux_inlet, ogata_banks, tanks_in_series_step,
+};
 use poresph_network::transport::walk::walk;
 use poresph_network::transport::{
     ade_breakthrough, reachable_volume, Boundary, Conduit, FaceConduit, ImplicitEuler, Scheme, Transfers,
@@ -93,6 +95,18 @@ fn column_matches_ogata_banks_and_the_flux_inlet_solution() {
     }
 }
 
+/// Trapezoid moments (mean, variance) of the RTD behind a step-response curve `[t, F]`:
+/// ∫(1 − F) dt and 2∫t(1 − F) dt − mean².
+fn step_moments(curve: &[[f64; 2]]) -> (f64, f64) {
+    let (mut m0, mut m1) = (0.0, 0.0);
+    for w in curve.windows(2) {
+        let ([t0, f0], [t1, f1]) = (w[0], w[1]);
+        m0 += 0.5 * (t1 - t0) * ((1.0 - f0) + (1.0 - f1));
+        m1 += 0.5 * (t1 - t0) * (2.0 * t0 * (1.0 - f0) + 2.0 * t1 * (1.0 - f1));
+    }
+    (m0, m1 - m0 * m0)
+}
+
 /// D_m = 0 on a chain of 10 equal tanks (τ = 0.1 s each): the RTD is Erlang, mean 1 s and
 /// variance 0.1 s² (tanks_in_series_step). The implicit step's curve, at 50 steps per pore
 /// volume, has its trapezoid mean Δt/2 = 1 % late and its variance t̄ Δt = 20 % high: both
@@ -111,15 +125,9 @@ fn tanks_in_series_by_the_implicit_step_and_the_walk() {
         assert!(run.complete);
         let dt = run.time_step_s;
         assert!((dt - 0.02).abs() < 1e-15);
-        let (mut m0, mut m1) = (0.0, 0.0);
-        for w in run.curve.windows(2) {
-            let ([t0, f0], [t1, f1]) = (w[0], w[1]);
-            m0 += 0.5 * (t1 - t0) * ((1.0 - f0) + (1.0 - f1));
-            m1 += 0.5 * (t1 - t0) * (2.0 * t0 * (1.0 - f0) + 2.0 * t1 * (1.0 - f1));
-        }
         // Raw: the mean Δt/2 late exactly, the variance t̄Δt − Δt²/4 high (a step response
         // on the t_n grid); corrected as the breakthrough analysis does, within Δt² of σ².
-        let (mean_raw, var_raw) = (m0, m1 - m0 * m0);
+        let (mean_raw, var_raw) = step_moments(&run.curve);
         assert!((mean_raw - 1.0 - dt / 2.0).abs() < 1e-4, "{mean_raw}");
         assert!(var_raw > 0.1 * 1.19, "{var_raw}");
         let corrected = var_raw - (mean_raw - dt / 2.0) * dt;
@@ -172,4 +180,41 @@ fn stiff_chains_stay_bounded_and_conserve_mass() {
             assert!((mass / tp - 1.0).abs() < 1e-4, "Pe {pe} steps {steps}: {}", mass / tp);
         }
     }
+}
+
+/// A chain of n pores with diffusion is the backflow cell model: under the exponential scheme
+/// each conduit passes w_f = Q + w_b forward and w_b = Q/(e^{Pe_c} − 1) back (Pe_c = q/G), so
+/// σ²/t̄² = [`backflow_cells_variance`](n, α = w_b/Q) exactly, whatever the flow field, and
+/// t̄ = V/Q. Chains of 2, 3, 4 and 10 pores at Pe_c 0.3, 1 and 10: the implicit step at 2000
+/// steps per pore volume, its O(Δt) biases removed as the breakthrough analysis does, within
+/// 1e-5 of σ²/t̄² and of t̄ (what is left is O((Δt/t̄)²) = 2.5e-7, the tail's coarser steps and
+/// the stop at 1e-8 left; measured worst 1.2e-6). This is the network's D_L on a crop a few
+/// pores long: at Pe_c = 10, α = 4.5e-5 and σ²/t̄² = 1/n, the spread of n well-mixed tanks,
+/// set by the pore count and not by the velocities.
+#[test]
+fn chain_with_diffusion_is_the_backflow_cell_model() {
+    let mut worst: f64 = 0.0;
+    for n in [2usize, 3, 4, 10] {
+        for pe_c in [0.3, 1.0, 10.0] {
+            let (v, q) = (0.5, 2.0);
+            let sys = chain(n, v, q, q / pe_c);
+            let params = TransportParams { steps_per_pore_volume: 2000, completion: 1e-8, ..Default::default() };
+            let tr = Transfers::new(&sys, Scheme::Exponential, Boundary::Advective, Boundary::Advective);
+            let reach = reachable_volume(&sys, &tr).unwrap();
+            let run = ade_breakthrough(&sys, &tr, &reach, &params).unwrap();
+            assert!(run.complete, "n {n} Pe_c {pe_c}");
+            let dt = run.time_step_s;
+            let (mean_raw, var_raw) = step_moments(&run.curve);
+            let mean = mean_raw - dt / 2.0;
+            let ratio = (var_raw - mean * dt) / (mean * mean);
+            let t_bar = n as f64 * v / q;
+            let alpha = 1.0 / pe_c.exp_m1();
+            let exact = backflow_cells_variance(n, alpha);
+            let (e_mean, e_ratio) = ((mean / t_bar - 1.0).abs(), (ratio / exact - 1.0).abs());
+            eprintln!("n {n} Pe_c {pe_c}: σ²/t̄² {ratio:.6} vs {exact:.6} ({e_ratio:.1e}), t̄ {e_mean:.1e}");
+            assert!(e_mean < 1e-5 && e_ratio < 1e-5, "n {n} Pe_c {pe_c}: t̄ {e_mean:.2e}, σ²/t̄² {e_ratio:.2e}");
+            worst = worst.max(e_mean).max(e_ratio);
+        }
+    }
+    eprintln!("worst relative error {worst:.2e}");
 }
