@@ -39,7 +39,7 @@ for ((r = 1; r <= rounds; r++)); do
   for _ in 1 2 3; do run poresph "$bin" -q network blobs256.raw --axis all --json net256.json; done
 done
 for k in snow2 poresph; do
-  printf '%-8s median wall %7.2f s   CPU %7.2f s   RSS %6d MB\n' "$k" "$(median "${wall[$k]}")" \
+  printf '%-8s median wall %7.2f s   CPU %7.2f s   RSS %6.0f MB\n' "$k" "$(median "${wall[$k]}")" \
     "$(median "${cpu[$k]}")" "$(median "${rss[$k]}")"
 done
 printf 'ratio snow2/poresph: wall %.1fx  CPU %.1fx  memory %.2fx\n' \
