@@ -165,10 +165,22 @@ impl PointFluxes {
         }
     }
 
+    /// The running sums, one per pair of regions (to pass back to [`Self::fluxes_since`]).
+    pub fn sums(&self) -> &[f64] {
+        &self.sums
+    }
+
     /// The flows summed so far, times `scale`.
     pub fn fluxes(&self, scale: f64) -> PairFluxes {
-        let flows = self.pairs.iter().zip(&self.sums).map(|(&p, &s)| (p, s * scale)).collect();
-        PairFluxes::from_flows(flows, self.inlet)
+        self.fluxes_since(&[], scale)
+    }
+
+    /// The flows summed since `earlier` (a copy of [`Self::sums`] taken then; empty: since the
+    /// start), times `scale`.
+    pub fn fluxes_since(&self, earlier: &[f64], scale: f64) -> PairFluxes {
+        let before = |i: usize| earlier.get(i).copied().unwrap_or(0.0);
+        let flows = self.pairs.iter().zip(&self.sums).enumerate().map(|(i, (&p, &s))| (p, (s - before(i)) * scale));
+        PairFluxes::from_flows(flows.collect(), self.inlet)
     }
 
     fn add_with_ghosts(&self, x: [f64; 3], u: [f64; 3], weight: f64, sums: &mut [f64]) {

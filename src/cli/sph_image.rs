@@ -376,8 +376,11 @@ fn print_flow(r: &Report, o: &ImageRun) {
             );
         }
         let m = &t.mass_balance;
+        let span = o.flow_span.map_or(String::new(), |s| {
+            format!(" (flows over the last {} steps, mean travel {:.2} particle spacings)", s.steps, s.travel_spacings)
+        });
         println!(
-            "  mass balance: {} pores, max |ΣQ| {:.2} % of throughput, mean {:.2} %, {} at or above 1 %",
+            "  mass balance: {} pores, max |ΣQ| {:.2} % of throughput, mean {:.2} %, {} at or above 1 %{span}",
             m.pores,
             m.max_imbalance * 100.0,
             m.mean_imbalance * 100.0,

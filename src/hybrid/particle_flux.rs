@@ -1,16 +1,51 @@
-//! The particles' flows between the network's regions, integrated over the steps of a window
-//! at the particles' own positions ([`poresph_network::point_flux`]), in the units of
-//! [`poresph_network::direct_check`] (per unit driving: mean pressure gradient 1 and μ = 1).
+//! The particles' flows between the network's regions, integrated over the steps of the run's
+//! second half at the particles' own positions ([`poresph_network::point_flux`]), in the units
+//! of [`poresph_network::direct_check`] (per unit driving: mean pressure gradient 1 and μ = 1).
 //!
 //! Every step adds every particle, as seen in the first copy of the image
 //! (`voxel_field::fold`), with its volume m/ρ0 = Δx³: the volume flux is the mass flux
-//! over ρ0, so that a pore's balance is the change of its particle content over the window.
+//! over ρ0, so that a pore's balance is the change of its particle content over the span.
 //! Both copies of the image fall on one, so each counts half.
+//!
+//! The span is the second half of the run (the span the steady test's drift judges), not one
+//! steady window: a pore's content Σ_i φ(x_i) changes while the particle lattice moves by a
+//! fraction of its spacing, by up to a particle's worth, and this averages out only over spans
+//! in which the particles travel several spacings (Leopard 20³ crop at K = 1, Re 1: max |ΣQ|
+//! 3.5 % of a pore's throughput over 9 steps, 0.43 % over the last 2 049; sitting
+//! `2026-12-24-pore-balance-travel`). The report gives the span's steps and the mean travel
+//! along the axis in particle spacings ([`FlowSpan`]).
+//!
+//! The running sums are checkpointed every `stride` steps; when more than [`KEEP`] + 1
+//! checkpoints are held, every other one is dropped and the stride doubles, so memory stays
+//! bounded and the span starts within n/[`KEEP`] steps after the run's midpoint n/2.
 
 use super::voxel_field::fold;
 use poresph_network::grid::Axis;
 use poresph_network::point_flux::PointFluxes;
 use poresph_network::weak_flux::{PairFluxes, RegionIndicators};
+use serde::Serialize;
+
+/// Checkpoints kept after a thinning (twice as many at most before the next).
+const KEEP: usize = 64;
+
+/// The span the flows are averaged over.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FlowSpan {
+    /// Steps in the span (the run's last steps, from about its midpoint).
+    pub steps: u64,
+    /// Mean fluid displacement along the flow axis over the span, in particle spacings Δx: the
+    /// balance of a pore averages out only when this is several.
+    pub travel_spacings: f64,
+}
+
+/// The state of the running sums after `steps` steps.
+struct Checkpoint {
+    steps: u64,
+    /// Σ over steps of the mean fluid velocity along the axis × dt (m).
+    travel_m: f64,
+    /// [`PointFluxes::sums`] then (empty at step 0).
+    sums: Vec<f64>,
+}
 
 /// Running flows of the particles between regions.
 pub struct ParticleFluxes {
@@ -20,9 +55,13 @@ pub struct ParticleFluxes {
     /// Voxel edge (m) and the image's length along the axis (m).
     h: f64,
     length: f64,
-    /// Particle volume Δx³ (m³).
-    vol0: f64,
+    /// Particle spacing Δx (m).
+    dx: f64,
     steps: u64,
+    travel_m: f64,
+    /// Steps between checkpoints (a power of two).
+    stride: u64,
+    checkpoints: Vec<Checkpoint>,
 }
 
 impl ParticleFluxes {
@@ -34,34 +73,50 @@ impl ParticleFluxes {
             axis: axis.xyz_index(),
             h,
             length: extent as f64 * h,
-            vol0: dx * dx * dx,
+            dx,
             steps: 0,
+            travel_m: 0.0,
+            stride: 1,
+            checkpoints: vec![Checkpoint { steps: 0, travel_m: 0.0, sums: Vec::new() }],
         }
     }
 
-    /// Forgets every step.
-    pub fn clear(&mut self) {
-        self.points.clear();
-        self.steps = 0;
-    }
-
-    /// Adds one step's particle positions (m) and velocities (m/s).
-    pub fn add(&mut self, pos: &[[f64; 3]], vel: &[[f64; 3]]) {
+    /// Adds one step of length `dt` (s): the particle positions (m) and velocities (m/s) at
+    /// its end.
+    pub fn add(&mut self, pos: &[[f64; 3]], vel: &[[f64; 3]], dt: f64) {
         let (a, len, h) = (self.axis, self.length, self.h);
         // Volume in voxels; both copies of the image count half.
-        let weight = 0.5 * self.vol0 / (h * h * h);
+        let weight = 0.5 * self.dx.powi(3) / (h * h * h);
         self.points.add(pos.len(), weight, |i| {
             let (x, u, _) = fold(pos[i], vel[i], a, len);
             (x.map(|c| c / h), u)
         });
+        let mean = vel.iter().map(|v| v[a]).sum::<f64>() / vel.len().max(1) as f64;
+        self.travel_m += mean * dt;
         self.steps += 1;
+        if self.steps.is_multiple_of(self.stride) {
+            let sums = self.points.sums().to_vec();
+            self.checkpoints.push(Checkpoint { steps: self.steps, travel_m: self.travel_m, sums });
+            if self.checkpoints.len() > 2 * KEEP + 1 {
+                self.stride *= 2;
+                let stride = self.stride;
+                self.checkpoints.retain(|c| c.steps.is_multiple_of(stride));
+            }
+        }
     }
 
-    /// The mean flows over the steps added, per unit driving for viscosity `mu` (Pa·s) and the
-    /// driving gradient `gradient` (Pa/m): voxel³. None before any step.
-    pub fn fluxes(&self, mu: f64, gradient: f64) -> Option<PairFluxes> {
-        // A velocity u (m/s) is u μ / (G h²) per unit driving (voxel²).
-        (self.steps > 0).then(|| self.points.fluxes(mu / (gradient * self.h * self.h) / self.steps as f64))
+    /// The mean flows over the run's second half (from the last checkpoint at or before its
+    /// midpoint), per unit driving for viscosity `mu` (Pa·s) and the driving gradient
+    /// `gradient` (Pa/m): voxel³; with the span. None before any step.
+    pub fn fluxes(&self, mu: f64, gradient: f64) -> Option<(PairFluxes, FlowSpan)> {
+        let from = self.checkpoints.iter().rev().find(|c| 2 * c.steps <= self.steps)?;
+        let steps = self.steps - from.steps;
+        (steps > 0).then(|| {
+            // A velocity u (m/s) is u μ / (G h²) per unit driving (voxel²).
+            let scale = mu / (gradient * self.h * self.h) / steps as f64;
+            let span = FlowSpan { steps, travel_spacings: (self.travel_m - from.travel_m) / self.dx };
+            (self.points.fluxes_since(&from.sums, scale), span)
+        })
     }
 }
 
@@ -94,9 +149,10 @@ mod tests {
                 })
                 .collect();
             let vel = vec![[u, 0.0, 0.0]; pos.len()];
-            f.add(&pos, &vel);
-            f.add(&pos, &vel);
-            let q = f.fluxes(mu, g).unwrap();
+            f.add(&pos, &vel, 1.0);
+            f.add(&pos, &vel, 1.0);
+            let (q, span) = f.fluxes(mu, g).unwrap();
+            assert_eq!(span.steps, 1, "the second half of two steps");
             // One copy alone carries half the flow: the other copy's particles are missing.
             let expected = 0.5 * copies.len() as f64 * per_unit;
             let (p1, p2) = (Region::Pore(1), Region::Pore(2));
@@ -108,5 +164,38 @@ mod tests {
                 assert!((got / expected - 1.0).abs() < 1e-12, "copies {copies:?}, {name}: {got} against {expected}");
             }
         }
+    }
+
+    /// The flows and travel are averaged over the run's second half: with the velocity growing
+    /// step by step, the reported flow is the mean of the span's steps exactly (not of the whole
+    /// run), and the span starts at most n/64 steps after the midpoint, through the thinning of
+    /// the checkpoints (1 000 steps: strides 1 → 16).
+    #[test]
+    fn the_flows_are_the_mean_over_the_second_half() {
+        let dims = Dims::new(1, 1, 8).unwrap();
+        let regions = Grid::from_fn(dims, |_, _, x| if x < 4 { 1 } else { 2 });
+        let indicators = RegionIndicators::new(&regions, 2, Axis::X);
+        let (h, u, mu, g, dt) = (2.0e-6, 3.0e-4, 1.0e-3, 50.0, 1.0e-7);
+        let c = |j: usize| (j as f64 + 0.5) * 0.5 * h;
+        let pos: Vec<[f64; 3]> = (0..2 * 16 * 4).map(|i| [c(i % 32), c((i / 32) % 2), c(i / 64)]).collect();
+        let mut f = ParticleFluxes::new(&indicators, Axis::X, 8, h, 0.5 * h);
+        let n = 1000u64;
+        let speed = |step: u64| u * (1.0 + step as f64);
+        for step in 1..=n {
+            f.add(&pos, &vec![[speed(step), 0.0, 0.0]; pos.len()], dt);
+        }
+        let (q, span) = f.fluxes(mu, g).unwrap();
+        assert!(span.steps >= n / 2 && span.steps <= n / 2 + n / KEEP as u64, "span {} of {n} steps", span.steps);
+        let first = n - span.steps + 1;
+        let mean = (first..=n).map(speed).sum::<f64>() / span.steps as f64;
+        let expected = mean * mu / (g * h * h);
+        let got = q.flow(Region::Pore(1), Region::Pore(2));
+        assert!((got / expected - 1.0).abs() < 1e-12, "flow {got} against the span's mean {expected}");
+        let travel = (first..=n).map(|s| speed(s) * dt).sum::<f64>() / (0.5 * h);
+        assert!(
+            (span.travel_spacings / travel - 1.0).abs() < 1e-12,
+            "travel {} against {travel}",
+            span.travel_spacings
+        );
     }
 }

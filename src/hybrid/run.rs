@@ -9,7 +9,7 @@ use super::fluid::{select_fluid, DeadEnds, FluidCounts};
 use super::initial_field::{FaceFluxes, FieldError};
 use super::ladder::CoarseField;
 use super::network_flow::NetworkFlow;
-use super::particle_flux::ParticleFluxes;
+use super::particle_flux::{FlowSpan, ParticleFluxes};
 use super::scene::{Boundary, ImageScene, BOUNDARY};
 use super::seed_cost::{SeedCost, StageCost};
 use super::solid::choose as choose_solid;
@@ -272,8 +272,11 @@ pub struct ImageRun {
     pub network: NetworkSide,
     /// k_particles / k_network − 1.
     pub network_difference: f64,
-    /// The throat-by-throat check over the last steady window (None if it saw no sample).
+    /// The throat-by-throat check: flows over the run's second half, pore pressures over the
+    /// last steady window (None if it saw no sample).
     pub throats: Option<ThroatCheck>,
+    /// The span the throat check's flows are averaged over, with the particles' mean travel.
+    pub flow_span: Option<FlowSpan>,
     /// Resolution advice after the run.
     pub advice: Advice,
     /// The solid: rigid or elastic, why, and the elastic solid's displacement and stresses.
@@ -518,18 +521,15 @@ fn run_stage(
     let mut fluxes = ParticleFluxes::new(&indicators, axis, pore.dims().extent(axis), h, scene.spacing());
     let mut stress = StressSamples::default();
     let every = ((window / dt) / 16.0).max(1.0) as u64;
-    let (mut window_start, mut pending_clear, mut new_window) = (None::<f64>, false, false);
+    let (mut window_start, mut pending_clear) = (None::<f64>, false);
     let (clock, cpu0) = (Instant::now(), process_cpu_seconds());
     let summary = sim.run_observed(stop, |sim, st| {
         progress(Progress::Step(st));
         let start = *window_start.get_or_insert(st.time);
         let boundary = st.time - start >= window;
-        // The flows are integrated over every step of the window (the balance of a pore is then
-        // its content's change, [`poresph_network::point_flux`]).
-        if std::mem::take(&mut new_window) {
-            fluxes.clear();
-        }
-        fluxes.add(sim.fluid_positions(), sim.fluid_velocities());
+        // The flows are integrated over every step; the check takes the run's second half (the
+        // balance of a pore is then its content's change over it, [`super::particle_flux`]).
+        fluxes.add(sim.fluid_positions(), sim.fluid_velocities(), st.dt);
         if st.step % every == 0 || boundary {
             if pending_clear {
                 sampler.clear();
@@ -540,7 +540,7 @@ fn run_stage(
         }
         if boundary {
             window_start = Some(st.time);
-            (pending_clear, new_window) = (true, true);
+            pending_clear = true;
         }
         ControlFlow::Continue(())
     })?;
@@ -556,10 +556,9 @@ fn run_stage(
     };
     progress(Progress::Stage("checking against the network, throat by throat"));
     let voxel_field = sampler.field(params.viscosity);
-    let throats = voxel_field
-        .as_ref()
-        .zip(fluxes.fluxes(params.viscosity, driving.gradient_pa_per_m))
-        .map(|((_, p), q)| check(&network, axis, q, p));
+    let flows = fluxes.fluxes(params.viscosity, driving.gradient_pa_per_m);
+    let flow_span = flows.as_ref().map(|(_, span)| *span);
+    let throats = voxel_field.as_ref().zip(flows).map(|((_, p), (q, _))| check(&network, axis, q, p));
     let total = (particles.fluid + particles.wall) as u64;
     let rate = total as f64 * summary.steps as f64 / wall_s.max(1e-12);
     let advice = advise(&network.flowing_conduits(), params.per_voxel, total, Some((summary.steps, rate)));
@@ -603,6 +602,7 @@ fn run_stage(
         network: NetworkSide { m2: network.k_m2(), md: millidarcy(network.k_m2()), wall_s: network.time_s },
         network_difference: k / network.k_m2() - 1.0,
         throats,
+        flow_span,
         advice,
         solid: SolidRun::new(choice, &params.solid, pore, counts, &sim, &stress, permeability_change),
         seed_cost: SeedCost::new(None, ladder_flux, stage, None),
