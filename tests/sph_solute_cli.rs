@@ -1,6 +1,7 @@
-//! `poresph sph run --solute`: the solute stage after the steady flow, end to end on a short
-//! plates scene (8 particles across a 1 m gap, 8 along the periodic box), its JSON `solute`
-//! part, the breakthrough CSV + PNG and the tracer paths.
+//! `poresph sph run --solute` and `poresph sph image --solute`: the solute stage after the
+//! steady flow, end to end on a short plates scene (8 particles across a 1 m gap, 8 along the
+//! periodic box) and on a voxel duct, its JSON `solute` part, the breakthrough CSV + PNG and
+//! the tracer paths.
 
 use assert_cmd::Command;
 
@@ -69,6 +70,48 @@ fn plates_breakthrough_mean_arrival_is_pore_volume_over_flow_rate() {
     assert!(dir.path().join("bt.png").metadata().unwrap().len() > 1000);
     let vtp = std::fs::read(vtk.join("paths.vtp")).unwrap();
     assert!(vtp.windows(13).any(|w| w == b"travel_time_s"));
+}
+
+/// `sph image --solute` on a voxel image: a straight duct 2 × 2 voxels across and 6 long at one
+/// particle per voxel edge (4 across the mirrored box), driven at Re 1 so the stage is short
+/// (D_m 2e-8 m²/s, Pe ≈ 50). The same balance and 3 % as above: for any steady flow through the
+/// closed sample the flux-weighted mean arrival is V/Q. Three pore volumes recover a step of
+/// plug-like flow completely (unrecovered below 1 %). The image run's JSON carries the solute
+/// part beside its own keys, and the breakthrough CSV and PNG are written.
+#[test]
+fn image_breakthrough_mean_arrival_is_pore_volume_over_flow_rate() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = common::duct_2x2(dir.path(), 6);
+    let prefix = dir.path().join("bt");
+    let out = Command::cargo_bin("poresph")
+        .unwrap()
+        .env("RAYON_NUM_THREADS", "2")
+        .args(["sph", "image"])
+        .arg(&raw)
+        .args(["--quiet", "--json", "-", "--axis", "x", "--per-voxel", "1", "--reynolds", "1"])
+        .args(["--solute", "2e-8", "--inject", "step", "--paths", "4", "--pore-volumes", "3", "--breakthrough"])
+        .arg(&prefix)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(j["permeability"]["m2"].is_number() && j["axis"] == "x", "{j}");
+    let s = &j["solute"];
+    for k in ["peclet", "mean_arrival_s", "pore_volume_m3", "flow_rate_m3_s", "dispersion_m2_s"] {
+        assert!(s[k].is_number(), "{k}: {s}");
+    }
+    let balance = s["arrival_balance"].as_f64().unwrap();
+    eprintln!("image duct: Pe {}, t_mean/(V/Q) - 1 = {balance:+.3e}, unrecovered {}", s["peclet"], s["unrecovered"]);
+    assert!(balance.abs() < 0.03, "{balance}");
+    assert!(s["unrecovered"].as_f64().unwrap().abs() < 0.01);
+    let range = s["stage"]["c_range"].as_array().unwrap();
+    assert!(range[0].as_f64().unwrap() >= 0.0 && range[1].as_f64().unwrap() <= 1.0, "{range:?}");
+    assert!(s["stage"]["balance_error"].as_f64().unwrap() < 1e-10);
+    assert_eq!(s["travel_times"]["tracers"], 4);
+    let curve = s["breakthrough"].as_array().unwrap();
+    let csv = std::fs::read_to_string(dir.path().join("bt.csv")).unwrap();
+    assert!(csv.starts_with("t_s,c_over_c0\n") && csv.lines().count() == curve.len() + 1);
+    assert!(dir.path().join("bt.png").metadata().unwrap().len() > 1000);
 }
 
 #[test]
