@@ -487,9 +487,8 @@ fn face_section(axis: Axis, voxels: &[LayerVoxel], closed: u8) -> Section {
         let (u, w, _) = to_plane(axis, z, y, x);
         (u, w)
     };
-    let n_shut = voxels.iter().filter(|v| v.solid & closed != 0).count();
-    let shut = (n_shut > 0 && n_shut < voxels.len())
-        .then(|| PlaneMarks::of(voxels.iter().filter(|v| v.solid & closed != 0).map(plane)));
+    let closed_cells: Vec<(i32, i32)> = voxels.iter().filter(|v| v.solid & closed != 0).map(plane).collect();
+    let shut = (!closed_cells.is_empty() && closed_cells.len() < voxels.len()).then(|| PlaneMarks::of(&closed_cells));
     let is_shut = |c: (i32, i32)| shut.as_ref().is_some_and(|m| m.contains(c));
     let mut sec = Section::default();
     for v in voxels {
@@ -513,15 +512,15 @@ struct PlaneMarks {
 
 impl PlaneMarks {
     /// The set of `cells` (at least one).
-    fn of(cells: impl Iterator<Item = (i32, i32)> + Clone) -> Self {
+    fn of(cells: &[(i32, i32)]) -> Self {
         let (mut lo, mut hi) = ((i32::MAX, i32::MAX), (i32::MIN, i32::MIN));
-        for (u, w) in cells.clone() {
+        for &(u, w) in cells {
             lo = (lo.0.min(u), lo.1.min(w));
             hi = (hi.0.max(u), hi.1.max(w));
         }
         let size = (hi.0 - lo.0 + 1, hi.1 - lo.1 + 1);
         let mut marks = vec![false; (size.0 * size.1) as usize];
-        for (u, w) in cells {
+        for &(u, w) in cells {
             marks[((u - lo.0) * size.1 + (w - lo.1)) as usize] = true;
         }
         PlaneMarks { lower: lo, size, marks }
