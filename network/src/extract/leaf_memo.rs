@@ -13,6 +13,7 @@
 //! them 76 % of the leaves), so the update is computed once and copied after. The values are
 //! those the elimination computes, bit for bit, whichever solve computed them first.
 
+use super::section_solve::SolveSpace;
 use std::collections::HashMap;
 use std::sync::{Mutex, PoisonError};
 
@@ -48,7 +49,7 @@ pub(super) struct LeafMemo {
 /// [`add_layer_resistances`](super::add_layer_resistances)); the values do not depend on it
 /// (a remembered update equals the fresh elimination to the bit), only the time does.
 pub struct SectionWorkspaces {
-    slots: Box<[Mutex<LeafMemo>]>,
+    slots: Box<[Mutex<SolveSpace>]>,
 }
 
 impl SectionWorkspaces {
@@ -57,11 +58,12 @@ impl SectionWorkspaces {
         SectionWorkspaces { slots: (0..=rayon::current_num_threads()).map(|_| Mutex::default()).collect() }
     }
 
-    /// Runs `f` with the calling thread's memo. A thread of another pool than the one this
+    /// Runs `f` with the calling thread's memo and buffers. A thread of another pool than the one this
     /// was made in may share a slot with another thread; it then waits for it, nothing else.
-    pub(super) fn with<R>(&self, f: impl FnOnce(&mut LeafMemo) -> R) -> R {
+    pub(super) fn with<R>(&self, f: impl FnOnce(&mut SolveSpace) -> R) -> R {
         let slot = rayon::current_thread_index().map_or(0, |i| i + 1) % self.slots.len();
-        // A panic inside an elimination leaves a memo whose entries are all complete.
+        // A panic inside an elimination leaves a memo whose entries are all complete (and
+        // buffers the next solve resets).
         f(&mut self.slots[slot].lock().unwrap_or_else(PoisonError::into_inner))
     }
 }

@@ -37,7 +37,6 @@
 //! section, not through a smooth shape it approximates.
 
 use super::leaf_memo::SectionWorkspaces;
-use super::section_solve::FineGrid;
 
 /// Fine cells a layer solve puts across the layer's narrowest width, see
 /// [`Section::layer_conductance`].
@@ -317,33 +316,35 @@ impl Section {
         let walls_everywhere = !self.walls.iter().any(|w| w.iter().any(|&b| b));
         let map = CellMap::new(&self.cells);
         let (nu, nv) = (map.nu * m, map.nv * m);
-        // Diagonal of A per fine cell: 1 per fine neighbour, 2 per wall edge (mirror ghost),
-        // nothing across an open edge (zero normal gradient). A fine cell's missing
-        // neighbour is always across its voxel's edge (a voxel's m × m cells are all present).
-        let mut diag = vec![0.0; nu * nv];
-        for (c, &(u, v)) in self.cells.iter().enumerate() {
-            let across = [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)].map(|(a, b)| map.get(a, b).is_some());
-            let edge = |side: usize| -> f64 {
-                if across[side] {
-                    1.0
-                } else if walls_everywhere || self.walls[c][side] {
-                    2.0
-                } else {
-                    0.0
-                }
-            };
-            let (bu, bv) = ((u - map.u0) as usize * m, (v - map.v0) as usize * m);
-            for a in 0..m {
-                for b in 0..m {
-                    let interior = |inside: bool, side: usize| if inside { 1.0 } else { edge(side) };
-                    diag[(bu + a) * nv + bv + b] =
-                        interior(a > 0, 0) + interior(a + 1 < m, 1) + interior(b > 0, 2) + interior(b + 1 < m, 3);
+        let h2 = 1.0 / (m * m) as f64;
+        let q = ws.with(|space| {
+            let mut grid = space.empty_grid(nu, nv);
+            // Diagonal of A per fine cell: 1 per fine neighbour, 2 per wall edge (mirror ghost),
+            // nothing across an open edge (zero normal gradient). A fine cell's missing
+            // neighbour is always across its voxel's edge (a voxel's m × m cells are all present).
+            for (c, &(u, v)) in self.cells.iter().enumerate() {
+                let across = [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)].map(|(a, b)| map.get(a, b).is_some());
+                let edge = |side: usize| -> f64 {
+                    if across[side] {
+                        1.0
+                    } else if walls_everywhere || self.walls[c][side] {
+                        2.0
+                    } else {
+                        0.0
+                    }
+                };
+                let (bu, bv) = ((u - map.u0) as usize * m, (v - map.v0) as usize * m);
+                for a in 0..m {
+                    for b in 0..m {
+                        let interior = |inside: bool, side: usize| if inside { 1.0 } else { edge(side) };
+                        grid.diag[(bu + a) * nv + bv + b] =
+                            interior(a > 0, 0) + interior(a + 1 < m, 1) + interior(b > 0, 2) + interior(b + 1 < m, 3);
+                    }
                 }
             }
-        }
-        let h2 = 1.0 / (m * m) as f64;
-        let grid = FineGrid { nu, nv, diag };
-        ws.with(|memo| grid.quadratic_form_of_ones(memo)) * h2 * h2
+            space.solve(grid)
+        });
+        q * h2 * h2
     }
 }
 

@@ -50,28 +50,24 @@ pub(super) struct FineGrid {
 }
 
 impl FineGrid {
-    /// 1ᵀ A⁻¹ 1 for the operator described in the module docs, reading and filling `memo`
-    /// ([`super::leaf_memo`]). Requires A to be SPD, which holds when every 4-connected piece
-    /// of the section has a Dirichlet (wall) edge.
-    pub fn quadratic_form_of_ones(&self, memo: &mut LeafMemo) -> f64 {
+    /// 1ᵀ A⁻¹ 1 for the operator described in the module docs, reading and filling the memo
+    /// of `space` ([`super::leaf_memo`]) and reusing its buffers. Requires A to be SPD, which
+    /// holds when every 4-connected piece of the section has a Dirichlet (wall) edge.
+    pub fn quadratic_form_of_ones(&self, space: &mut SolveSpace) -> f64 {
         debug_assert_eq!(self.diag.len(), self.nu * self.nv);
-        let mut f = Frontal {
-            grid: self,
-            memo,
-            pos: vec![NONE; self.diag.len()],
-            depth: vec![0; self.diag.len()],
-            idx: Vec::new(),
-            front: Vec::new(),
-            rhs: Vec::new(),
-            at: Vec::new(),
-            pending: Vec::new(),
-            pending_idx: Vec::new(),
-            pending_schur: Vec::new(),
-            pending_rhs: Vec::new(),
-            sum: 0.0,
-        };
+        let b = &mut space.buffers;
+        b.pos.clear();
+        b.pos.resize(self.diag.len(), NONE);
+        b.depth.clear();
+        b.depth.resize(self.diag.len(), 0);
+        // Left empty by a finished solve, but not by one that panicked.
+        b.pending.clear();
+        b.pending_idx.clear();
+        b.pending_schur.clear();
+        b.pending_rhs.clear();
+        let mut f = Frontal { grid: self, memo: &mut space.memo, b, sum: 0.0 };
         f.node(Rect { u0: 0, u1: self.nu, v0: 0, v1: self.nv }, 0);
-        debug_assert!(f.pending.iter().all(|&nb| nb == 0), "the root has no boundary");
+        debug_assert!(f.b.pending.iter().all(|&nb| nb == 0), "the root has no boundary");
         f.sum
     }
 
@@ -89,15 +85,25 @@ struct Rect {
     v1: usize,
 }
 
-/// Elimination state. Nodes finish in post-order, so the updates a node hands its parent
-/// (the Schur complement on its boundary cells, its lower triangle packed by columns, and the
-/// boundary part of the partially forward-substituted right-hand side)
-/// are kept on stacks: a parent pops its children's, which are on top. Everything else is
-/// scratch of the node being eliminated, reused from node to node.
+/// Elimination state: the grid, the memo, the running Σ y² and the buffers.
 struct Frontal<'g> {
     grid: &'g FineGrid,
     /// Leaf updates remembered from earlier leaves ([`super::leaf_memo`]).
     memo: &'g mut LeafMemo,
+    b: &'g mut Buffers,
+    /// Σ y² over the cells eliminated so far.
+    sum: f64,
+}
+
+/// The buffers of an elimination, kept from solve to solve by the caller ([`SolveSpace`]):
+/// what they hold at the start of a solve is never read (each solve sizes and fills them).
+/// Nodes finish in post-order, so the updates a node hands its parent (the Schur complement
+/// on its boundary cells, its lower triangle packed by columns, and the boundary part of the
+/// partially forward-substituted right-hand side) are kept on stacks: a parent pops its
+/// children's, which are on top. Everything else is scratch of the node being eliminated,
+/// reused from node to node.
+#[derive(Default)]
+pub(super) struct Buffers {
     /// Position of each grid cell in the current front; [`NONE`] for cells outside it.
     pos: Vec<u32>,
     /// Depth in the dissection tree of the node that eliminates each separator cell (set
@@ -117,8 +123,34 @@ struct Frontal<'g> {
     pending_idx: Vec<u32>,
     pending_schur: Vec<f64>,
     pending_rhs: Vec<f64>,
-    /// Σ y² over the cells eliminated so far.
-    sum: f64,
+}
+
+/// What one thread's section solves reuse: the remembered leaves, the elimination's buffers
+/// and a grid's diagonal.
+#[derive(Default)]
+pub(super) struct SolveSpace {
+    pub memo: LeafMemo,
+    buffers: Buffers,
+    diag: Vec<f64>,
+}
+
+impl SolveSpace {
+    /// An `nu` × `nv` grid with no cell of the section yet (diagonal 0 everywhere), on the
+    /// diagonal buffer the last [`SolveSpace::solve`] gave back.
+    pub fn empty_grid(&mut self, nu: usize, nv: usize) -> FineGrid {
+        let mut diag = std::mem::take(&mut self.diag);
+        diag.clear();
+        diag.resize(nu * nv, 0.0);
+        FineGrid { nu, nv, diag }
+    }
+
+    /// [`FineGrid::quadratic_form_of_ones`] of `grid` in this space, keeping its diagonal's
+    /// buffer for the next [`SolveSpace::empty_grid`].
+    pub fn solve(&mut self, grid: FineGrid) -> f64 {
+        let q = grid.quadratic_form_of_ones(self);
+        self.diag = grid.diag;
+        q
+    }
 }
 
 impl Frontal<'_> {
@@ -140,67 +172,67 @@ impl Frontal<'_> {
         } else {
             let (lo, sep, hi) = split(r);
             for u in sep.u0..sep.u1 {
-                self.depth[u * self.grid.nv + sep.v0..u * self.grid.nv + sep.v1].fill(depth);
+                self.b.depth[u * self.grid.nv + sep.v0..u * self.grid.nv + sep.v1].fill(depth);
             }
             (sep, self.node(lo, depth + 1) as usize + self.node(hi, depth + 1) as usize)
         };
         let g = self.grid;
-        self.idx.clear();
+        self.b.idx.clear();
         for u in own_rect.u0..own_rect.u1 {
             for v in own_rect.v0..own_rect.v1 {
                 if g.present(u, v) {
-                    self.idx.push((u * g.nv + v) as u32);
+                    self.b.idx.push((u * g.nv + v) as u32);
                 }
             }
         }
-        let own = self.idx.len();
+        let own = self.b.idx.len();
         self.push_boundary(r);
-        let n = self.idx.len();
+        let n = self.b.idx.len();
         let keyed = children == 0 && {
             let (u0, v0, nv) = (r.u0 as isize, r.v0 as isize, g.nv);
             let diag = (r.u0..r.u1).flat_map(|u| g.diag[u * nv + r.v0..u * nv + r.v1].iter().copied());
             let boundary =
-                self.idx[own..].iter().map(|&c| ((c as usize / nv) as isize - u0, (c as usize % nv) as isize - v0));
+                self.b.idx[own..].iter().map(|&c| ((c as usize / nv) as isize - u0, (c as usize % nv) as isize - v0));
             self.memo.set_key(r.u1 - r.u0, r.v1 - r.v0, diag, boundary)
         };
         if let Some(hit) = if keyed { self.memo.get() } else { None } {
             self.sum += hit.sum;
-            self.pending.push(n - own);
-            self.pending_idx.extend_from_slice(&self.idx[own..]);
-            self.pending_schur.extend_from_slice(&hit.schur);
-            self.pending_rhs.extend_from_slice(&hit.rhs);
+            self.b.pending.push(n - own);
+            self.b.pending_idx.extend_from_slice(&self.b.idx[own..]);
+            self.b.pending_schur.extend_from_slice(&hit.schur);
+            self.b.pending_rhs.extend_from_slice(&hit.rhs);
             return true;
         }
-        for (k, &c) in self.idx.iter().enumerate() {
-            self.pos[c as usize] = k as u32;
+        for (k, &c) in self.b.idx.iter().enumerate() {
+            self.b.pos[c as usize] = k as u32;
         }
         // Only the lower triangle is read: zero just that.
-        self.front.resize(n * n, 0.0);
+        self.b.front.resize(n * n, 0.0);
         for j in 0..n {
-            self.front[j * n + j..(j + 1) * n].fill(0.0);
+            self.b.front[j * n + j..(j + 1) * n].fill(0.0);
         }
-        self.rhs.clear();
-        self.rhs.resize(n, 0.0);
+        self.b.rhs.clear();
+        self.b.rhs.resize(n, 0.0);
         self.assemble_own_rows(own);
         for _ in 0..children {
             self.extend_add_pending();
         }
-        let sum = partial_cholesky(&mut self.front, &mut self.rhs, n, own);
+        let sum = partial_cholesky(&mut self.b.front, &mut self.b.rhs, n, own);
         self.sum += sum;
-        for &c in &self.idx {
-            self.pos[c as usize] = NONE;
+        for &c in &self.b.idx {
+            self.b.pos[c as usize] = NONE;
         }
         // Push the Schur complement on the boundary (front positions own..n).
         let nb = n - own;
-        self.pending.push(nb);
-        self.pending_idx.extend_from_slice(&self.idx[own..]);
+        self.b.pending.push(nb);
+        self.b.pending_idx.extend_from_slice(&self.b.idx[own..]);
         for j in own..n {
-            self.pending_schur.extend_from_slice(&self.front[j * n + j..(j + 1) * n]);
+            self.b.pending_schur.extend_from_slice(&self.b.front[j * n + j..(j + 1) * n]);
         }
-        self.pending_rhs.extend_from_slice(&self.rhs[own..]);
+        self.b.pending_rhs.extend_from_slice(&self.b.rhs[own..]);
         if keyed {
-            let schur = &self.pending_schur[self.pending_schur.len() - nb * (nb + 1) / 2..];
-            self.memo.insert(LeafUpdate { schur: schur.into(), rhs: self.rhs[own..].into(), sum });
+            let schur = &self.b.pending_schur[self.b.pending_schur.len() - nb * (nb + 1) / 2..];
+            self.memo.insert(LeafUpdate { schur: schur.into(), rhs: self.b.rhs[own..].into(), sum });
         }
         true
     }
@@ -242,13 +274,13 @@ impl Frontal<'_> {
             (r.v0 > 0).then(|| (r.u0 * nv + r.v0 - 1, nv, 1, r.u1 - r.u0)),
             (r.v1 < nv).then(|| (r.u0 * nv + r.v1, nv, usize::MAX, r.u1 - r.u0)),
         ];
-        let depth = |side: &Option<(usize, usize, usize, usize)>| side.map(|(c, ..)| self.depth[c]);
+        let depth = |side: &Option<(usize, usize, usize, usize)>| side.map(|(c, ..)| self.b.depth[c]);
         sides.sort_by_key(|side| std::cmp::Reverse(depth(side)));
         for (first, step, inward, count) in sides.into_iter().flatten() {
             for k in 0..count {
                 let c = first + k * step;
                 if g.diag[c] != 0.0 && g.diag[c.wrapping_add(inward)] != 0.0 {
-                    self.idx.push(c as u32);
+                    self.b.idx.push(c as u32);
                 }
             }
         }
@@ -259,11 +291,11 @@ impl Frontal<'_> {
     /// added in that cell's front; one between two own cells is added once, from the earlier.
     fn assemble_own_rows(&mut self, own: usize) {
         let g = self.grid;
-        let n = self.rhs.len();
+        let n = self.b.rhs.len();
         for k in 0..own {
-            let c = self.idx[k] as usize;
-            self.front[k * n + k] += g.diag[c];
-            self.rhs[k] += 1.0;
+            let c = self.b.idx[k] as usize;
+            self.b.front[k * n + k] += g.diag[c];
+            self.b.rhs[k] += 1.0;
             let (u, v) = (c / g.nv, c % g.nv);
             let neighbours = [
                 (u > 0).then(|| c - g.nv),
@@ -272,9 +304,9 @@ impl Frontal<'_> {
                 (v + 1 < g.nv).then(|| c + 1),
             ];
             for nb in neighbours.into_iter().flatten() {
-                let p = self.pos[nb];
+                let p = self.b.pos[nb];
                 if p != NONE && p as usize > k {
-                    self.front[k * n + p as usize] -= 1.0;
+                    self.b.front[k * n + p as usize] -= 1.0;
                 }
             }
         }
@@ -283,26 +315,26 @@ impl Frontal<'_> {
     /// Pops the update on top of the stack and adds it into the front (extend-add). Every
     /// boundary cell of a child is an own or a boundary cell of its parent.
     fn extend_add_pending(&mut self) {
-        let n = self.rhs.len();
-        let nb = self.pending.pop().expect("a child pushed an update");
-        let idx_base = self.pending_idx.len() - nb;
-        let schur_base = self.pending_schur.len() - nb * (nb + 1) / 2;
-        let at = &mut self.at;
+        let n = self.b.rhs.len();
+        let nb = self.b.pending.pop().expect("a child pushed an update");
+        let idx_base = self.b.pending_idx.len() - nb;
+        let schur_base = self.b.pending_schur.len() - nb * (nb + 1) / 2;
+        let at = &mut self.b.at;
         at.clear();
-        at.extend(self.pending_idx[idx_base..].iter().map(|&c| self.pos[c as usize] as usize));
+        at.extend(self.b.pending_idx[idx_base..].iter().map(|&c| self.b.pos[c as usize] as usize));
         debug_assert!(at.iter().all(|&q| q < n), "child boundary inside the parent's front");
         debug_assert!(at.windows(2).all(|w| w[0] < w[1]), "fronts share one order (see `node`)");
-        let mut schur = self.pending_schur[schur_base..].iter();
+        let mut schur = self.b.pending_schur[schur_base..].iter();
         for (j, &pj) in at.iter().enumerate() {
-            self.rhs[pj] += self.pending_rhs[idx_base + j];
-            let col = &mut self.front[pj * n..(pj + 1) * n];
+            self.b.rhs[pj] += self.b.pending_rhs[idx_base + j];
+            let col = &mut self.b.front[pj * n..(pj + 1) * n];
             for (&pi, &s) in at[j..].iter().zip(schur.by_ref()) {
                 col[pi] += s;
             }
         }
-        self.pending_idx.truncate(idx_base);
-        self.pending_rhs.truncate(idx_base);
-        self.pending_schur.truncate(schur_base);
+        self.b.pending_idx.truncate(idx_base);
+        self.b.pending_rhs.truncate(idx_base);
+        self.b.pending_schur.truncate(schur_base);
     }
 }
 
@@ -459,7 +491,7 @@ mod tests {
         fn matches_a_dense_cholesky(nu in 1usize..24, nv in 1usize..24, seed in any::<u64>()) {
             // Up to 576 cells: several levels of dissection, disconnected pieces, empty lines.
             let g = random_grid(nu, nv, seed);
-            let (got, want) = (g.quadratic_form_of_ones(&mut LeafMemo::default()), dense(&g));
+            let (got, want) = (g.quadratic_form_of_ones(&mut SolveSpace::default()), dense(&g));
             // Round-off only: both are backward-stable Choleskys of a well-conditioned matrix.
             prop_assert!((got - want).abs() <= 1e-12 * want.abs().max(1e-300), "{got} vs {want}");
         }
@@ -478,26 +510,26 @@ mod tests {
                 }
             })
             .collect();
-        let mut warm = LeafMemo::default();
+        let mut warm = SolveSpace::default();
         for g in &grids {
-            let cold = g.quadratic_form_of_ones(&mut LeafMemo::default());
+            let cold = g.quadratic_form_of_ones(&mut SolveSpace::default());
             assert_eq!(g.quadratic_form_of_ones(&mut warm).to_bits(), cold.to_bits());
         }
         // The solve does read the memo: with every remembered Σ y² raised by 1, a second
         // solve of the same square comes out higher by its number of leaves (each leaf's
         // problem is remembered by then).
-        let (square, mut memo) = (walled(32, 32, vec![true; 32 * 32]), LeafMemo::default());
-        let first = square.quadratic_form_of_ones(&mut memo);
-        memo.updates_mut().for_each(|u| u.sum += 1.0);
-        let raised = square.quadratic_form_of_ones(&mut memo) - first;
+        let (square, mut space) = (walled(32, 32, vec![true; 32 * 32]), SolveSpace::default());
+        let first = square.quadratic_form_of_ones(&mut space);
+        space.memo.updates_mut().for_each(|u| u.sum += 1.0);
+        let raised = square.quadratic_form_of_ones(&mut space) - first;
         assert!(raised >= 32.0 && raised.fract() < 1e-9, "raised by {raised}");
     }
 
     #[test]
     fn one_cell_and_an_empty_grid() {
         let one = FineGrid { nu: 1, nv: 1, diag: vec![4.0] };
-        assert_eq!(one.quadratic_form_of_ones(&mut LeafMemo::default()), 0.25);
+        assert_eq!(one.quadratic_form_of_ones(&mut SolveSpace::default()), 0.25);
         let empty = FineGrid { nu: 2, nv: 3, diag: vec![0.0; 6] };
-        assert_eq!(empty.quadratic_form_of_ones(&mut LeafMemo::default()), 0.0);
+        assert_eq!(empty.quadratic_form_of_ones(&mut SolveSpace::default()), 0.0);
     }
 }
