@@ -315,10 +315,30 @@ pub fn add_layer_resistances(
     }
 }
 
+/// What a projected section cuts ([`project_section`]): which voxels of an in-plane neighbour
+/// make a wall.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum SectionPlane {
+    /// One voxel layer (a pore's voxels in an image face layer): the neighbour's voxel at the
+    /// cell's depth.
+    Layer,
+    /// The plane between two voxel layers, a throat's interface (the voxel pair across each of
+    /// its faces, the cell's depth and the next along the axis): the plane's face at a
+    /// neighbour cell is open only where both voxels across it are pore, so a neighbour solid
+    /// on either side closes the plane there, a no-slip wall at the window's rim. Read at one
+    /// layer only, a rim voxel open on one side of the plane and solid on the other was a
+    /// free-slip edge: on Finney 40³ (spheres 5 voxels in radius) 192 of 261 throat sections
+    /// then conducted 1.6× (median of those; up to 3.9×) what their plane's walls allow, on
+    /// Ketton 48³ 8 of 22 (1.27×), on Leopard 50³ 7 of 12 (1.09×), and every pore side
+    /// magnified from the section with it (bench/archive/2026-12-24-network-interface-walls.md).
+    Interface,
+}
+
 /// Section of `cells` (voxel linear indices, all at the same depth or not) projected along
-/// `axis`: in-plane coordinates, deduplicated, walls where the in-plane neighbour at the cell's
-/// depth is a solid voxel inside the image.
-pub(crate) fn project_section(mask: &Grid<bool>, axis: Axis, voxels: &[usize]) -> Section {
+/// `axis`: in-plane coordinates, deduplicated (a cell keeps its lowest voxel's depth), walls
+/// where the in-plane neighbour is not a cell and is closed as `plane` says: a solid voxel
+/// inside the image at the cell's depth, or also at the next depth for an interface.
+pub(crate) fn project_section(mask: &Grid<bool>, axis: Axis, voxels: &[usize], plane: SectionPlane) -> Section {
     let d = mask.dims();
     let mut cells: Vec<((i32, i32), i32)> = voxels
         .iter()
@@ -343,7 +363,8 @@ pub(crate) fn project_section(mask: &Grid<bool>, axis: Axis, voxels: &[usize]) -
         .map(|&((u, v), w)| {
             let mut f = [false; 4];
             for (e, (a, b)) in [(u - 1, v), (u + 1, v), (u, v - 1), (u, v + 1)].into_iter().enumerate() {
-                f[e] = !set.contains(&(a, b)) && solid(a, b, w);
+                f[e] = !set.contains(&(a, b))
+                    && (solid(a, b, w) || (plane == SectionPlane::Interface && solid(a, b, w + 1)));
             }
             f
         })

@@ -1,7 +1,7 @@
 //! Pore-body geometry and pore–face contacts, one pass over the region grid.
 
 use super::leaf_memo::SectionWorkspaces;
-use super::{project_section, section_shape, Face, FaceContact, Pores};
+use super::{project_section, section_shape, Face, FaceContact, Pores, SectionPlane};
 use crate::grid::{Axis, Grid};
 use crate::watershed::Regions;
 use rayon::prelude::*;
@@ -141,7 +141,7 @@ pub(super) fn face_contacts(
         .par_iter()
         .map(|(face, pore, idx)| {
             let (axis, n_axis) = (face.axis, d.extent(face.axis));
-            let sec = project_section(mask, axis, idx);
+            let sec = project_section(mask, axis, idx, SectionPlane::Layer);
             let plane = if face.high { n_axis as f64 - 0.5 } else { -0.5 };
             let c = pores.centroid[*pore as usize][axis.xyz_index()];
             FaceContact {

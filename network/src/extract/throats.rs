@@ -1,7 +1,7 @@
 //! Throats: interfaces between regions across voxel faces, with their section geometry.
 
 use super::leaf_memo::SectionWorkspaces;
-use super::{project_section, section_shape, Pores, Throats};
+use super::{project_section, section_shape, Pores, SectionPlane, Throats};
 use crate::grid::{Axis, Grid};
 use crate::watershed::Regions;
 use rayon::prelude::*;
@@ -93,10 +93,11 @@ pub(super) fn measure(
             // The section is what flow along the axis crosses: the interface's faces normal to
             // it (both voxels of such a face project onto one cell). A face normal to another
             // axis is crossed sideways; projecting its two voxels would add cells that flow
-            // along the axis does not pass through the interface at.
+            // along the axis does not pass through the interface at. The section is the plane
+            // between the pair's two voxels, walled where either voxel beside it is solid.
             let voxels: Vec<usize> =
                 g.iter().filter(|f| f.axis as usize == k).flat_map(|f| [f.i, f.i + stride[k]]).collect();
-            let sec = project_section(mask, axis, &voxels);
+            let sec = project_section(mask, axis, &voxels, SectionPlane::Interface);
             let nf = g.len() as f64;
             let centroid = csum.map(|s| s / nf);
             let dist = |p: usize| {
