@@ -415,3 +415,34 @@ fn from_plane(axis: Axis, u: i32, v: i32, w: i32) -> (i32, i32, i32) {
         Axis::Z => (w, u, v),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_interface_is_walled_where_either_layer_beside_it_is_solid() {
+        // A 2 × 2 window normal to x between the layers x = 1 and x = 2, walled on both
+        // layers except beside y = 0, where the layer x = 1 is open and x = 2 solid: the
+        // plane between them is closed there too.
+        let mask = Grid::from_fn(Dims::new(4, 4, 4).unwrap(), |z, y, x| {
+            let (window, beside) = ((1..3).contains(&y) && (1..3).contains(&z), y == 0 && (1..3).contains(&z));
+            match x {
+                1 => window || beside,
+                2 => window,
+                _ => false,
+            }
+        });
+        let d = mask.dims();
+        let voxels: Vec<usize> =
+            (1..3).flat_map(|z| (1..3).flat_map(move |y| [d.index(z, y, 1), d.index(z, y, 2)])).collect();
+        let walls = |s: &Section| s.walls.iter().flatten().filter(|&&w| w).count();
+        let layer = project_section(&mask, Axis::X, &voxels, SectionPlane::Layer);
+        let plane = project_section(&mask, Axis::X, &voxels, SectionPlane::Interface);
+        assert_eq!((layer.area(), plane.area()), (4.0, 4.0));
+        // Read at x = 1 only, the two edges beside y = 0 are free-slip; the plane's rim is
+        // the square's whole outline.
+        assert_eq!((walls(&layer), walls(&plane)), (6, 8));
+        assert!(plane.stokes_conductance() < layer.stokes_conductance());
+    }
+}
