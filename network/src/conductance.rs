@@ -7,9 +7,9 @@
 //! perimeter P_t, exact Stokes ∫w dA from [`section`](crate::extract::section)), one voxel
 //! long (the voxel pair across the interface). That section is the plane between the pair's
 //! two voxel layers, walled wherever a voxel on either side of it is solid: a window's rim is
-//! no-slip whichever layer its wall belongs to. Read at one layer only, a coarse staircase's
-//! rims were free-slip and its narrowing throats ×1.7 too conductive (Finney 40³, spheres 5
-//! voxels in radius; bench/archive/2026-12-24-network-interface-walls.md), and so was every
+//! no-slip whichever layer its wall belongs to. Read at one layer, a coarse staircase's rims
+//! would be free-slip and its narrowing throats ×1.7 too conductive (Finney 40³, spheres 5
+//! voxels in radius; bench/archive/2026-12-24-network-interface-walls.md), and so would every
 //! segment below, all magnified from this section. Each pore side runs from the pore centroid to
 //! that layer, a length l, in two parts (the pore-body/throat split of maximal-ball networks,
 //! Valvatne & Blunt 2004):

@@ -325,12 +325,12 @@ pub(crate) enum SectionPlane {
     /// The plane between two voxel layers, a throat's interface (the voxel pair across each of
     /// its faces, the cell's depth and the next along the axis): the plane's face at a
     /// neighbour cell is open only where both voxels across it are pore, so a neighbour solid
-    /// on either side closes the plane there, a no-slip wall at the window's rim. Read at one
-    /// layer only, a rim voxel open on one side of the plane and solid on the other was a
-    /// free-slip edge: on Finney 40³ (spheres 5 voxels in radius) 192 of 261 throat sections
-    /// then conducted 1.6× (median of those; up to 3.9×) what their plane's walls allow, on
-    /// Ketton 48³ 8 of 22 (1.27×), on Leopard 50³ 7 of 12 (1.09×), and every pore side
-    /// magnified from the section with it (bench/archive/2026-12-24-network-interface-walls.md).
+    /// on either side closes the plane there, a no-slip wall at the window's rim. A layer
+    /// reading ([`SectionPlane::Layer`]) would leave such a rim free-slip: on Finney 40³
+    /// (spheres 5 voxels in radius) 192 of 261 throat sections would conduct 1.6× (median of
+    /// those; up to 3.9×) what their plane's walls allow, on Ketton 48³ 8 of 22 (1.27×), on
+    /// Leopard 50³ 7 of 12 (1.09×), and every pore side magnified from the section with them
+    /// (bench/archive/2026-12-24-network-interface-walls.md).
     Interface,
 }
 
