@@ -16,7 +16,15 @@ solve resolves, on the throats only and on the face contacts only.
 The direct face-contact conductance is taken between the pore's mean pressure and the mean over
 its voxels in the face layer (`poresph compare`), half a voxel short of the face plane the
 network's is taken to.
-Usage: conduit_diagnosis.py TABLE.csv NZ,NY,NX AXIS VOXEL_M N1:CSV1 N2:CSV2 [...]
+Then, one conduit at a time, the conduits whose extrapolated direct conductance in place of the
+network's moves k the most (what limits this crop-axis).
+With `el:CSV` (the PREFIX_<axis>_electrical.csv of `poresph network IMAGE --electrical-check
+PREFIX`, same image and axis), also the electrical bound on any model that gets each conduit's
+geometry right and keeps the network's own hydraulic-to-electrical ratio: k with
+g = g_e(direct voxel solve) × g/g_e(network) on every conduit the electrical check resolves, on
+the throats only and on the face contacts only, and the current-weighted network / direct
+electrical conductance per class.
+Usage: conduit_diagnosis.py TABLE.csv NZ,NY,NX AXIS VOXEL_M N1:CSV1 N2:CSV2 [...] [el:CSV]
 (needs numpy, e.g. ~/venv-pnm/bin/python).
 """
 import collections
@@ -43,6 +51,21 @@ def direct(path, axis, h):
         else:
             k = ("face", int(r["pore1"] or r["pore2"]), axis + ("-" if r["conduit"] == "inlet" else "+"))
         out[k] = (float(r["direct_size_factor_m3"]) / h**3, abs(float(r["direct_flow_fraction"])))
+    return out
+
+
+def electrical(path, axis, h):
+    """{conduit key: (network g_e, direct g_e) in voxels, |direct current fraction|} of an
+    electrical-check CSV (the conduits the direct solve resolves)."""
+    out = {}
+    for r in csv.DictReader(open(path)):
+        if not r["direct_g_m"] or float(r["direct_g_m"]) <= 0:
+            continue
+        if r["conduit"] == "throat":
+            k = ("throat", int(r["throat"]))
+        else:
+            k = ("face", int(r["pore1"] or r["pore2"]), axis + ("-" if r["conduit"] == "inlet" else "+"))
+        out[k] = ((float(r["network_g_m"]) / h, float(r["direct_g_m"]) / h), abs(float(r["direct_current_fraction"])))
     return out
 
 
@@ -83,13 +106,19 @@ def diameter_class(area):
     return next(f"d < {lim}" for lim in (2, 3, 5, 8, math.inf) if d < lim)
 
 
+def class_of(row):
+    """A conduit's class: throat or face, open or narrowing."""
+    return f"{row['kind']} {'open' if row['open'] == '1' else 'narrowing'}"
+
+
 def ratio_class(rho):
     return next(f"rho < {lim}" for lim in (0.3, 0.5, 0.75, math.inf) if rho < lim)
 
 
 def main():
     table, dims, axis, h = sys.argv[1], tuple(int(s) for s in sys.argv[2].split(",")), sys.argv[3], float(sys.argv[4])
-    levels = [(int(s.split(":")[0]), direct(s.split(":", 1)[1], axis, h)) for s in sys.argv[5:]]
+    el = next((electrical(a[3:], axis, h) for a in sys.argv[5:] if a.startswith("el:")), None)
+    levels = [(int(a.split(":")[0]), direct(a.split(":", 1)[1], axis, h)) for a in sys.argv[5:] if not a.startswith("el:")]
     (n1, coarse), (n2, fine) = levels[-2], levels[-1]
     rows = [r for r in csv.DictReader(open(table)) if r["kind"] == "throat" or r["axis"] == axis]
     ext = {}
@@ -108,7 +137,7 @@ def main():
         ends = ("ap1",) if r["kind"] == "face" else ("ap1", "ap2")
         rho = min(math.sqrt(area / max(float(r[e]), area)) for e in ends)
         kind = r["kind"]
-        for c in ("all", kind, f"{kind} {'open' if r['open'] == '1' else 'narrowing'}",
+        for c in ("all", kind, class_of(r),
                   f"{kind} {diameter_class(area)}", f"{kind} {ratio_class(rho)}"):
             e = classes[c]
             e[0] += w * math.log(g / gf)
@@ -134,6 +163,40 @@ def main():
         for kinds, where in ((("throat", "face"), "every conduit"), (("throat",), "throats"), (("face",), "face contacts")):
             k = permeability_md(rows, dims, axis, h, with_direct(source, kinds))
             print(f"| {name} on {where} | {k:.1f} |")
+    if el is not None:
+        scaled = {key(r): el[key(r)][0][1] * float(r["g"]) / el[key(r)][0][0] for r in rows if key(r) in el}
+        for kinds, where in ((("throat", "face"), "every conduit"), (("throat",), "throats"), (("face",), "face contacts")):
+            k = permeability_md(rows, dims, axis, h, with_direct(scaled, kinds))
+            print(f"| g_e direct × g/g_e network on {where} | {k:.1f} |")
+
+    k0 = permeability_md(rows, dims, axis, h, lambda r: float(r["g"]))
+    moves = []
+    for row in rows:
+        if key(row) in ext:
+            k = permeability_md(rows, dims, axis, h, lambda r: ext[key(r)] if r is row else float(r["g"]))
+            moves.append((k / k0 - 1.0, row))
+    moves.sort(key=lambda m: -abs(m[0]))
+    print()
+    print("| conduit (pores) | class | section (voxel²) | network / extrapolated | k with its extrapolated g alone |")
+    print("|---|---|---|---|---|")
+    for dk, r in moves[:8]:
+        pores = f"{r['p1']}–{r['p2']}" if r["kind"] == "throat" else r["p1"]
+        print(f"| {r['kind']} {r['id']} ({pores}) | {class_of(r)} | {float(r['area']):.0f} | "
+              f"{float(r['g']) / ext[key(r)]:.2f} | {100 * dk:+.1f} % |")
+
+    if el is not None:
+        sums = collections.defaultdict(lambda: [0.0, 0.0])
+        for r in rows:
+            if key(r) in el:
+                (gn, gd), w = el[key(r)]
+                for c in ("all", class_of(r)):
+                    sums[c][0] += w * math.log(gn / gd)
+                    sums[c][1] += w
+        print()
+        print("| class | network / direct, electrical (current-weighted) |")
+        print("|---|---|")
+        for c in sorted(sums, key=lambda c: (c != "all", c)):
+            print(f"| {c} | {math.exp(sums[c][0] / sums[c][1]):.3f} |")
 
 
 if __name__ == "__main__":
