@@ -22,8 +22,9 @@ With `el:CSV` (the PREFIX_<axis>_electrical.csv of `poresph network IMAGE --elec
 PREFIX`, same image and axis), also the electrical bound on any model that gets each conduit's
 geometry right and keeps the network's own hydraulic-to-electrical ratio: k with
 g = g_e(direct voxel solve) × g/g_e(network) on every conduit the electrical check resolves, on
-the throats only and on the face contacts only, and the current-weighted network / direct
-electrical conductance per class.
+the throats only and on the face contacts only; and per class the current-weighted network /
+direct electrical conductance and the flow-weighted direct hydraulic-to-electrical ratio over
+the network's (1 where the network's hydraulic error is all geometry).
 Usage: conduit_diagnosis.py TABLE.csv NZ,NY,NX AXIS VOXEL_M N1:CSV1 N2:CSV2 [...] [el:CSV]
 (needs numpy, e.g. ~/venv-pnm/bin/python).
 """
@@ -185,18 +186,28 @@ def main():
               f"{float(r['g']) / ext[key(r)]:.2f} | {100 * dk:+.1f} % |")
 
     if el is not None:
-        sums = collections.defaultdict(lambda: [0.0, 0.0])
+        # Per class: electrical network / direct (current-weighted), and where the hydraulic
+        # direct conductance is known, the direct hydraulic-to-electrical ratio over the
+        # network's (flow-weighted): 1 where the network's hydraulic error is all geometry.
+        sums = collections.defaultdict(lambda: [0.0, 0.0, 0.0, 0.0])
         for r in rows:
             if key(r) in el:
                 (gn, gd), w = el[key(r)]
                 for c in ("all", class_of(r)):
-                    sums[c][0] += w * math.log(gn / gd)
-                    sums[c][1] += w
+                    e = sums[c]
+                    e[0] += w * math.log(gn / gd)
+                    e[1] += w
+                    if key(r) in ext:
+                        wf = fine[key(r)][1]
+                        e[2] += wf * math.log((ext[key(r)] / gd) / (float(r["g"]) / gn))
+                        e[3] += wf
         print()
-        print("| class | network / direct, electrical (current-weighted) |")
-        print("|---|---|")
+        print("| class | network / direct, electrical (current-weighted) | hydraulic / electrical, extrapolated direct over network (flow-weighted) |")
+        print("|---|---|---|")
         for c in sorted(sums, key=lambda c: (c != "all", c)):
-            print(f"| {c} | {math.exp(sums[c][0] / sums[c][1]):.3f} |")
+            e = sums[c]
+            ratio = f"{math.exp(e[2] / e[3]):.3f}" if e[3] > 0 else "—"
+            print(f"| {c} | {math.exp(e[0] / e[1]):.3f} | {ratio} |")
 
 
 if __name__ == "__main__":
