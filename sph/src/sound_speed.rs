@@ -45,8 +45,9 @@ pub fn free_sound_speed(cfg: &SimConfig, width: f64) -> f64 {
 
 /// The sound speed for `cfg`, with `extent` the smallest extent of the domain (or fluid) box
 /// (m), `max_speed` the largest initial fluid or wall speed (m/s) and `width` the kernel width
-/// (m). Returns (c, L).
-pub(crate) fn choose(cfg: &SimConfig, extent: f64, max_speed: f64, width: f64) -> Result<(f64, f64), SphError> {
+/// (m). Returns (c, L). [`crate::Simulation`] takes its sound speed from here, so a caller that
+/// needs c before the set-up (a scene seeding a pressure into the particles) gets the same value.
+pub fn choose(cfg: &SimConfig, extent: f64, max_speed: f64, width: f64) -> Result<(f64, f64), SphError> {
     let nu = cfg.kinematic_viscosity();
     let force = cfg.body_force.as_ref().map_or(0.0, |f| f.iter().fold(0.0, |n: f64, &x| n.hypot(x)));
     let (length, velocity, raise) = match cfg.sound_speed {

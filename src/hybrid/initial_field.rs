@@ -39,6 +39,9 @@ pub struct FaceFluxes {
     outlet: Vec<f64>,
     /// Q μ / Δp of the unscaled voxel graph (m³).
     lattice_conductance_m3: f64,
+    /// Per voxel, the voxel graph's pressure for a unit drop (1 at the inlet reservoir, 0 at
+    /// the outlet); `None` outside the clusters that carry flow.
+    unit_pressure: Vec<Option<f64>>,
 }
 
 /// Why no initial field could be built.
@@ -142,7 +145,8 @@ impl FaceFluxes {
         // The graph solves in voxel units (κ in voxel², unit pressure drop): a face of
         // conductance g carries g Δp h³ / μ (m³/s) at pressure difference Δp (Pa).
         let lattice_conductance_m3 = sol.q * h.powi(3);
-        Ok(FaceFluxes { dims, axis, h, low, outlet, lattice_conductance_m3 })
+        let unit_pressure = unknown.iter().map(|&u| (u != u32::MAX).then(|| sol.pressure[u as usize])).collect();
+        Ok(FaceFluxes { dims, axis, h, low, outlet, lattice_conductance_m3, unit_pressure })
     }
 
     /// The centre velocity of every voxel (m/s): the mean of its two face velocities per axis,
@@ -187,6 +191,22 @@ impl FaceFluxes {
     /// image at this voxel edge.
     pub fn lattice_conductance_m3(&self) -> f64 {
         self.lattice_conductance_m3
+    }
+
+    /// The flow axis.
+    pub fn axis(&self) -> Axis {
+        self.axis
+    }
+
+    /// The voxel edge of the graph (m).
+    pub fn cell_edge_m(&self) -> f64 {
+        self.h
+    }
+
+    /// Per voxel (linear index), the voxel graph's pressure for a unit drop across the image
+    /// (1 at the inlet reservoir, 0 at the outlet); `None` outside the clusters that carry flow.
+    pub fn unit_pressure(&self) -> &[Option<f64>] {
+        &self.unit_pressure
     }
 }
 

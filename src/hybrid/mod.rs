@@ -6,7 +6,8 @@
 //! (body force, peak velocity and lengths chosen from it) → [`scene`] (particles on a K³
 //! sub-lattice per voxel, mirror-periodic along the flow, symmetry planes laterally) →
 //! [`initial_field`] (the network's flow mapped onto the particles, sampled by
-//! [`cell_velocity`]; or [`ladder`]: a coarse stage's steady field) → [`solid`] (rigid, or an
+//! [`cell_velocity`], and [`initial_density`]: its pressure put into their density; or
+//! [`ladder`]: a coarse stage's steady field) → [`solid`] (rigid, or an
 //! elastic solid coupled to the fluid, chosen from the expected strain) → the solver
 //! ([`deformation_k`]: with an elastic solid, optionally k re-measured against it frozen) →
 //! [`voxel_field`] (the particles' steady flow on the voxels) and [`particle_flux`] (their
@@ -20,6 +21,7 @@ pub mod crop;
 pub mod deformation_k;
 pub mod driving;
 pub mod fluid;
+pub mod initial_density;
 pub mod initial_field;
 pub mod ladder;
 pub mod network_flow;

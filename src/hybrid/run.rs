@@ -6,6 +6,7 @@ use super::advisor::{advise, Advice};
 use super::deformation_k::FrozenRuns;
 use super::driving::{choose, Driving};
 use super::fluid::{select_fluid, DeadEnds, FluidCounts};
+use super::initial_density::seed_positions;
 use super::initial_field::{FaceFluxes, FieldError};
 use super::ladder::CoarseField;
 use super::network_flow::NetworkFlow;
@@ -24,10 +25,11 @@ use poresph_network::weak_flux::RegionIndicators;
 use poresph_sph::scene::bench::process_cpu_seconds;
 use poresph_sph::scene::SeedError;
 use poresph_sph::solid::SolidModel;
+use poresph_sph::sound_speed;
 use poresph_sph::wall_surface::WallSurface;
 use poresph_sph::{
-    Scatter, SimConfig, Simulation, SoundSpeed, SphError, StatisticalRule, SteadyCriterion, SteadyRule, StepStats,
-    StopRule, WallParticles,
+    Kernel, Scatter, SimConfig, Simulation, SoundSpeed, SphError, StatisticalRule, SteadyCriterion, SteadyRule,
+    StepStats, StopRule, WallParticles,
 };
 use serde::Serialize;
 use std::ops::ControlFlow;
@@ -37,7 +39,8 @@ use std::time::Instant;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Seed {
-    /// The network's flow mapped onto the particles ([`super::initial_field`]).
+    /// The network's flow mapped onto the particles ([`super::initial_field`]), and the voxel
+    /// graph's pressure put into their density by moving them ([`super::initial_density`]).
     #[default]
     Network,
     /// At rest.
@@ -409,6 +412,7 @@ fn run_stage(
     let support = poresph_sph::config::DEFAULT_KERNEL.support_radius(poresph_sph::config::DEFAULT_H_OVER_DX);
     let scene = ImageScene::new(selection.fluid, h, axis, params.per_voxel, support)?;
     let mut ladder_flux = None;
+    let mut network_field = None;
     let (velocities, initial_m2) = match start {
         Start::Rest => (vec![[0.0; 3]; scene.seeding.fluid.len()], 0.0),
         Start::Coarse(coarse) => {
@@ -432,8 +436,10 @@ fn run_stage(
             // sits at a cell centre, and a channel gets its Poiseuille profile at particle spacing.
             let k = params.per_voxel;
             let lattice = scene.fluid.refined(k).ok_or(FieldError::Memory { cells: scene.fluid.dims().len(), k })?;
-            let field = FaceFluxes::new(&lattice, axis, h / k as f64, driving.network_flow_rate_m3_per_s)?.cells();
+            let faces = FaceFluxes::new(&lattice, axis, h / k as f64, driving.network_flow_rate_m3_per_s)?;
+            let field = faces.cells();
             let v = scene.seeding.fluid.iter().map(|&p| field.velocity(&lattice, p)).collect();
+            network_field = Some((lattice, faces));
             // The particles carry the network's k.
             (scaled_to(v, &scene, network.k_m2() * driving.gradient_pa_per_m / params.viscosity), network.k_m2())
         }
@@ -457,6 +463,19 @@ fn run_stage(
         },
         ..Default::default()
     };
+    // The network seed also moves the particles so that their density carries the voxel graph's
+    // pressure, at the sound speed the solver will choose from this configuration.
+    let positions = match &network_field {
+        Some((lattice, faces)) => {
+            let kernel = Kernel::new(config.kernel, config.h_over_dx * config.dx, 3).map_err(SphError::from)?;
+            let extent = (0..3).map(|d| scene.domain.max[d] - scene.domain.min[d]).fold(f64::INFINITY, f64::min);
+            let fastest = velocities.iter().map(|v| v.iter().map(|c| c * c).sum::<f64>().sqrt()).fold(0.0, f64::max);
+            let (c, _) = sound_speed::choose(&config, extent, fastest, kernel.width())?;
+            let drop_over_rho_c2 = driving.gradient_pa_per_m * length / (params.density * c * c);
+            seed_positions(&scene.seeding.fluid, lattice, faces, &kernel, drop_over_rho_c2)?
+        }
+        None => scene.seeding.fluid.clone(),
+    };
     let walls = scene.seeding.walls.clone().map(|positions| WallParticles {
         positions,
         velocities: None,
@@ -477,24 +496,18 @@ fn run_stage(
         if params.solid.permeability_check {
             frozen = Some(FrozenRuns {
                 config: config.clone(),
-                positions: scene.seeding.fluid.clone(),
+                positions: positions.clone(),
                 velocities: velocities.clone(),
                 fixed_walls: elastic.fixed_walls.clone(),
                 setup: elastic.setup.clone(),
                 surface: surface.clone(),
             });
         }
-        let sim = Simulation::<3>::with_solid(
-            config,
-            scene.seeding.fluid.clone(),
-            velocities,
-            elastic.fixed_walls,
-            elastic.setup,
-        )?;
+        let sim = Simulation::<3>::with_solid(config, positions, velocities, elastic.fixed_walls, elastic.setup)?;
         particles.wall = elastic.counts.fixed_walls + elastic.counts.particles;
         (sim, Some(elastic.counts))
     } else {
-        (Simulation::<3>::with_velocities(config, scene.seeding.fluid.clone(), velocities, walls)?, None)
+        (Simulation::<3>::with_velocities(config, positions, velocities, walls)?, None)
     };
     if let Some(surface) = &surface {
         sim = sim.with_wall_surface(surface.clone());
