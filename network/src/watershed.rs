@@ -283,13 +283,17 @@ fn fill_markerless_components(mut regions: Regions, mask: &Grid<bool>, dt: &Grid
 /// [`padded_state`]): its region once labelled, else its bucket (so the distance map is not
 /// read in the loop), or [`SOLID`]. Which neighbours are still to label is read from a bitset
 /// of the unlabelled pore voxels instead (one bit per voxel, 2 MB at 256³, so it mostly stays
-/// in cache): three bits per row of the neighbourhood, nine loads per pop where the state grid
-/// took 26; only a neighbour that gets labelled touches the state grid. Both are padded by
-/// one solid layer, so every image voxel has all 26 neighbours at fixed offsets (no border
-/// branches, no index divisions). And the neighbourhoods of the entries [`LOOKAHEAD`] places
-/// behind the front of the current bucket are prefetched (they are popped next unless an
-/// uphill push intervenes, which costs only a useless prefetch). The neighbours are visited
-/// in (z, y, x) order either way, so the regions are those of the plain 26-neighbour loop.
+/// in the shared cache): three bits per row of the neighbourhood, nine loads per pop where the
+/// state grid took 26; only a neighbour that gets labelled touches the state grid. Both are
+/// padded by one solid layer, so every image voxel has all 26 neighbours at fixed offsets (no
+/// border branches, no index divisions). And the entries behind the front of the current
+/// bucket are prefetched in two stages, as they are popped next unless an uphill push
+/// intervenes (which costs only useless prefetches): [`OPEN_LOOKAHEAD`] places behind, the
+/// bitset lines of the entry's neighbourhood (the bitset outgrows a core's own cache);
+/// [`LOOKAHEAD`] places behind, the state lines of the entry and of the rows of its
+/// neighbourhood that still hold an unlabelled voxel, read from those bitset lines, which are
+/// in cache by then. The neighbours are visited in (z, y, x) order either way, so the regions
+/// are those of the plain 26-neighbour loop.
 ///
 /// The queues hold `u32` indices when the padded grid has at most 2³² voxels (about 1600³),
 /// `usize` beyond: the front is most of the flood's memory after its state grid.
@@ -369,14 +373,23 @@ fn flood_with<I: QueueIndex>(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize
                 None => cur -= 1,
             }
         };
+        if let Some(&far) = buckets[cur].get(OPEN_LOOKAHEAD) {
+            prefetch_open(&open, far.index(), sy, sz);
+        }
         if let Some(&ahead) = buckets[cur].get(LOOKAHEAD) {
-            prefetch_neighbourhood(&state, ahead.index(), sy, sz);
+            let a = ahead.index();
+            prefetch(&state[a]);
+            for &o in &rows {
+                let j0 = a.wrapping_add_signed(o);
+                if open_row(&open, j0) != 0 {
+                    prefetch(&state[j0 + 1]);
+                }
+            }
         }
         let l = state[i];
         for &o in &rows {
             let j0 = i.wrapping_add_signed(o);
-            let (w, b) = (j0 >> 6, j0 & 63);
-            let mut bits = ((((open[w] as u128) | ((open[w + 1] as u128) << 64)) >> b) as u64) & 7;
+            let mut bits = open_row(&open, j0);
             while bits != 0 {
                 let j = j0 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
@@ -469,19 +482,33 @@ const SOLID: u32 = u32::MAX;
 /// State flag of a pore voxel not yet labelled (its low bits hold its bucket key).
 const UNLABELLED: u32 = 1 << 31;
 
-/// How many entries behind the front of the current bucket the flood prefetches: a few pops'
-/// worth of memory latency is what needs hiding. 4, 8 and 16 were indistinguishable on blobs
-/// 256³ in the load noise of the shared machine (bench/archive/2026-12-15-network-stage-speed.md);
-/// 8 is the one A/B-measured.
+/// How many entries behind the front of the current bucket the flood prefetches the state
+/// lines of (see [`flood`]): a few pops' worth of memory latency is what needs hiding. 4, 8
+/// and 16 were indistinguishable on blobs 256³ in the load noise of the shared machine
+/// (bench/archive/2026-12-15-network-stage-speed.md); 8 is the one A/B-measured.
 const LOOKAHEAD: usize = 8;
 
-/// Prefetches the state lines of padded voxel `i`'s 3 × 3 × 3 neighbourhood (9 rows of 3
-/// voxels each; the padding keeps them inside the grid).
+/// How many entries behind the front the flood prefetches the bitset lines of, so that they
+/// are in cache when [`LOOKAHEAD`] reads them. On blobs 256³ (load 4–5, floods of one
+/// process interleaved) the two-stage prefetch took the flood to 0.56 … 0.74 of its time with
+/// 16, 24, 32 or 48; 16 was the fastest (bench/archive/2026-12-24-network-speed-flood.md).
+const OPEN_LOOKAHEAD: usize = 16;
+
+/// The bits of the open bitset for the three voxels `j0`, `j0 + 1`, `j0 + 2` (bit 0 = `j0`).
 #[inline(always)]
-fn prefetch_neighbourhood(state: &[u32], i: usize, sy: usize, sz: usize) {
+fn open_row(open: &[u64], j0: usize) -> u64 {
+    let (w, b) = (j0 >> 6, j0 & 63);
+    ((((open[w] as u128) | ((open[w + 1] as u128) << 64)) >> b) as u64) & 7
+}
+
+/// Prefetches the bitset lines that hold padded voxel `i`'s 3 × 3 × 3 neighbourhood: the
+/// word of the first voxel of each of its nine rows (the padding keeps them inside the
+/// bitset; a row's bits spill into the next word, and rarely the next line, at most).
+#[inline(always)]
+fn prefetch_open(open: &[u64], i: usize, sy: usize, sz: usize) {
     for row in [i - sz, i, i + sz] {
         for r in [row - sy, row, row + sy] {
-            prefetch(&state[r - 1]);
+            prefetch(&open[(r - 1) >> 6]);
         }
     }
 }
