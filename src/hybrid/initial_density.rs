@@ -26,13 +26,10 @@
 //! `bench/archive/2026-12-24-sph-density-seed.md`.
 
 use super::cell_velocity::CellVelocities;
-use super::initial_field::{FaceFluxes, FieldError};
+use super::initial_field::{lattice_solve_params, FaceFluxes, FieldError};
 use poresph_network::grid::{Axis, Dims, Grid};
-use poresph_network::solve::{solve_graph, SolveParams};
+use poresph_network::solve::solve_graph;
 use poresph_sph::Kernel;
-
-/// Largest lattice solved by Cholesky (as [`super::initial_field`]'s voxel graph).
-const DIRECT_MAX: usize = 60_000;
 
 /// `positions` (m: the fluid particles at the centres of the fluid cells of `lattice`, both
 /// copies of the mirrored box) moved so that their summation density with `kernel` carries the
@@ -176,8 +173,7 @@ pub fn displacements(
             }
         }
     }
-    let params = SolveParams { direct_max: DIRECT_MAX, cg_tol: 1e-8, ..SolveParams::default() };
-    let (psi, _) = solve_graph(rhs.len(), &edges, &extra, &rhs, &params)?;
+    let (psi, _) = solve_graph(rhs.len(), &edges, &extra, &rhs, &lattice_solve_params())?;
     let value = |c: usize| (unknown[c] != u32::MAX).then(|| psi[unknown[c] as usize]);
     let centre = (0..dims.len())
         .map(|c| {

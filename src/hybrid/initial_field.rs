@@ -63,10 +63,13 @@ pub enum FieldError {
     },
 }
 
-/// Largest voxel graph solved by Cholesky; above it Jacobi-PCG (a 3-D voxel Laplacian fills in
-/// far more than a pore network: 6.4e4 unknowns factor in ~2 s, 3.4e5 take a minute,
-/// shared/reference/rust-deps.md).
-const DIRECT_MAX: usize = 60_000;
+/// How a seed's voxel-lattice graphs are solved (here and in [`super::initial_density`]):
+/// Cholesky up to 60 000 unknowns, above it Jacobi-PCG (a 3-D voxel Laplacian fills in far more
+/// than a pore network: 6.4e4 unknowns factor in ~2 s, 3.4e5 take a minute,
+/// shared/reference/rust-deps.md); a seed needs no round-off accuracy, so CG to 1e-8.
+pub(super) fn lattice_solve_params() -> SolveParams {
+    SolveParams { direct_max: 60_000, cg_tol: 1e-8, ..SolveParams::default() }
+}
 
 impl FaceFluxes {
     /// The scaled voxel-Darcy flow of `fluid` along `axis` (voxel edge `h`, m) carrying
@@ -98,8 +101,7 @@ impl FaceFluxes {
         }
         let strides = [1, dims.nx, dims.slice_len()];
         let extents = [dims.nx, dims.ny, dims.nz];
-        // A seed needs no round-off accuracy: CG to 1e-8.
-        let params = SolveParams { direct_max: DIRECT_MAX, cg_tol: 1e-8, ..SolveParams::default() };
+        let params = lattice_solve_params();
         let w = poiseuille_profile(fluid, &unknown, n as usize, &params)?;
         let kappa = |i: usize| w[unknown[i] as usize];
         let harmonic = |i: usize, j: usize| 2.0 * kappa(i) * kappa(j) / (kappa(i) + kappa(j));
