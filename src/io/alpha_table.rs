@@ -35,12 +35,7 @@ pub fn read_alpha_table(path: &Path) -> Result<AlphaTable, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn write(text: &str) -> tempfile::NamedTempFile {
-        let mut f = tempfile::NamedTempFile::new().unwrap();
-        std::io::Write::write_all(&mut f, text.as_bytes()).unwrap();
-        f
-    }
+    use crate::io::temp_text_file as write;
 
     #[test]
     fn reads_header_comments_and_separators() {

@@ -55,12 +55,7 @@ pub fn read_centres(path: &Path) -> Result<Vec<[f64; 3]>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn write(text: &str) -> tempfile::NamedTempFile {
-        let mut f = tempfile::NamedTempFile::new().unwrap();
-        std::io::Write::write_all(&mut f, text.as_bytes()).unwrap();
-        f
-    }
+    use crate::io::temp_text_file as write;
 
     #[test]
     fn reads_columns_by_name_with_a_byte_order_mark() {

@@ -22,6 +22,14 @@ pub mod sidecar;
 pub mod slices;
 pub mod tiff;
 
+/// A temporary file holding `text`, for the readers' unit tests.
+#[cfg(test)]
+pub(crate) fn temp_text_file(text: &str) -> tempfile::NamedTempFile {
+    let mut f = tempfile::NamedTempFile::new().unwrap();
+    std::io::Write::write_all(&mut f, text.as_bytes()).unwrap();
+    f
+}
+
 use crate::volume::{Samples, Volume};
 use std::path::{Path, PathBuf};
 
