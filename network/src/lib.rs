@@ -24,6 +24,7 @@ pub mod extract;
 pub mod face_split;
 pub mod gaussian;
 pub mod grid;
+mod huge_pages;
 pub mod labeling;
 mod lines;
 pub mod permeability;

@@ -23,6 +23,7 @@
 
 use crate::gaussian::{gaussian_filter, gaussian_radius};
 use crate::grid::{Dims, Grid};
+use crate::huge_pages::with_huge_capacity;
 use crate::labeling::{label_runs, Connectivity};
 use crate::lines::for_each_line_position;
 use rayon::prelude::*;
@@ -295,6 +296,12 @@ fn fill_markerless_components(mut regions: Regions, mask: &Grid<bool>, dt: &Grid
 /// in cache by then. The neighbours are visited in (z, y, x) order either way, so the regions
 /// are those of the plain 26-neighbour loop.
 ///
+/// The state grid and the bitset are allocated on huge pages where the kernel grants them
+/// ([`with_huge_capacity`]): the neighbourhood's three planes lie on three pages, and with
+/// 4 KiB pages nearly every pop missed the TLB as well as the cache. On blobs 512³ (one
+/// thread, floods of one process interleaved, load ~10) the flood took 15.5 CPU-s on huge
+/// pages against 25.9 on 4 KiB ones (bench/archive/2026-12-25-network-speed-huge-pages.md).
+///
 /// The queues hold `u32` indices when the padded grid has at most 2³² voxels (about 1600³),
 /// `usize` beyond: the front is most of the flood's memory after its state grid.
 fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
@@ -355,10 +362,12 @@ fn flood_with<I: QueueIndex>(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize
     }
     // One bit per padded voxel: set while it is an unlabelled pore voxel (one spare word
     // at the end, so three bits can always be read from two words).
-    let mut open: Vec<u64> = state
-        .par_chunks(64)
-        .map(|c| c.iter().enumerate().fold(0u64, |w, (b, &s)| w | ((unlabelled_key(s).is_some() as u64) << b)))
-        .collect();
+    let mut open: Vec<u64> = with_huge_capacity(state.len().div_ceil(64) + 1);
+    open.par_extend(
+        state
+            .par_chunks(64)
+            .map(|c| c.iter().enumerate().fold(0u64, |w, (b, &s)| w | ((unlabelled_key(s).is_some() as u64) << b))),
+    );
     open.push(0);
     // Offsets of the first voxel of the neighbourhood's 9 rows (x − 1), in (z, y) order.
     let rows: Vec<isize> =
@@ -413,7 +422,9 @@ fn padded_state(mask: &Grid<bool>, dt: &Grid<f32>) -> (Vec<u32>, u32) {
     let [_, ny, nx] = d.zyx();
     let (px, py) = (nx + 2, ny + 2);
     let (m, dtv) = (mask.as_slice(), dt.as_slice());
-    let mut state = vec![SOLID; (d.nz + 2) * py * px];
+    let len = (d.nz + 2) * py * px;
+    let mut state = with_huge_capacity(len);
+    state.resize(len, SOLID);
     let top = state
         .par_chunks_mut(py * px)
         .enumerate()
