@@ -422,3 +422,17 @@ fn implausible_voxel_sizes() {
         &["microns.raw", "voxel_size_m in", "microns.json", "is 2.25e0 m", "from 1e-12 to 1e0 m"],
     );
 }
+
+/// Regression: an image one voxel long along the flow axis (too short a periodic box for the
+/// kernel) was refused with the solver's problem printed twice ("invalid SPH config field
+/// `domain`: … shorter than two kernel supports …: `domain`: … shorter than …"), the inner
+/// error being both in the message and its `source`.
+#[test]
+fn a_box_too_short_for_the_kernel_is_named_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = common::duct_2x2(dir.path(), 1);
+    let out = Command::cargo_bin("poresph").unwrap().args(["sph", "image", s(&p), "--axis", "x"]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    fails(&["sph", "image", s(&p), "--axis", "x"], &["duct.raw", "invalid SPH config field `domain`"]);
+    assert_eq!(err.matches("shorter than two kernel supports").count(), 1, "{err}");
+}

@@ -38,8 +38,10 @@ impl fmt::Display for Quantity {
 #[derive(Debug, thiserror::Error)]
 pub enum SphError {
     /// A configuration field is out of range (NaN, non-positive, wrong length, ...).
+    /// Its message carries the field's own, so it is not also the error's `source`: a chain
+    /// printed with `{:#}` names the problem once.
     #[error("invalid SPH config field {0}")]
-    Config(#[from] ConfigError),
+    Config(ConfigError),
     /// No fluid particle was given.
     #[error("invalid SPH particle input: no fluid particles")]
     NoFluid,
@@ -124,5 +126,11 @@ pub enum SphError {
 impl SphError {
     pub(crate) fn config(field: &'static str, problem: ConfigProblem) -> Self {
         SphError::Config(ConfigError::new(field, problem))
+    }
+}
+
+impl From<ConfigError> for SphError {
+    fn from(e: ConfigError) -> Self {
+        SphError::Config(e)
     }
 }

@@ -51,8 +51,9 @@ pub enum FieldError {
     #[error("no 6-connected fluid path reaches the {0} faces")]
     NoPath(Axis),
     /// The voxel-graph solve failed.
+    /// The failure is in the message, not also the `source` (a chain names it once).
     #[error("voxel-scale flow solve failed: {0}")]
-    Solve(#[from] poresph_network::solve::SolveFailure),
+    Solve(poresph_network::solve::SolveFailure),
     /// The particle lattice does not fit in memory.
     #[error("the initial field's lattice of {cells} voxels × {k}³ does not fit in memory; use --seed rest")]
     Memory {
@@ -61,6 +62,12 @@ pub enum FieldError {
         /// Particles per voxel edge.
         k: usize,
     },
+}
+
+impl From<poresph_network::solve::SolveFailure> for FieldError {
+    fn from(e: poresph_network::solve::SolveFailure) -> Self {
+        FieldError::Solve(e)
+    }
 }
 
 /// How a seed's voxel-lattice graphs are solved (here and in [`super::initial_density`]):

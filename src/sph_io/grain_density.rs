@@ -28,12 +28,12 @@ pub enum GreyDensityError {
     #[error(transparent)]
     Read(#[from] IoError),
     /// The crop does not fit it.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Crop {
         /// The grey volume.
         path: String,
-        /// What the crop found.
-        source: CropError,
+        /// What the crop found (in the message, so not also the `source`).
+        error: CropError,
     },
     /// Its shape is not the segmented image's.
     #[error("{path}: the grey volume is {grey:?} voxels (z, y, x), the segmented image {image:?}: not the same scan")]
@@ -56,7 +56,7 @@ pub fn density_field(g: &GreyDensity, crop: Option<&Crop>, image: Dims) -> Resul
     let full = Grid::from_vec(volume.dims(), (0..n).map(|i| volume.samples.value_f64(i)).collect())
         .expect("as many samples as voxels");
     let grey = match crop {
-        Some(c) => c.apply(&full).map_err(|source| GreyDensityError::Crop { path: path(), source })?,
+        Some(c) => c.apply(&full).map_err(|error| GreyDensityError::Crop { path: path(), error })?,
         None => full,
     };
     if grey.dims() != image {

@@ -10,10 +10,12 @@
 //! [flow]            # every key optional; defaults as `poresph sph image`
 //! axis = "x"
 //! per_voxel = 2
-//! seed = "network"  # or "rest"
+//! seed = "network"  # or "rest", "ladder"
+//! rest_baseline = false  # also run the set-up from rest (the JSON's seed_cost)
 //! keep_blind = false
 //! walls = "morris"  # or "adami"
 //! pressure_drop = 1000.0  # Pa across the sample; default the network's creeping-flow driving
+//! reynolds = 0.01   # peak Reynolds number of the network's driving (≈ 1 for a solute stage)
 //!
 //! [solid]           # every key optional; default auto with quartz grains
 //! material = "auto" # "rigid", "elastic", or "auto": rigid where p/E < 1e-6
@@ -28,7 +30,8 @@
 //! viscosity = 1.0e-3   # Pa·s
 //!
 //! [run]
-//! tolerance = 1e-3
+//! tolerance = 1e-3        # ū's change per window, now and extrapolated
+//! drift_tolerance = 1e-2  # or ū's drift between the second half's halves, at two standard errors
 //! max_steps = 200000
 //! ```
 //!
@@ -125,6 +128,7 @@ struct Flow {
     walls: WallModel,
     pressure_drop: Option<f64>,
     rest_baseline: bool,
+    reynolds: f64,
 }
 
 impl Default for Flow {
@@ -138,6 +142,7 @@ impl Default for Flow {
             walls: d.walls,
             pressure_drop: d.pressure_drop,
             rest_baseline: d.rest_baseline,
+            reynolds: d.reynolds,
         }
     }
 }
@@ -160,13 +165,14 @@ impl Default for Fluid {
 #[serde(default, deny_unknown_fields)]
 struct Run {
     tolerance: f64,
+    drift_tolerance: f64,
     max_steps: u64,
 }
 
 impl Default for Run {
     fn default() -> Self {
         let d = ImageRunParams::default();
-        Run { tolerance: d.steady_tolerance, max_steps: d.max_steps }
+        Run { tolerance: d.steady_tolerance, drift_tolerance: d.steady_drift, max_steps: d.max_steps }
     }
 }
 
@@ -193,6 +199,8 @@ pub fn parse_image_scene(text: &str, origin: &Path) -> Result<ImageScene, SceneF
     let (density, viscosity) =
         (positive("fluid.density", file.fluid.density)?, positive("fluid.viscosity", file.fluid.viscosity)?);
     let tolerance = positive("run.tolerance", file.run.tolerance)?;
+    let drift = positive("run.drift_tolerance", file.run.drift_tolerance)?;
+    let reynolds = positive("flow.reynolds", file.flow.reynolds)?;
     let pressure_drop = file.flow.pressure_drop.map(|p| positive("flow.pressure_drop", p)).transpose()?;
     let material = ElasticMaterial::new(file.solid.youngs_modulus, file.solid.poisson_ratio)
         .map_err(|e| parse(format!("solid: {e}")))?;
@@ -227,13 +235,14 @@ pub fn parse_image_scene(text: &str, origin: &Path) -> Result<ImageScene, SceneF
         dead_ends: if file.flow.keep_blind { DeadEnds::Keep } else { DeadEnds::Drop },
         walls: file.flow.walls,
         steady_tolerance: tolerance,
+        steady_drift: drift,
         max_steps: file.run.max_steps,
         density,
         viscosity,
         pressure_drop,
         solid,
         rest_baseline: file.flow.rest_baseline,
-        ..ImageRunParams::default()
+        reynolds,
     };
     Ok(ImageScene { image, crop, params, grey })
 }
@@ -279,6 +288,24 @@ seed = "rest"
         assert!(e.starts_with("a.toml: solid: invalid solid material: Poisson's ratio"), "{e}");
         let bad = format!("{SCENE}[solid]\nmaterial = \"soft\"\n");
         assert!(parse_image_scene(&bad, Path::new("a.toml")).unwrap_err().to_string().contains("soft"));
+    }
+
+    /// The flags a run near Re 1 needs (`--reynolds`, `--drift-tolerance`) are scene keys too,
+    /// defaulting as the flags do.
+    #[test]
+    fn reads_the_driving_and_the_drift_test() {
+        let d = ImageRunParams::default();
+        let s = parse_image_scene(SCENE, Path::new("a.toml")).unwrap();
+        assert_eq!((s.params.reynolds, s.params.steady_drift), (d.reynolds, d.steady_drift));
+        let near_one = format!("{SCENE}reynolds = 1.0\n[run]\ndrift_tolerance = 0.02\n");
+        let p = parse_image_scene(&near_one, Path::new("a.toml")).unwrap().params;
+        assert_eq!((p.reynolds, p.steady_drift), (1.0, 0.02));
+        let e = parse_image_scene(&format!("{SCENE}reynolds = 0.0\n"), Path::new("a.toml")).unwrap_err().to_string();
+        assert!(e.starts_with("a.toml: flow.reynolds must be a finite number > 0"), "{e}");
+        let e = parse_image_scene(&format!("{SCENE}[run]\ndrift_tolerance = -1.0\n"), Path::new("a.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("a.toml: run.drift_tolerance"), "{e}");
     }
 
     #[test]

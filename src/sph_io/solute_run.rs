@@ -22,12 +22,13 @@ use std::ops::ControlFlow;
 /// Why the solute stage could not run or be analysed.
 #[derive(Debug, thiserror::Error)]
 pub enum SoluteRunError {
-    /// The request or the settled flow does not allow a stage.
+    /// The request or the settled flow does not allow a stage. (Each variant's message carries
+    /// its inner error's, which is therefore not also its `source`: a chain names it once.)
     #[error("solute stage: {0}")]
-    Stage(#[from] StageError),
+    Stage(StageError),
     /// The solver refused the solute or failed while carrying it.
     #[error("solute stage: {0}")]
-    Solver(#[from] SphError),
+    Solver(SphError),
     /// The flow axis has no periodic box face to be the inlet.
     #[error("solute stage: the flow axis {axis} needs a periodic box (its face is the inlet and the outlet)")]
     NoInletFace {
@@ -36,7 +37,25 @@ pub enum SoluteRunError {
     },
     /// The outlet record could not be analysed.
     #[error("solute breakthrough: {0}")]
-    Breakthrough(#[from] BreakthroughError),
+    Breakthrough(BreakthroughError),
+}
+
+impl From<StageError> for SoluteRunError {
+    fn from(e: StageError) -> Self {
+        SoluteRunError::Stage(e)
+    }
+}
+
+impl From<SphError> for SoluteRunError {
+    fn from(e: SphError) -> Self {
+        SoluteRunError::Solver(e)
+    }
+}
+
+impl From<BreakthroughError> for SoluteRunError {
+    fn from(e: BreakthroughError) -> Self {
+        SoluteRunError::Breakthrough(e)
+    }
 }
 
 /// The tracers' travel times from the inlet face to the outlet face (s).

@@ -17,8 +17,9 @@ pub enum SolidError {
         nu: f64,
     },
     /// A solid configuration field ([`super::SolidConfig`]) is out of range.
+    /// Its message carries the field's own, so it is not also the error's `source`.
     #[error("invalid solid config field {0}")]
-    Config(#[from] crate::problem::ConfigError),
+    Config(crate::problem::ConfigError),
     /// No solid particle was given.
     #[error("invalid solid particles: no solid particles")]
     NoParticles,
@@ -107,4 +108,10 @@ pub enum SolidError {
         /// The value.
         value: f64,
     },
+}
+
+impl From<crate::problem::ConfigError> for SolidError {
+    fn from(e: crate::problem::ConfigError) -> Self {
+        SolidError::Config(e)
+    }
 }
