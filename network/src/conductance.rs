@@ -46,6 +46,24 @@
 //! Electrical (formation factor) conductance per unit length is the segment area A
 //! (unit fluid conductivity).
 //!
+//! Pore bodies. [`ConductanceModel::VoxelStokesLayers`] charges the body of each side of a
+//! narrowing conduit hydraulically by the pore's own voxel layers instead: its length times
+//! the mean 1/S over the layers it spans along the axis, from the centroid's plane towards the
+//! window, as far as the inscribed radius reaches, S each layer's solve-free lower bound and
+//! the layers wider than 4 × the window left out, as the floor leaves them
+//! ([`Throats::body_inverse_section`](crate::extract::Throats::body_inverse_section),
+//! [`layers`](crate::extract::layers)).
+//! The magnified window keeps the window's shape, and a pore is not shaped like its windows:
+//! a slab-like junction pore three voxel layers thick against an image face (Leopard 50³,
+//! pore 1) has windows of S_t / A_t 1.11–1.43 voxel² and body layers of S / A 1.8–3.6 voxel²;
+//! the flow crosses the body through the wider section that the magnified window denies it.
+//! Charged so, that pore's three throats go from ×0.58 / 0.87 / 0.85 of the extrapolated
+//! direct solve to ×0.64 / 0.95 / 1.12 and Leopard 50³ x from ×0.838 to ×0.952 of its
+//! converged limit (bench/archive/2026-12-25-network-body-layers.md). Electrically the body
+//! stays the magnified window (the current sees no such gain: the electrical check puts
+//! those throats at ×0.94–1.06), and so do the open conduits (their layers are their whole
+//! charge) and the face contacts' sides.
+//!
 //! Oblique conduits. Every section is cut normal to a voxel axis, the throat's (the axis most
 //! of its interface faces are normal to), but a conduit runs along the line between its pore
 //! centroids, at an angle with cosine c to that axis. The axis-normal cut of a straight duct
@@ -138,7 +156,9 @@ pub enum ConductanceModel {
     /// model charges such a conduit as a duct with walls where the pore has none (SC sphere
     /// arrays −19 … −25 % at c = 0.125, Leopard x −18 %); the layers see the open pore space,
     /// and the penalty the flow turning around the grains
-    /// (bench/archive/2026-12-18-wide-open-conduits.md). Needs [`add_layer_resistances`](crate::extract::add_layer_resistances);
+    /// (bench/archive/2026-12-18-wide-open-conduits.md). The narrowing conduits' pore bodies
+    /// are charged by their pores' own layers, not the window magnified (module docs, "Pore
+    /// bodies"). Needs [`add_layer_resistances`](crate::extract::add_layer_resistances);
     /// without it this is `VoxelStokes`.
     #[default]
     VoxelStokesLayers,
@@ -411,20 +431,20 @@ fn approach_resistance(
     r
 }
 
-/// How much a pore side `[body, neck]` of length `l` falls short of its approach's resistance
-/// (module docs, "Approach"): 0 where the body–cone model already charges at least that, and
-/// for a side without cuts.
+/// How much a pore side of length `l`, charged `side` (its body and neck), falls short of its
+/// approach's resistance (module docs, "Approach"): 0 where the body–cone model already
+/// charges at least that, and for a side without cuts.
 fn approach_shortfall(
     cuts: Option<&[Cut]>,
     window: Option<Cut>,
     l: f64,
     sec: SectionProps,
-    side: [Segment; 2],
+    side: f64,
     model: &ConductanceModel,
     kind: Transport,
 ) -> f64 {
     let (Some(cuts), Some(window)) = (cuts.filter(|c| !c.is_empty()), window) else { return 0.0 };
-    (approach_resistance(cuts, window, l, sec, model, kind) - resistance(model, kind, &side)).max(0.0)
+    (approach_resistance(cuts, window, l, sec, model, kind) - side).max(0.0)
 }
 
 /// g′ of a section for `kind` (voxel⁴ hydraulic, voxel² electrical).
@@ -530,31 +550,10 @@ fn oblique_section(c: f64, kind: Transport) -> f64 {
 /// Conductance of every throat conduit (voxel units: voxel³ hydraulic for μ = 1, voxel electrical).
 pub fn throat_conductances(net: &Network, model: &ConductanceModel, kind: Transport) -> Vec<f64> {
     let t = &net.throats;
+    let bodies = (model == &ConductanceModel::VoxelStokesLayers).then_some(&t.body_inverse_section);
     (0..t.len())
         .map(|i| {
-            let [p1, p2] = t.conns[i];
-            let sec = (t.area[i], t.perimeter[i], t.stokes[i], t.xi[i]);
-            let [l1, lt, l2] = t.conduit_lengths[i];
-            let [b1, mut n1] = pore_side(net, p1 as usize, t.axis[i], l1, sec, SideEnd::Throat, kind);
-            let [b2, mut n2] = pore_side(net, p2 as usize, t.axis[i], l2, sec, SideEnd::Throat, kind);
-            // The conduit's tilt against the section normal, as far as the section's shape
-            // allows it (module docs, "Oblique conduits"): the whole conduit's for the throat
-            // layer and the floor's layers, each side's own for its neck, whose length is
-            // already taken along the side. An open conduit's lubrication is its pores' own
-            // layers, pore body, not duct: left as it is.
-            let (ax, m) = (t.axis[i], t.moments[i]);
-            let (c1, c2) = [p1, p2].map(|p| net.pores.centroid[p as usize]).into();
-            let whole = tilt_cosine(c1, c2, ax, m);
-            n1.0 /= oblique_section(tilt_cosine(c1, t.centroid[i], ax, m), kind);
-            n2.0 /= oblique_section(tilt_cosine(t.centroid[i], c2, ax, m), kind);
-            let layer = whole * oblique_section(whole, kind);
-            let r = resistance(model, kind, &[b1, n1, (lt / layer, sec.0, sec.1, sec.2, sec.3), n2, b2]);
-            // Each side at least its approach's resistance (module docs, "Approach").
-            let cuts = |k: usize| t.approach.get(i).map(|a| a[k].as_slice());
-            let window = t.window.get(i).copied();
-            let short1 = approach_shortfall(cuts(0), window, l1, sec, [b1, n1], model, kind);
-            let short2 = approach_shortfall(cuts(1), window, l2, sec, [b2, n2], model, kind);
-            let g = conductance_of(r + short1 + short2);
+            let (g, layer) = throat_series(net, i, model, kind, bodies.and_then(|b| b.get(i)).copied());
             let at = |v: &Vec<f64>, none: f64| v.get(i).copied().unwrap_or(none);
             layered(
                 g,
@@ -570,9 +569,64 @@ pub fn throat_conductances(net: &Network, model: &ConductanceModel, kind: Transp
         .collect()
 }
 
+/// The uncapped hydraulic conductances (voxel³, μ = 1) of every throat conduit under
+/// [`ConductanceModel::VoxelStokesLayers`] with its pore bodies charged at `bodies` (as
+/// [`Throats::body_inverse_section`](crate::extract::Throats::body_inverse_section)): what
+/// the layer stage decides that model's caps against before it has filled them.
+pub(crate) fn body_layer_series(net: &Network, bodies: &[[f64; 2]]) -> Vec<f64> {
+    let model = ConductanceModel::VoxelStokesLayers;
+    (0..net.throats.len()).map(|i| throat_series(net, i, &model, Transport::Hydraulic, Some(bodies[i])).0).collect()
+}
+
+/// Throat `i`'s conduit in series, uncapped (module docs), and the throat layer's tilt
+/// factor that the floor is charged at. `bodies`: the mean 1/S over each side's pore-body
+/// layers (voxel⁻⁴), charged over the body's length instead of the throat section magnified,
+/// hydraulically, where > 0 (module docs, "Pore bodies").
+fn throat_series(
+    net: &Network,
+    i: usize,
+    model: &ConductanceModel,
+    kind: Transport,
+    bodies: Option<[f64; 2]>,
+) -> (f64, f64) {
+    let t = &net.throats;
+    let [p1, p2] = t.conns[i];
+    let sec = (t.area[i], t.perimeter[i], t.stokes[i], t.xi[i]);
+    let [l1, lt, l2] = t.conduit_lengths[i];
+    let [b1, mut n1] = pore_side(net, p1 as usize, t.axis[i], l1, sec, SideEnd::Throat, kind);
+    let [b2, mut n2] = pore_side(net, p2 as usize, t.axis[i], l2, sec, SideEnd::Throat, kind);
+    // The conduit's tilt against the section normal, as far as the section's shape
+    // allows it (module docs, "Oblique conduits"): the whole conduit's for the throat
+    // layer and the floor's layers, each side's own for its neck, whose length is
+    // already taken along the side. An open conduit's lubrication is its pores' own
+    // layers, pore body, not duct: left as it is.
+    let (ax, m) = (t.axis[i], t.moments[i]);
+    let (c1, c2) = [p1, p2].map(|p| net.pores.centroid[p as usize]).into();
+    let whole = tilt_cosine(c1, c2, ax, m);
+    n1.0 /= oblique_section(tilt_cosine(c1, t.centroid[i], ax, m), kind);
+    n2.0 /= oblique_section(tilt_cosine(t.centroid[i], c2, ax, m), kind);
+    let layer = whole * oblique_section(whole, kind);
+    let one = |seg: Segment| resistance(model, kind, &[seg]);
+    let body = |seg: Segment, side: usize| match bodies.map(|b| b[side]) {
+        Some(inv) if inv > 0.0 && kind == Transport::Hydraulic => seg.0 * inv,
+        _ => one(seg),
+    };
+    let (rb1, rb2) = (body(b1, 0), body(b2, 1));
+    let (rn1, rn2) = (one(n1), one(n2));
+    let r = [rb1, rn1, one((lt / layer, sec.0, sec.1, sec.2, sec.3)), rn2, rb2].iter().sum::<f64>();
+    // Each side at least its approach's resistance (module docs, "Approach").
+    let cuts = |k: usize| t.approach.get(i).map(|a| a[k].as_slice());
+    let window = t.window.get(i).copied();
+    let short1 = approach_shortfall(cuts(0), window, l1, sec, rb1 + rn1, model, kind);
+    let short2 = approach_shortfall(cuts(1), window, l2, sec, rb2 + rn2, model, kind);
+    (conductance_of(r + short1 + short2), layer)
+}
+
 /// The uncapped series model's ([`ConductanceModel::VoxelStokes`]) hydraulic conductances of
 /// every conduit of `net`: what the layer-resistance stage
-/// ([`add_layer_resistances`](crate::extract::add_layer_resistances)) decides its caps against.
+/// ([`add_layer_resistances`](crate::extract::add_layer_resistances)) decides its caps against,
+/// with, for each throat, the larger of this and its series with the bodies charged by their
+/// layers (which that stage solves first).
 pub fn series_conductances(net: &Network) -> SeriesConductances {
     let model = ConductanceModel::VoxelStokes;
     SeriesConductances {
@@ -593,8 +647,8 @@ pub fn contact_conductance(net: &Network, c: &FaceContact, model: &ConductanceMo
     let l = (c.length - 0.5).max(0.0);
     let [body, neck] = pore_side(net, c.pore as usize, c.face.axis, l, sec, SideEnd::Face, kind);
     let r = resistance(model, kind, &[body, neck, (0.5, c.area, c.perimeter, c.stokes, c.xi)]);
-    let g =
-        conductance_of(r + approach_shortfall(Some(&c.approach), Some(c.window), l, sec, [body, neck], model, kind));
+    let side = resistance(model, kind, &[body, neck]);
+    let g = conductance_of(r + approach_shortfall(Some(&c.approach), Some(c.window), l, sec, side, model, kind));
     layered(g, LayerTerms { floor: c.layer_resistance, open: c.open_lubrication, penalty: c.neck_penalty }, model, kind)
 }
 

@@ -51,6 +51,21 @@
 //! whose upper bound stays ≤ 1/g gets R = 0 (no cap) and only the layers of the others are
 //! solved. On blobs 256³ the bound settled 1772 of 1911 conduits, and 1288 of 19286 layers
 //! (2 % of their area) were solved (before the open conduits and the neck penalty). The caps, and so k, are those of solving every layer.
+//!
+//! The pore bodies of the narrowing throats (both sides) are charged by their own layers
+//! ([`ConduitLayers::body`]; why: [`conductance`](crate::conductance), "Pore bodies"): the
+//! layers from each pore's centroid plane towards the window, as far as its inscribed radius
+//! reaches, each at the floor's own solve-free lower bound on S (whole section), those wider
+//! than `WIDE` × the window left out as the floor leaves them. A body's layers are its pore's
+//! widest, where a solve costs most (O(A^1.5)) and where the bound is tightest (0.85–0.96 of
+//! the layer solve on sections at least three voxels across, tests of
+//! [`Section::layer_conductance_lower_bound`]); the floor has computed most of those bounds
+//! already. Only a layer on which the bound's trial fields vanish (nowhere two voxels
+//! across) is solved, at one level. Solving the bodies' layers instead (at their face planes'
+//! sections, every width) cost +29.5 % of a blobs 128³ run's instructions for the same
+//! effect on Leopard 50³ x (bench/archive/2026-12-25-network-body-layers.md). A throat's
+//! series with those bodies may exceed its magnified-window series, so each cap is decided
+//! against the larger of the two.
 
 use super::leaf_memo::SectionWorkspaces;
 use super::section::Section;
@@ -70,13 +85,16 @@ const WIDE: f64 = 4.0;
 /// bound on 1/S from no solve; `exact` is 1 / [`Section::layer_conductance`] for the layers
 /// some floor needs exactly, NaN elsewhere (both NaN for a layer too wide for every
 /// conduit that spans it); `open` is 1 / [`Section::layer_conductance_converged`] (converged, not
-/// a bound) for the layers of open conduits, NaN elsewhere.
+/// a bound) for the layers of open conduits, NaN elsewhere; `body` is 1/S of the layers some
+/// narrowing throat's pore body spans (no wider than its `WIDE` × window), S the lower bound
+/// or, where that is 0, [`Section::layer_conductance`]; NaN elsewhere.
 struct LayerStack {
     first: usize,
     area: Vec<f64>,
     bound: Vec<f64>,
     exact: Vec<f64>,
     open: Vec<f64>,
+    body: Vec<f64>,
 }
 
 /// What a layer is solved for (bits of the `wanted` flags): a floor (one level, a bound), an
@@ -131,14 +149,31 @@ fn span(a: f64, b: f64) -> (usize, usize) {
 /// (bench/archive/2026-12-17-layer-floor.md).
 const NARROW: f64 = 0.75;
 
-/// What one pore needs along one axis: the layer range its conduits span and the widest
+/// What one pore needs along one axis: the layer range its conduits span, the widest
 /// layer a narrowing one counts for its floor (layers wider get no bound; open conduits read
-/// none).
+/// none) and the layer range its narrowing throats' pore bodies span (see [`body_planes`]).
 #[derive(Clone, Copy)]
 struct Need {
     first: usize,
     last: usize,
     widest: f64,
+    body: Option<(usize, usize)>,
+}
+
+impl Need {
+    /// The need of both `self` and `other`.
+    fn union(self, other: Need) -> Need {
+        let body = match (self.body, other.body) {
+            (Some(a), Some(b)) => Some((a.0.min(b.0), a.1.max(b.1))),
+            (a, b) => a.or(b),
+        };
+        Need {
+            first: self.first.min(other.first),
+            last: self.last.max(other.last),
+            widest: self.widest.max(other.widest),
+            body,
+        }
+    }
 }
 
 /// One conduit side: the pore, the axis index, the plane the side ends at and the area of the
@@ -175,13 +210,30 @@ pub(super) struct ConduitLayers {
     /// pore's mean section A_p charged as shrunk to it (S (A_p/A)², its shape kept); 0 for the
     /// others.
     pub open: Vec<f64>,
+    /// Per throat that narrows, `[pore1 side, pore2 side]`: the mean 1/S (voxel⁻⁴) over the
+    /// pore body's layers ([`body_planes`]; `LayerStack::body`, the layers wider than `WIDE`
+    /// × the window counted at 0); 0 for open throats and bodies of no length.
+    pub body: Vec<[f64; 2]>,
+}
+
+/// The planes a throat side's pore body spans (see [`LayerStack::between`]): from the pore
+/// centroid's towards the side's end, min(|end − centroid|, r_p) along the axis, r_p the
+/// pore's inscribed radius: the body of the series model ([`conductance`](crate::conductance),
+/// a pore side's first min(l, r_p)), where the pore is its own section, not yet its neck.
+fn body_planes(sd: &Side, pores: &Pores) -> (f64, f64) {
+    let c = pores.centroid[sd.pore][sd.axis];
+    let reach = (sd.end - c).abs().min(pores.inscribed_radius[sd.pore]);
+    (c, if sd.end > c { c + reach } else { c - reach })
 }
 
 /// The layer resistances of every throat's conduit and every face contact's (pore centroid →
 /// image face), see module docs and [`ConduitLayers`]. `series` holds the uncapped
-/// conductances (voxel³) of the throats' and the contacts' conduits, in the conduits' order.
-/// A cap is charged at a factor F ≥ 1 ([`neck`](super::neck)), of which `penalty_max` holds an
-/// upper bound per conduit and `penalty` gives the value for the conduits flagged in its
+/// conductances (voxel³) of the throats' and the contacts' conduits, in the conduits' order;
+/// `with_bodies` gives the throats' uncapped conductances with their bodies charged at the
+/// [`ConduitLayers::body`] it is given, and each throat's cap is decided against the larger
+/// of its two conductances (so a floor settled as not capping caps neither series).
+/// A cap is charged at a factor F ≥ 1 ([`neck`](super::neck)), of which `(penalty_max,
+/// penalty)`: the first holds an upper bound per conduit and the second gives the value for the conduits flagged in its
 /// argument (any value elsewhere; it is not read there). A narrowing conduit whose R,
 /// summed with the solve-free upper bounds on each layer's 1/S and times its bound on F,
 /// stays ≤ 1/g cannot be capped: it needs neither F nor a layer solve and gets 0. The
@@ -192,17 +244,20 @@ pub(super) fn conduit_resistances(
     regions: &Regions,
     net: &Network,
     series: (&[f64], &[f64]),
-    penalty_max: &[f64],
-    penalty: impl FnOnce(&[bool]) -> Vec<f64>,
+    with_bodies: impl FnOnce(&[[f64; 2]]) -> Vec<f64>,
+    (penalty_max, penalty): (&[f64], impl FnOnce(&[bool]) -> Vec<f64>),
     ws: &SectionWorkspaces,
 ) -> (ConduitLayers, Vec<f64>) {
     let (pores, throats, contacts) = (&net.pores, &net.throats, &net.contacts);
     let d = mask.dims();
-    let throat_sides = (0..throats.len()).map(|t| {
-        let axis = throats.axis[t].xyz_index();
-        throats.conns[t]
-            .map(|p| Some(Side { pore: p as usize, axis, end: throats.centroid[t][axis], end_area: throats.area[t] }))
-    });
+    let throat_sides: Vec<[Option<Side>; 2]> = (0..throats.len())
+        .map(|t| {
+            let axis = throats.axis[t].xyz_index();
+            throats.conns[t].map(|p| {
+                Some(Side { pore: p as usize, axis, end: throats.centroid[t][axis], end_area: throats.area[t] })
+            })
+        })
+        .collect();
     let contact_sides = contacts.iter().map(|c| {
         let end = if c.face.high { d.extent(c.face.axis) as f64 - 0.5 } else { -0.5 };
         [Some(Side { pore: c.pore as usize, axis: c.face.axis.xyz_index(), end, end_area: c.area }), None]
@@ -211,12 +266,20 @@ pub(super) fn conduit_resistances(
     // may be open (no side narrows); a narrowing conduit keeps only its narrow sides for the
     // floor.
     let conduits: Vec<([Option<Side>; 2], f64, bool)> = throat_sides
+        .iter()
+        .copied()
         .chain(contact_sides)
         .zip(series.0.iter().chain(series.1).copied())
         .map(|(sides, g)| {
             let open = sides.iter().flatten().all(|sd| !sd.narrow(pores));
             (if open { sides } else { sides.map(|sd| sd.filter(|sd| sd.narrow(pores))) }, g, open)
         })
+        .collect();
+    // The narrowing throats' pore bodies, both sides (an open throat is its layers already).
+    let body_sides: Vec<[Option<Side>; 2]> = throat_sides
+        .iter()
+        .zip(&conduits)
+        .map(|(sides, (_, _, open))| if *open { [None; 2] } else { *sides })
         .collect();
     let widest = |sd: &Side, open: bool| if open { f64::INFINITY } else { WIDE * sd.end_area };
     let mut need: Vec<[Option<Need>; 3]> = vec![[None; 3]; pores.len()];
@@ -226,24 +289,50 @@ pub(super) fn conduit_resistances(
             // Open sides read no bound: they leave `widest` to the narrowing ones.
             let widest = if *open { 0.0 } else { widest(sd, false) };
             let n = &mut need[sd.pore][sd.axis];
-            *n = Some(n.map_or(Need { first, last, widest }, |n| Need {
-                first: n.first.min(first),
-                last: n.last.max(last),
-                widest: n.widest.max(widest),
-            }));
+            let this = Need { first, last, widest, body: None };
+            *n = Some(n.map_or(this, |n| n.union(this)));
         }
     }
+    for sd in body_sides.iter().flatten().flatten() {
+        let (a, b) = body_planes(sd, pores);
+        let (first, last) = span(a, b);
+        let n = &mut need[sd.pore][sd.axis];
+        let this = Need { first, last, widest: widest(sd, false), body: Some((first, last)) };
+        *n = Some(n.map_or(this, |n| n.union(this)));
+    }
     let mut stacks: Vec<[Option<LayerStack>; 3]> =
-        need.par_iter().enumerate().map(|(p, needs)| bounded_layers(mask, regions, pores, p, needs)).collect();
+        need.par_iter().enumerate().map(|(p, needs)| bounded_layers(mask, regions, pores, p, needs, ws)).collect();
     let side_layers = |sd: &Side, stacks: &[[Option<LayerStack>; 3]], inverse: fn(&LayerStack) -> &[f64]| -> f64 {
         let (s, a, b) = sd.in_stack(pores, stacks);
         s.resistance(a, b, widest(sd, false), inverse(s))
     };
+    let body: Vec<[f64; 2]> = body_sides
+        .iter()
+        .map(|sides| {
+            sides.map(|sd| {
+                let Some(sd) = sd else { return 0.0 };
+                let (a, b) = body_planes(&sd, pores);
+                let s = stacks[sd.pore][sd.axis].as_ref().expect("every body has its stack");
+                let wide = widest(&sd, false);
+                let (sum, length) = s.between(a, b, f64::INFINITY).fold((0.0, 0.0), |(r, l), (k, o)| {
+                    let inv = if s.area[k] <= wide { s.body[k] } else { 0.0 };
+                    (r + o * inv, l + o)
+                });
+                if length > 0.0 {
+                    sum / length
+                } else {
+                    0.0
+                }
+            })
+        })
+        .collect();
+    let throat_g: Vec<f64> = with_bodies(&body).iter().zip(series.0).map(|(a, b)| a.max(*b)).collect();
     // Narrowing conduits the floor may cap (decided by the bounds), and the open ones: first
     // with the bound on F, then with F itself, which only those need.
     let bound: Vec<f64> = conduits
         .iter()
-        .map(|(sides, g, open)| {
+        .zip(throat_g.iter().chain(series.1))
+        .map(|((sides, _, open), g)| {
             if *open {
                 0.0
             } else {
@@ -292,7 +381,7 @@ pub(super) fn conduit_resistances(
             (false, false) => (0.0, 0.0),
         })
         .unzip();
-    (ConduitLayers { floor, open }, penalty)
+    (ConduitLayers { floor, open, body }, penalty)
 }
 
 /// A voxel of a layer: its coordinates `[x, y, z]` and which of its six neighbours are solid
@@ -353,14 +442,16 @@ fn pore_layers(
     layers
 }
 
-/// Pore `p`'s layer stacks for its `needs` (per axis x, y, z) with areas and bounds, no
-/// layer solved yet.
+/// Pore `p`'s layer stacks for its `needs` (per axis x, y, z) with areas, bounds and the
+/// pore bodies' 1/S (`LayerStack::body`: solved only where the bound is 0), no other layer
+/// solved yet.
 fn bounded_layers(
     mask: &Grid<bool>,
     regions: &Regions,
     pores: &Pores,
     p: usize,
     needs: &[Option<Need>; 3],
+    ws: &SectionWorkspaces,
 ) -> [Option<LayerStack>; 3] {
     if needs.iter().all(Option::is_none) {
         return [None, None, None];
@@ -369,7 +460,7 @@ fn bounded_layers(
     std::array::from_fn(|k| {
         let (axis, by_layer, need) = (Axis::ALL[k], &layers[k], needs[k]?);
         let area: Vec<f64> = by_layer.iter().map(|l| l.len() as f64).collect();
-        let bound = by_layer
+        let bound: Vec<f64> = by_layer
             .par_iter()
             .map(|layer| {
                 if layer.is_empty() {
@@ -381,12 +472,23 @@ fn bounded_layers(
                 }
             })
             .collect();
+        let in_body = |j: usize| need.body.is_some_and(|(a, b)| (a..=b).contains(&(need.first + j)));
+        let body = by_layer
+            .par_iter()
+            .enumerate()
+            .map(|(j, layer)| match (in_body(j) && layer.len() as f64 <= need.widest, bound[j]) {
+                (false, _) => f64::NAN,
+                (true, b) if b.is_finite() => b,
+                (true, _) => 1.0 / face_section(axis, layer, 0).layer_conductance_in(ws),
+            })
+            .collect();
         Some(LayerStack {
             first: need.first,
             exact: vec![f64::NAN; area.len()],
             open: vec![f64::NAN; area.len()],
             area,
             bound,
+            body,
         })
     })
 }
@@ -553,6 +655,7 @@ mod tests {
             bound: inverse.clone(),
             exact: vec![f64::NAN; 5],
             open: vec![f64::NAN; 5],
+            body: vec![f64::NAN; 5],
         };
         // Planes at 3 and 7.5: half of layer 3, layers 4…6 whole, all of layer 7 (6.5…7.5);
         // layer 6 is wider than counted (and not solved).

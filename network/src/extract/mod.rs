@@ -152,6 +152,15 @@ pub struct Throats {
     /// 1 on a conduit no cap can reach even at the largest F its section allows (it is not
     /// computed there, and nothing reads it); empty until [`add_layer_resistances`].
     pub neck_penalty: Vec<f64>,
+    /// The mean 1/S (voxel⁻⁴, μ = 1) over each pore body's own voxel layers, `[pore1 side,
+    /// pore2 side]`, for the conduits that narrow: the layers from the pore centroid's plane
+    /// towards the interface, as far as the body reaches (min of the centroid's distance to the
+    /// interface along the axis and the inscribed radius), each at its solve-free lower bound
+    /// on S, layers wider than 4 × the interface left out ([`layers`]). 0 where not computed (open conduits,
+    /// a body of no length); empty until [`add_layer_resistances`]. What
+    /// [`ConductanceModel::VoxelStokesLayers`](crate::conductance::ConductanceModel::VoxelStokesLayers)
+    /// charges the pore bodies at, instead of the throat section magnified.
+    pub body_inverse_section: Vec<[f64; 2]>,
     /// The approach to the interface inside each pore, `[pore1 side, pore2 side]`: the pore
     /// region's cuts at distance k + ½ (k = 0, 1, …) from its face layer, out to the side's
     /// length ([`approach`]); empty for a network built without them (then nothing bounds
@@ -256,7 +265,8 @@ pub struct SeriesConductances {
 }
 
 /// The layer-resistance stage: fills [`Throats::layer_resistance`],
-/// [`Throats::open_lubrication`] and [`Throats::neck_penalty`], and the same of each
+/// [`Throats::open_lubrication`], [`Throats::neck_penalty`] and
+/// [`Throats::body_inverse_section`], and the first three of each
 /// [`FaceContact`], of `net`, the network [`extract`] built from `mask` and `regions`
 /// ([`layers`], [`neck`], [`wall_curvature`]). `series` are the net's series conductances
 /// ([`series_conductances`](crate::conductance::series_conductances)); `solid` is
@@ -297,8 +307,17 @@ pub fn add_layer_resistances(
             .map(|(&s, &w)| if w { neck::penalty_at(s, kappa.next().expect("one κ per section asked")) } else { 1.0 })
             .collect()
     };
-    let (layers, mut penalty) =
-        layers::conduit_resistances(mask, regions, net, (&series.throats, &series.contacts), &penalty_max, penalty, ws);
+    // The throats' series with their bodies charged by their layers, for the caps' decision.
+    let with_bodies = |bodies: &[[f64; 2]]| crate::conductance::body_layer_series(net, bodies);
+    let (layers, mut penalty) = layers::conduit_resistances(
+        mask,
+        regions,
+        net,
+        (&series.throats, &series.contacts),
+        with_bodies,
+        (&penalty_max, penalty),
+        ws,
+    );
     let nt = net.throats.len();
     let (mut floor, mut open) = (layers.floor, layers.open);
     let (contact_floor, contact_open, contact_penalty) =
@@ -306,6 +325,7 @@ pub fn add_layer_resistances(
     net.throats.layer_resistance = floor;
     net.throats.open_lubrication = open;
     net.throats.neck_penalty = penalty;
+    net.throats.body_inverse_section = layers.body;
     for (c, ((r, o), f)) in
         net.contacts.iter_mut().zip(contact_floor.into_iter().zip(contact_open).zip(contact_penalty))
     {
