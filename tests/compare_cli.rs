@@ -267,3 +267,43 @@ fn all_three_models_on_a_generated_duct_are_scored_against_its_analytic_k() {
     let page = std::fs::read_to_string(&md).unwrap();
     assert!(page.contains("| x | SPH | 2 |") && page.contains("all_x_error_vs_time.png"), "{page}");
 }
+
+/// The sidecar's `default_crop` is the crop `compare` takes without `--crop` (named in the
+/// JSON and the text), `--whole` and `--crop` override it, and one that does not parse is a
+/// one-line error naming the sidecar.
+#[test]
+fn the_sidecar_default_crop_is_taken_unless_overridden() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = write_sample(dir.path(), "hourglass", [20, 20, 48], Some(1e-6), hourglass);
+    let side = dir.path().join("hourglass.json");
+    let mut sidecar: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&side).unwrap()).unwrap();
+    sidecar["default_crop"] = "2:18,2:18,8:40".into();
+    std::fs::write(&side, sidecar.to_string()).unwrap();
+    let raw = raw.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec![raw, "--axis", "x", "--models", "network", "--json", "-"];
+        args.extend_from_slice(extra);
+        let out = compare(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()["image"].clone()
+    };
+    let default = run(&[]);
+    assert_eq!(default["crop"], "2:18,2:18,8:40");
+    assert_eq!(default["crop_from"], "sidecar");
+    assert_eq!(default["dims"], serde_json::json!([16, 16, 32]));
+    let whole = run(&["--whole"]);
+    assert!(whole["crop"].is_null() && whole["crop_from"].is_null(), "{whole}");
+    assert_eq!(whole["dims"], serde_json::json!([20, 20, 48]));
+    let flag = run(&["--crop", "0:20,0:20,0:24"]);
+    assert_eq!((flag["crop"].as_str(), flag["crop_from"].as_str()), (Some("0:20,0:20,0:24"), Some("flag")));
+    let text = compare(&[raw, "--axis", "x", "--models", "network"]);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("(crop 2:18,2:18,8:40: the sample's default_crop"));
+
+    sidecar["default_crop"] = "2:18,2:18".into();
+    std::fs::write(&side, sidecar.to_string()).unwrap();
+    let bad = compare(&[raw, "--axis", "x", "--models", "network"]);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("hourglass.json: default_crop: crop '2:18,2:18' is not Z0:Z1"), "{err}");
+}

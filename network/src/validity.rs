@@ -23,13 +23,12 @@ pub const OPEN_ABOVE_POROSITY: f64 = 0.75;
 pub const THIN_THROAT_RADIUS: f64 = 1.5;
 
 /// Share of the throats below [`THIN_THROAT_RADIUS`] from which the one-node direct solve is
-/// not a reference for the network, and the network's own k is above the converged one
-/// (Ketton 48³ ×1.17–1.27, Finney 40³ ×1.78–1.79 against the limit of 1 and 2 lattice nodes
-/// per voxel, bench/archive/2026-12-24-network-approach.md). Measured with `poresph lbm --inlet mirror` on 1 and 2
+/// not a reference for the network. Measured with `poresph lbm --inlet mirror` on 1 and 2
 /// lattice nodes per voxel (bench/archive/2026-12-23-converged-rock-references.md): a Ketton
 /// 48³ crop with 32 % of its throats thin falls 25 % from one node to two along x, where
 /// Leopard 100³ (8 % thin in its 50³ crop) falls 8.8 % (a one-node error of 10–20 % against
-/// its limit).
+/// its limit). Against the converged limits the network's k on those crops and a Finney 40³
+/// crop is ×0.95 … ×1.12 (bench/archive/2026-12-25-network-body-layers.md).
 pub const THIN_SHARE: f64 = 0.2;
 
 /// The caveats for an image of `porosity` (pore fraction, 0…1) whose network has throats of
@@ -53,8 +52,8 @@ fn thin_throat_caveat(throat_areas: &[f64]) -> Option<String> {
             "{:.0} % of the throats are under {:.1} voxels across (equal-area diameter): the direct solve at one \
              lattice node per voxel overestimates their flux (by 50 % for a channel one voxel wide) and is not a \
              reference for this image; use `poresph lbm --refine 1,2,3` (or `compare --refine 1,2,3`) and read k \
-             against the extrapolated value. The network itself overestimates such throats: on rock crops with \
-             this many its k is 1.1–1.6 times the converged direct solve's",
+             against the extrapolated value. On rock crops with this many the network's k is 0.95–1.12 times \
+             the converged direct solve's",
             100.0 * share,
             2.0 * THIN_THROAT_RADIUS
         )

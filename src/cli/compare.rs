@@ -11,7 +11,7 @@ use crate::comparison::axis::{compare_axis, ComparisonEvent, ComparisonParams, T
 use crate::comparison::reference::analytic_per_axis;
 use crate::comparison::solute::{SoluteParams, SoluteProgress};
 use crate::comparison::Model;
-use crate::hybrid::crop::Crop;
+use crate::hybrid::crop::{Crop, CropSource};
 use crate::hybrid::scene::BOUNDARY;
 use crate::hybrid::{ImageRunParams, Progress};
 use crate::report::compare::{conductance_png, write_throat_table, CompareImage, CompareReport};
@@ -26,9 +26,14 @@ use std::path::{Path, PathBuf};
 pub struct Args {
     #[command(flatten)]
     pub flow: FlowImageArgs,
-    /// Sub-volume Z0:Z1,Y0:Y1,X0:X1 (half-open voxel ranges).
-    #[arg(long)]
+    /// Sub-volume Z0:Z1,Y0:Y1,X0:X1 (half-open voxel ranges). Default: the sidecar's
+    /// `default_crop` if it has one (the shipped Leopard sample: 40:60,40:60,60:80), else the
+    /// whole image; `--whole` runs the whole image regardless.
+    #[arg(long, conflicts_with = "whole")]
     pub crop: Option<Crop>,
+    /// Run on the whole image even when its sidecar names a default crop.
+    #[arg(long)]
+    pub whole: bool,
     /// Models to run, comma-separated: network, sph, lbm.
     #[arg(long, value_enum, value_delimiter = ',', default_value = "network,sph")]
     pub models: Vec<Model>,
@@ -117,13 +122,15 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
     let path = &args.flow.image;
     let progress = Spinner::start(global, "reading image");
     let (image, h) = args.flow.read()?;
-    let pore = match &args.crop {
-        Some(c) => c.apply(&image).with_context(|| format!("{}: --crop", path.display()))?,
+    let sidecar = crate::io::sidecar::read_sidecar(path).ok().flatten();
+    let crop = chosen_crop(&args, path, sidecar.as_ref())?;
+    let pore = match &crop {
+        Some((c, from)) => c.apply(&image).with_context(|| format!("{}: {from}", path.display()))?,
         None => image,
     };
     // The sidecar's analytic value is for the whole generated image.
-    let analytic = match (&args.crop, crate::io::sidecar::read_sidecar(path)) {
-        (None, Ok(Some(sidecar))) => analytic_per_axis(&sidecar),
+    let analytic = match (&crop, &sidecar) {
+        (None, Some(sidecar)) => analytic_per_axis(sidecar),
         _ => BTreeMap::new(),
     };
     let sph_params = ImageRunParams {
@@ -187,7 +194,8 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         version: env!("CARGO_PKG_VERSION").to_string(),
         image: CompareImage {
             path: path.display().to_string(),
-            crop: args.crop.as_ref().map(|c| c.to_string()),
+            crop: crop.as_ref().map(|(c, _)| c.to_string()),
+            crop_from: crop.as_ref().map(|&(_, from)| from),
             dims: pore.dims().zyx(),
             voxel_size_m: h,
             porosity: pore.fraction_true(),
@@ -217,6 +225,26 @@ pub fn run(args: Args, global: &Global) -> anyhow::Result<()> {
         print!("{}", report.summary_text());
     }
     Ok(())
+}
+
+/// The crop to run on: `--crop`, else (without `--whole`) the sidecar's `default_crop`, else
+/// none. A `default_crop` that does not parse is an error naming the sidecar.
+fn chosen_crop(
+    args: &Args,
+    image: &Path,
+    sidecar: Option<&crate::io::sidecar::Sidecar>,
+) -> anyhow::Result<Option<(Crop, CropSource)>> {
+    if let Some(c) = &args.crop {
+        return Ok(Some((c.clone(), CropSource::Flag)));
+    }
+    match sidecar.and_then(|s| s.default_crop.as_deref()) {
+        Some(text) if !args.whole => {
+            let file = crate::io::sidecar::sidecar_path(image);
+            let c = text.parse::<Crop>().with_context(|| format!("{}: default_crop", file.display()))?;
+            Ok(Some((c, CropSource::Sidecar)))
+        }
+        _ => Ok(None),
+    }
 }
 
 /// The network's k on `axis` in `report` (from the SPH or LBM throat tables' own network when

@@ -184,6 +184,7 @@ fn write_mask(
         dtype: Some("uint8".into()),
         voxel_size_m: tiff_opts.voxel_size_m,
         pore_value: Some(1.0),
+        default_crop: None,
         extra,
     };
     write_sidecar(out, &sidecar)?;

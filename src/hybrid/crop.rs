@@ -12,6 +12,25 @@ pub struct Crop {
     pub zyx: [Range<usize>; 3],
 }
 
+/// Where a run's crop came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CropSource {
+    /// The `--crop` flag.
+    Flag,
+    /// The image sidecar's `default_crop` (`poresph compare` without `--crop`).
+    Sidecar,
+}
+
+impl std::fmt::Display for CropSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            CropSource::Flag => "--crop",
+            CropSource::Sidecar => "default_crop",
+        })
+    }
+}
+
 /// Why a crop was refused.
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum CropError {

@@ -1,7 +1,8 @@
 //! The JSON sidecar `<stem>.json` that gives a raw volume its shape and metadata.
 //!
 //! Same form as `../shared/datasets-real/*/*.json`: `dims` = `[nz, ny, nx]`, `dtype`,
-//! `voxel_size_m` (may be null), `pore_value` (may be null). Other keys are kept but ignored.
+//! `voxel_size_m` (may be null), `pore_value` (may be null), optionally `default_crop` (the crop
+//! `poresph compare` takes by default). Other keys are kept but ignored.
 
 use super::IoError;
 use serde::{Deserialize, Serialize};
@@ -18,6 +19,10 @@ pub struct Sidecar {
     pub voxel_size_m: Option<f64>,
     /// Sample value of pore voxels in a binary image.
     pub pore_value: Option<f64>,
+    /// Sub-volume `Z0:Z1,Y0:Y1,X0:X1` (half-open voxel ranges) that `poresph compare` runs on
+    /// when no `--crop` is given: a shipped sample's crop small enough for SPH.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub default_crop: Option<String>,
     /// Everything else in the file.
     #[serde(flatten)]
     pub extra: serde_json::Map<String, serde_json::Value>,

@@ -212,6 +212,8 @@ pub struct CompareImage {
     pub path: String,
     /// The crop, Z0:Z1,Y0:Y1,X0:X1, when one was taken.
     pub crop: Option<String>,
+    /// Where the crop came from: `flag` (`--crop`) or `sidecar` (the sample's `default_crop`).
+    pub crop_from: Option<crate::hybrid::crop::CropSource>,
     /// `[nz, ny, nx]` of what was compared.
     pub dims: [usize; 3],
     /// Voxel edge (m).
@@ -270,7 +272,13 @@ impl CompareReport {
     pub fn summary_text(&self) -> String {
         let mut s = String::new();
         let im = &self.image;
-        let crop = im.crop.as_ref().map(|c| format!(" (crop {c})")).unwrap_or_default();
+        let crop = match (&im.crop, im.crop_from) {
+            (Some(c), Some(crate::hybrid::crop::CropSource::Sidecar)) => {
+                format!(" (crop {c}: the sample's default_crop; --crop or --whole to change it)")
+            }
+            (Some(c), _) => format!(" (crop {c})"),
+            (None, _) => String::new(),
+        };
         let _ = writeln!(
             s,
             "{}{crop}: {}x{}x{} voxels (z,y,x), voxel {:.4e} m, porosity {:.4}",
