@@ -41,13 +41,14 @@ pub(super) struct LeafMemo {
     key: Vec<u8>,
 }
 
-/// Workspaces of the section solves: one leaf memo per worker thread of the rayon pool it
-/// was made in (and one for callers outside a pool), each at most 8 MiB once full. Pass the
+/// Workspaces of the section solves: one leaf memo and one section memo
+/// ([`super::section_memo`]) per worker thread of the rayon pool it was made in (and one for
+/// callers outside a pool), each at most 8 MiB once full. Pass the
 /// same value to every solve that should share the remembered leaves
 /// ([`Section::stokes_conductance_in`](super::section::Section::stokes_conductance_in) and
 /// the other `_in` methods, [`extract_with`](super::extract_with),
 /// [`add_layer_resistances`](super::add_layer_resistances)); the values do not depend on it
-/// (a remembered update equals the fresh elimination to the bit), only the time does.
+/// (a remembered update or value equals the fresh computation to the bit), only the time does.
 pub struct SectionWorkspaces {
     slots: Box<[Mutex<SolveSpace>]>,
 }

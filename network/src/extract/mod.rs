@@ -20,6 +20,7 @@ mod leaf_memo;
 pub mod neck;
 mod pores;
 pub mod section;
+mod section_memo;
 pub mod section_shape;
 mod section_solve;
 mod throats;

@@ -318,6 +318,15 @@ impl Section {
         let (nu, nv) = (map.nu * m, map.nv * m);
         let h2 = 1.0 / (m * m) as f64;
         let q = ws.with(|space| {
+            // Per voxel of the bounding rectangle: 0 outside, else 16 + its wall bits.
+            let code = |&k: &u32| match self.walls.get(k as usize) {
+                None => 0,
+                Some(w) => (0..4).fold(16u8, |bits, side| bits | (w[side] as u8) << side),
+            };
+            space.sections.set_key(m, walls_everywhere, (map.nu, map.nv), map.at.iter().map(code));
+            if let Some(q) = space.sections.get() {
+                return q;
+            }
             let mut grid = space.empty_grid(nu, nv);
             // Diagonal of A per fine cell: 1 per fine neighbour, 2 per wall edge (mirror ghost),
             // nothing across an open edge (zero normal gradient). A fine cell's missing
@@ -342,7 +351,9 @@ impl Section {
                     }
                 }
             }
-            space.solve(grid)
+            let q = space.solve(grid);
+            space.sections.insert(q);
+            q
         });
         q * h2 * h2
     }
@@ -563,6 +574,29 @@ mod tests {
         }
         let open = Section { cells: vec![(0, 0), (0, 1)], walls: vec![[false; 4]; 2], image_sides: 0 };
         assert_eq!(open.layer_conductance_lower_bound(), f64::INFINITY);
+    }
+
+    #[test]
+    fn a_translated_section_is_served_the_value_of_a_fresh_solve_to_the_bit() {
+        // A staircase disc and its copy shifted by (17, −5): the copy, solved through the
+        // workspaces that solved the disc, gets its own fresh value to the bit; a copy with one
+        // wall edge opened is a different section and is solved afresh.
+        let ws = SectionWorkspaces::new();
+        let shifted =
+            |sec: &Section| Section { cells: sec.cells.iter().map(|&(u, v)| (u + 17, v - 5)).collect(), ..sec.clone() };
+        let (disc, copy) = (disc(6), shifted(&disc(6)));
+        disc.layer_conductance_converged_in(&ws);
+        let fresh = copy.layer_conductance_converged();
+        assert_eq!(copy.layer_conductance_converged_in(&ws).to_bits(), fresh.to_bits());
+        let mut opened = copy.clone();
+        opened.walls[0][0] = false;
+        let fresh_opened = opened.layer_conductance_converged();
+        assert_ne!(fresh_opened, fresh);
+        assert_eq!(opened.layer_conductance_converged_in(&ws).to_bits(), fresh_opened.to_bits());
+        // The memo is read: with every remembered value doubled, both levels of the copy's
+        // solve come back doubled, and so does its extrapolated value (exactly: ×2 is exact).
+        ws.with(|space| space.sections.values_mut().for_each(|q| *q *= 2.0));
+        assert_eq!(copy.layer_conductance_converged_in(&ws), 2.0 * fresh);
     }
 
     #[test]

@@ -125,11 +125,12 @@ pub(super) struct Buffers {
     pending_rhs: Vec<f64>,
 }
 
-/// What one thread's section solves reuse: the remembered leaves, the elimination's buffers
-/// and a grid's diagonal.
+/// What one thread's section solves reuse: the remembered leaves and whole refined solves
+/// ([`super::section_memo`]), the elimination's buffers and a grid's diagonal.
 #[derive(Default)]
 pub(super) struct SolveSpace {
     pub memo: LeafMemo,
+    pub sections: super::section_memo::SectionMemo,
     buffers: Buffers,
     diag: Vec<f64>,
 }
