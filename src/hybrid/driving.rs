@@ -2,9 +2,10 @@
 //! runs): the body force, the peak velocity it will produce, the length the sound speed and the
 //! steady-state window are built on.
 //!
-//! - Peak velocity per unit gradient: twice the largest mean throat velocity |Q|/A of the
-//!   network's throats (a Poiseuille peak is 1.5–2 × the mean), at least twice the mean
-//!   interstitial velocity k/(μ φ) (a network with no inner throat, e.g. one channel).
+//! - Peak velocity per unit gradient: twice the largest mean velocity |Q|/A of the network's
+//!   conduits, its throats and its pores' sections in the two faces of the axis (a Poiseuille
+//!   peak is 1.5–2 × the mean; the face sections are conduits of the mirror-periodic box), at
+//!   least twice the mean interstitial velocity k/(μ φ).
 //! - Length L: the diameter of the largest pore the flow passes (2 × its inscribed radius); the
 //!   slowest viscous mode of the pore space lives there.
 //! - Body force: the gradient G that makes the peak Reynolds number U L / ν equal the run's
@@ -59,7 +60,7 @@ impl Driving {
 pub fn choose(network: &NetworkFlow, h: f64, porosity: f64, (rho, mu): (f64, f64), reynolds: f64) -> Driving {
     let k = network.k_m2();
     let nu = mu / rho;
-    let per_gradient = 2.0 * network.max_throat_velocity_per_gradient(h).max(k / (mu * porosity.max(1e-12)));
+    let per_gradient = 2.0 * network.max_conduit_velocity_per_gradient(h).max(k / (mu * porosity.max(1e-12)));
     let r = network.largest_pore_radius().max(1.0);
     let length = 2.0 * r * h;
     let peak = reynolds * nu / length;
@@ -72,5 +73,38 @@ pub fn choose(network: &NetworkFlow, h: f64, porosity: f64, (rho, mu): (f64, f64
         reference_length_m: length,
         reynolds,
         network_flow_rate_m3_per_s: k * area * gradient / mu,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use poresph_network::conductance::ConductanceModel;
+    use poresph_network::grid::{Axis, Dims, Grid};
+
+    #[test]
+    fn the_peak_velocity_covers_a_face_section_narrower_than_any_throat() {
+        // A chamber 7 x 7 voxels across and 10 long along x, open to each x face only through a
+        // 2 x 2 hole in the face layer: in the mirror-periodic box every particle of the flow
+        // passes those 4 voxels. Mass conservation puts the mean velocity through them at
+        // Q / A_hole, so the expected peak can be no lower (an inequality: no tolerance).
+        let dims = Dims::new(9, 9, 12).unwrap();
+        let hole = |c: usize| (4..6).contains(&c);
+        let chamber = |c: usize| (1..8).contains(&c);
+        let pore = Grid::from_fn(dims, |z, y, x| match x {
+            0 | 11 => hole(z) && hole(y),
+            _ => chamber(z) && chamber(y),
+        });
+        let (h, rho, mu) = (1e-6, 1000.0, 1e-3);
+        let network = NetworkFlow::solve(&pore, h, Axis::X, mu, ConductanceModel::default()).unwrap();
+        assert!(network.result.percolating);
+        let porosity = pore.fraction_true();
+        let d = choose(&network, h, porosity, (rho, mu), TARGET_REYNOLDS);
+        let through_hole = d.network_flow_rate_m3_per_s / (4.0 * h * h);
+        assert!(
+            d.peak_velocity_m_per_s >= through_hole,
+            "expected peak {:.4e} m/s below the mean {through_hole:.4e} m/s through the face holes",
+            d.peak_velocity_m_per_s
+        );
     }
 }

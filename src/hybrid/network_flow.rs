@@ -28,6 +28,10 @@ pub struct NetworkFlow {
     /// Per throat, the flow (m³/s, from its first pore to its second) for a mean pressure
     /// gradient of 1 Pa/m along the axis; 0 for throats of trimmed pores.
     pub throat_flow_per_gradient: Vec<f64>,
+    /// Per face contact (as `network.contacts`), the flow (m³/s, from the face into its pore)
+    /// for a mean pressure gradient of 1 Pa/m along the axis; 0 for contacts with the faces of
+    /// the other axes and for trimmed pores.
+    pub contact_flow_per_gradient: Vec<f64>,
     /// Wall time of extraction and solve (s).
     pub time_s: f64,
 }
@@ -67,12 +71,28 @@ impl NetworkFlow {
                 }
             })
             .collect();
+        let contact_flow_per_gradient = network
+            .contacts
+            .iter()
+            .map(|c| {
+                let pore = result.pore_pressure_pa.get(c.pore as usize).copied().flatten();
+                match pore.filter(|_| c.face.axis == axis) {
+                    Some(pp) => {
+                        let face = if c.face.high { 0.0 } else { result.dp_pa };
+                        let g = contact_conductance(&network, c, &model, Transport::Hydraulic);
+                        g * h * h * h / mu * (face - pp) * per_gradient
+                    }
+                    None => 0.0,
+                }
+            })
+            .collect();
         Ok(NetworkFlow {
             network,
             regions,
             model,
             result,
             throat_flow_per_gradient,
+            contact_flow_per_gradient,
             time_s: clock.elapsed().as_secs_f64(),
         })
     }
@@ -82,15 +102,17 @@ impl NetworkFlow {
         self.result.m2
     }
 
-    /// The largest mean velocity in any throat for a mean gradient of 1 Pa/m (m/s per Pa/m):
-    /// |Q| / A over the throats, A the throat section (m²) with voxel edge `h`.
-    pub fn max_throat_velocity_per_gradient(&self, h: f64) -> f64 {
-        self.throat_flow_per_gradient
-            .iter()
-            .zip(&self.network.throats.area)
-            .filter(|(_, &a)| a > 0.0)
-            .map(|(q, a)| q.abs() / (a * h * h))
-            .fold(0.0, f64::max)
+    /// The largest mean velocity in any conduit for a mean gradient of 1 Pa/m (m/s per Pa/m):
+    /// |Q| / A over the throats (A the throat section) and over the face contacts of the axis
+    /// (A the pore section in the face layer), voxel edge `h`. The face sections count: in the
+    /// mirror-periodic box a face joins its own mirror image, so a crop whose face cuts the pore
+    /// space in a few voxels passes all its flow through them (the Leopard 20³ crop along y: 4
+    /// pore voxels in its first layer).
+    pub fn max_conduit_velocity_per_gradient(&self, h: f64) -> f64 {
+        let net = &self.network;
+        let throats = self.throat_flow_per_gradient.iter().zip(&net.throats.area);
+        let contacts = self.contact_flow_per_gradient.iter().zip(net.contacts.iter().map(|c| &c.area));
+        throats.chain(contacts).filter(|(_, &a)| a > 0.0).map(|(q, a)| q.abs() / (a * h * h)).fold(0.0, f64::max)
     }
 
     /// Conduits that carry flow, throats and the face contacts of the axis: (radius in voxels,
@@ -105,13 +127,9 @@ impl NetworkFlow {
             .zip(&net.throats.inscribed_radius)
             .map(|(q, &r)| (r, q.abs()))
             .collect();
-        let p = &self.result.pore_pressure_pa;
-        for c in net.contacts.iter().filter(|c| c.face.axis == self.result.axis) {
-            let Some(pp) = p.get(c.pore as usize).copied().flatten() else { continue };
-            let face = if c.face.high { 0.0 } else { self.result.dp_pa };
-            let g = contact_conductance(net, c, &self.model, Transport::Hydraulic);
+        for (c, q) in net.contacts.iter().zip(&self.contact_flow_per_gradient).filter(|(_, q)| **q != 0.0) {
             let r = net.pores.inscribed_radius[c.pore as usize].min((c.area / std::f64::consts::PI).sqrt() + 0.5);
-            conduits.push((r, (g * (face - pp)).abs()));
+            conduits.push((r, q.abs()));
         }
         let total: f64 = conduits.iter().map(|c| c.1).sum();
         if total <= 0.0 {
