@@ -38,7 +38,10 @@ pub struct Args {
     #[arg(long, value_enum, value_delimiter = ',', default_value = "network,sph")]
     pub models: Vec<Model>,
     /// SPH particles per voxel edge K, one or more increasing (three or more: extrapolation).
-    #[arg(long, value_delimiter = ',', default_value = "2")]
+    /// Default 1: the shipped sample's default run within minutes on 2 cores (the resolution
+    /// advisor warns of the thin throats); `--sph-per-voxel 2` is the K within 10 % of the
+    /// lattice Boltzmann solve on the Leopard crop.
+    #[arg(long, value_delimiter = ',', default_value = "1")]
     pub sph_per_voxel: Vec<usize>,
     /// SPH steady-state tolerance (relative change of the mean velocity per window, now and
     /// extrapolated).
