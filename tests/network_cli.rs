@@ -69,7 +69,7 @@ fn json_report_has_the_documented_keys_and_exports_are_written() {
 #[test]
 fn very_open_pore_space_carries_the_open_pore_space_caveat() {
     // A 12³ box of pore with a 4³ solid cube in the middle: porosity 1 − 64/1728 = 0.963,
-    // above the 0.75 beyond which the network's error on open geometries grows.
+    // above the 0.75 beyond which the network's conduits are short passages between wide pores.
     let dir = tempfile::tempdir().unwrap();
     let raw = write_sample(dir.path(), "open", [12, 12, 12], Some(1e-6), |z, y, x| {
         ![z, y, x].iter().all(|i| (4..8).contains(i))
@@ -84,7 +84,7 @@ fn very_open_pore_space_carries_the_open_pore_space_caveat() {
     let caveats = v["caveats"].as_array().expect("caveats is a list");
     assert_eq!(caveats.len(), 1, "{caveats:?}");
     let c = caveats[0].as_str().unwrap();
-    assert!(c.contains("0.963") && c.contains("error grows") && c.contains("poresph compare"), "{c}");
+    assert!(c.contains("0.963") && c.contains("open geometries measured") && c.contains("poresph compare"), "{c}");
     let text = Command::cargo_bin("poresph")
         .unwrap()
         .args(["network", raw.to_str().unwrap(), "--axis", "x"])

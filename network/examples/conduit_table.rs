@@ -77,7 +77,7 @@ fn main() {
             c.area,
             c.perimeter,
             c.stokes,
-            (c.open_lubrication > 0.0) as u8,
+            (c.open_lubrication > 0.0 || c.wall_free) as u8,
             c.length,
             p.mean_section(q, ax),
             p.inscribed_radius[q],

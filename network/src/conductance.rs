@@ -119,6 +119,25 @@
 //! staircase (Finney's packing at 5 voxels per sphere radius) were over-conductive by the
 //! staircase's steps, whose faces across the flow are no-slip walls the whole-layer section
 //! counted as open (k −15 % there, [`layers`](crate::extract::layers)).
+//!
+//! Wall-free face contacts. The image box cuts a pore wherever it lies, often through the
+//! open middle of a wide pore, away from the walls its throats' layers charge. Where a face
+//! contact's side is open and every one of its layers from the centroid to the face has a
+//! wall-free piece ([`FaceContact::wall_free`](crate::extract::FaceContact::wall_free)),
+//! nothing between the centroid and the face resists at lubrication order: the pore's
+//! pressure reaches the face layer. [`ConductanceModel::VoxelStokesLayers`] charges such a
+//! contact as the series model charges a pore whose centroid lies in the face layer, the face
+//! layer's half voxel at the contact's own section alone. The series model over the whole
+//! length charged it as a duct walled round the face section where there is no wall: across
+//! square cylinder arrays at porosity 0.89 / 0.80 (the box through the pores between the
+//! cylinder columns) those contacts took 17–28 % of the network's pressure drop each where
+//! the direct solve of the same voxels puts 3.5–3.8 % (×0.06–0.17 of its conductances), and
+//! k was −43 / −33 % of the direct solve; charged so, +14 / +6 % (with the pore at the
+//! face's pressure, the lubrication limit, +21 / +9 %), and SC sphere arrays at c = 0.027
+//! with the box through the pore bodies −37 % → −1 % of Zick & Homsy
+//! (bench/archive/2026-12-25-network-wall-free-contacts.md). None of the rock crops'
+//! contacts measured is wall-free (Ketton 48³, Leopard 50³, Finney 40³). Electrically the
+//! contact keeps its series: the current crosses the region's section, walls or none.
 
 use crate::extract::approach::Cut;
 use crate::extract::{in_plane, FaceContact, Network, SeriesConductances};
@@ -158,7 +177,8 @@ pub enum ConductanceModel {
     /// and the penalty the flow turning around the grains
     /// (bench/archive/2026-12-18-wide-open-conduits.md). The narrowing conduits' pore bodies
     /// are charged by their pores' own layers, not the window magnified (module docs, "Pore
-    /// bodies"). Needs [`add_layer_resistances`](crate::extract::add_layer_resistances);
+    /// bodies"), and a wall-free face contact by its face layer's half voxel alone (module
+    /// docs). Needs [`add_layer_resistances`](crate::extract::add_layer_resistances);
     /// without it this is `VoxelStokes`.
     #[default]
     VoxelStokesLayers,
@@ -641,10 +661,15 @@ pub fn series_conductances(net: &Network) -> SeriesConductances {
 /// interface (a throat's segment is the voxel pair across its interface, ½ + ½); the other
 /// half lies outside the image at the face's uniform pressure. Without it a pore leaving the
 /// image through a few voxels would be charged the pore's mean section all the way out.
+/// Under [`ConductanceModel::VoxelStokesLayers`] a wall-free contact's hydraulic conductance
+/// is that half voxel's alone (module docs, "Wall-free face contacts").
 pub fn contact_conductance(net: &Network, c: &FaceContact, model: &ConductanceModel, kind: Transport) -> f64 {
     let sec = (c.area, c.perimeter, c.stokes, c.xi);
-    // A pore whose centroid lies in the face layer still has the half voxel to cross.
-    let l = (c.length - 0.5).max(0.0);
+    // A pore whose centroid lies in the face layer still has the half voxel to cross; so does
+    // a wall-free side's, whose pressure reaches the face layer (module docs, "Wall-free
+    // face contacts").
+    let reaches_face = c.wall_free && kind == Transport::Hydraulic && model == &ConductanceModel::VoxelStokesLayers;
+    let l = if reaches_face { 0.0 } else { (c.length - 0.5).max(0.0) };
     let [body, neck] = pore_side(net, c.pore as usize, c.face.axis, l, sec, SideEnd::Face, kind);
     let r = resistance(model, kind, &[body, neck, (0.5, c.area, c.perimeter, c.stokes, c.xi)]);
     let side = resistance(model, kind, &[body, neck]);
@@ -677,11 +702,12 @@ pub fn floor_capped(net: &Network, model: &ConductanceModel) -> [usize; 2] {
 }
 
 /// Open conduits `[throats, contacts]`: those that [`ConductanceModel::VoxelStokesLayers`]
-/// charges by their layers alone. Zero until
+/// charges by their layers alone, and the wall-free face contacts (whose layers resist
+/// nothing: their face layer's half voxel alone, module docs). Zero until
 /// [`add_layer_resistances`](crate::extract::add_layer_resistances).
 pub fn open_conduits(net: &Network) -> [usize; 2] {
     let throats = net.throats.open_lubrication.iter().filter(|&&r| r > 0.0).count();
-    [throats, net.contacts.iter().filter(|c| c.open_lubrication > 0.0).count()]
+    [throats, net.contacts.iter().filter(|c| c.open_lubrication > 0.0 || c.wall_free).count()]
 }
 
 /// What the layers say about one conduit (voxel⁻³ for μ = 1; see

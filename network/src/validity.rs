@@ -2,18 +2,20 @@
 //! image where it does.
 //!
 //! In very open pore space a pore network's conduits are short passages between wide pores,
-//! and its error grows. With the default model (bench/archive/2026-12-25-network-open-geometries.md)
-//! SC sphere arrays stay within 8 % of Zick & Homsy down to porosity 0.97 where the image faces cut
-//! the spheres, but fall to −37 % at porosity 0.97 where they cut the pores (+1 % at 0.93), and
-//! flow across square cylinder arrays is −33 / −43 % of the direct solve at porosity 0.80 / 0.89
-//! (along them within 5 %). Below porosity 0.75 the errors have either sign and no porosity rule
-//! separates them (across cylinder arrays +16 % at porosity 0.70, +2 … +8 % at 0.61 … 0.40), so
-//! no caveat is raised there; `poresph compare` measures the error on the image itself.
+//! the regime its conduit model is least measured in. With the default model
+//! (bench/archive/2026-12-25-network-wall-free-contacts.md) SC sphere arrays are within 8 % of
+//! Zick & Homsy down to porosity 0.97 wherever the image faces cut them (−8 … +1 % at 0.93 …
+//! 0.97), and flow across square cylinder arrays is +6 / +14 % of the direct solve at porosity
+//! 0.80 / 0.89 (along them within 5 %). Below porosity 0.75 the errors have either sign and no
+//! porosity rule separates them (across cylinder arrays +16 % at porosity 0.70, +2 … +8 % at
+//! 0.61 … 0.40), so no caveat is raised there; `poresph compare` measures the error on the image
+//! itself.
 
-/// Porosity above which the network's error on the open geometries measured reaches −33 …
-/// −43 % (module docs): the nearest points above are cylinder arrays at 0.80 (−33 % across)
-/// and SC sphere arrays at 0.78 (c = 0.216 at 48 voxels per cell: −4.5 / −0.4 %); at 0.70 the
-/// cylinder errors are +16 % across and −3 % along.
+/// Porosity above which the network's conduits are short passages between wide pores and the
+/// caveat is raised (module docs): the open geometries measured above it are cylinder arrays at
+/// 0.80 / 0.89 (+6 / +14 % across) and SC sphere arrays at 0.78 … 0.97 (c = 0.216 at 48
+/// voxels per cell: −4.5 / −0.4 %; −8 … +1 % at 0.93 … 0.97); at 0.70 the cylinder errors are
+/// +16 % across and −3 % along.
 pub const OPEN_ABOVE_POROSITY: f64 = 0.75;
 
 /// Equal-area throat radius (voxels) below which a throat is under about three voxels across:
@@ -65,8 +67,9 @@ fn open_caveat(porosity: f64) -> Option<String> {
     if porosity > OPEN_ABOVE_POROSITY {
         Some(format!(
             "porosity {porosity:.3} is above {OPEN_ABOVE_POROSITY}: in pore space this open the network's conduits are short passages \
-             between wide pores and its error grows (flow across cylinder arrays −33 … −43 % at porosity 0.80 … 0.89; sphere arrays \
-             +1 … −37 % at 0.93 … 0.97, depending on where the image box cuts them): check k with `poresph compare`"
+             between wide pores, and its error on the open geometries measured reaches +14 % (flow across cylinder arrays +6 … +14 % \
+             at porosity 0.80 … 0.89; sphere arrays −8 … +1 % at 0.93 … 0.97, depending on where the image box cuts them): check k \
+             with `poresph compare`"
         ))
     } else {
         None

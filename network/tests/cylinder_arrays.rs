@@ -101,6 +101,25 @@ fn flow_across_stays_below_the_lubrication_bound_of_its_voxels() {
 }
 
 #[test]
+fn flow_across_open_arrays_within_25_percent_of_sangani_acrivos() {
+    // Porosity 0.89 / 0.80: the image faces cut the pores between the cylinder columns, where
+    // no layer from a pore's centroid to the face has a wall. The direct solve of these voxels
+    // is within 0.6 / 0.3 % of Sangani & Acrivos at the voxelised fraction
+    // (bench/archive/2026-12-25-network-open-geometries.md), so the table is their converged
+    // flow. 25 %, the floor for any crop-axis. Measured +13.3 / +5.4 %; charged as a
+    // duct walled round the face section, those face contacts took k to −43.8 / −33.0 %
+    // (bench/archive/2026-12-25-network-wall-free-contacts.md).
+    for c in [0.1, 0.2] {
+        let mask = cylinders(c);
+        let cv = 1.0 - mask.fraction_true();
+        let exact = (L * L) as f64 * analytic::square_cylinders_transverse_k_over_l2(cv).expect("in the table");
+        let k = k_voxel(&mask, Axis::X, ConductanceModel::default()).m2;
+        eprintln!("cylinders across, c = {c} (voxelised {cv:.4}): k = {k:.4} voxel², Sangani–Acrivos {exact:.4}, error {:+.1} %", 100.0 * (k / exact - 1.0));
+        assert!((k / exact - 1.0).abs() < 0.25, "c = {c}: {k} vs {exact}");
+    }
+}
+
+#[test]
 fn lubrication_bound_lies_above_the_table_where_the_gaps_are_resolved() {
     // The bound's own check: at c = 0.2 … 0.4 (gaps ≥ 9 voxels, where the direct solve of these
     // voxels is within 5 % of Sangani & Acrivos) it must exceed the table's k; measured

@@ -41,7 +41,10 @@
 //! bound; the face-plane halves are an estimate, not a bound.
 //!
 //! A layer with a wall-free piece (open pore space cut across) resists nothing; R = 0 when
-//! every layer is such, and then there is no cap. To keep the cost within the extraction's,
+//! every layer is such, and then there is no cap. An open face contact whose layers all
+//! resist nothing is wall-free ([`ConduitLayers::open`] `Some(0)`): the box cut the pore in
+//! its open middle, and [`conductance`](crate::conductance) ("Wall-free face contacts")
+//! charges it its face layer's half voxel alone. To keep the cost within the extraction's,
 //! layers wider than 4 × the conduit's end section and sides that barely narrow
 //! (size ratio ≥ 0.75) are left out; leaving layers out only lowers R.
 //!
@@ -207,9 +210,9 @@ pub(super) struct ConduitLayers {
     pub floor: Vec<f64>,
     /// For an open conduit (no side narrows, see [`NARROW`]): the lubrication Σ Δx / S of
     /// every layer of its sides from the pore centroid to the end, each layer wider than the
-    /// pore's mean section A_p charged as shrunk to it (S (A_p/A)², its shape kept); 0 for the
-    /// others.
-    pub open: Vec<f64>,
+    /// pore's mean section A_p charged as shrunk to it (S (A_p/A)², its shape kept): 0 where
+    /// every layer resists nothing (each has a wall-free piece); `None` for the others.
+    pub open: Vec<Option<f64>>,
     /// Per throat that narrows, `[pore1 side, pore2 side]`: the mean 1/S (voxel⁻⁴) over the
     /// pore body's layers ([`body_planes`]; `LayerStack::body`, the layers wider than `WIDE`
     /// × the window counted at 0); 0 for open throats and bodies of no length.
@@ -376,9 +379,9 @@ pub(super) fn conduit_resistances(
         .iter()
         .zip(&solved)
         .map(|((sides, _, open), &u)| match (*open, u) {
-            (true, _) => (0.0, sides.iter().flatten().map(open_side).sum()),
-            (false, true) => (sides.iter().flatten().map(|sd| side_layers(sd, &stacks, |s| &s.exact)).sum(), 0.0),
-            (false, false) => (0.0, 0.0),
+            (true, _) => (0.0, Some(sides.iter().flatten().map(open_side).sum())),
+            (false, true) => (sides.iter().flatten().map(|sd| side_layers(sd, &stacks, |s| &s.exact)).sum(), None),
+            (false, false) => (0.0, None),
         })
         .unzip();
     (ConduitLayers { floor, open, body }, penalty)

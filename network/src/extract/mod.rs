@@ -211,6 +211,12 @@ pub struct FaceContact {
     /// As [`Throats::open_lubrication`] for this boundary conduit; 0 until
     /// [`add_layer_resistances`].
     pub open_lubrication: f64,
+    /// The pore side is open (it does not narrow towards the face) and every one of its
+    /// layers from the centroid to the face resists nothing (each has a wall-free piece), so
+    /// its open lubrication is 0: the box cut the pore in its open middle
+    /// ([`contact_conductance`](crate::conductance::contact_conductance)); false until
+    /// [`add_layer_resistances`].
+    pub wall_free: bool,
     /// As [`Throats::neck_penalty`] for the face section; 1 until [`add_layer_resistances`].
     pub neck_penalty: f64,
     /// As [`Throats::approach`] for the pore side, from the pore's voxels in the face layer
@@ -324,14 +330,15 @@ pub fn add_layer_resistances(
     let (contact_floor, contact_open, contact_penalty) =
         (floor.split_off(nt), open.split_off(nt), penalty.split_off(nt));
     net.throats.layer_resistance = floor;
-    net.throats.open_lubrication = open;
+    net.throats.open_lubrication = open.iter().map(|o| o.unwrap_or(0.0)).collect();
     net.throats.neck_penalty = penalty;
     net.throats.body_inverse_section = layers.body;
     for (c, ((r, o), f)) in
         net.contacts.iter_mut().zip(contact_floor.into_iter().zip(contact_open).zip(contact_penalty))
     {
         c.layer_resistance = r;
-        c.open_lubrication = o;
+        c.open_lubrication = o.unwrap_or(0.0);
+        c.wall_free = o == Some(0.0);
         c.neck_penalty = f;
     }
 }

@@ -154,6 +154,7 @@ pub(super) fn face_contacts(
                 length: (plane - c).abs(),
                 layer_resistance: 0.0,
                 open_lubrication: 0.0,
+                wall_free: false,
                 neck_penalty: 1.0,
                 approach: Vec::new(),
                 window: super::approach::Cut { area: 0.0, perimeter: 0.0 },
