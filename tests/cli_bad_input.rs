@@ -136,7 +136,7 @@ fn missing_sidecar() {
 #[test]
 fn missing_file() {
     fails(&["info", "/nonexistent/dir/none.tif"], &["none.tif", "no such file"]);
-    // The OS reason is said once (it used to be repeated by the error chain).
+    // The OS reason is said once, not once per level of the error chain.
     let out = Command::cargo_bin("poresph").unwrap().args(["info", "/nonexistent/none.raw"]).output().unwrap();
     assert_eq!(String::from_utf8_lossy(&out.stderr).matches("no such file").count(), 1);
 }

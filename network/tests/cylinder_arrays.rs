@@ -61,9 +61,9 @@ fn lubrication_bound_across(mask: &Grid<bool>) -> f64 {
 fn flow_along_dense_arrays_within_10_percent_of_sparrow_loeffler() {
     // 10 %, the tolerance for a network on a periodic array. The pores are prisms
     // spanning the image and their exact sections carry the flow, less the open-edge cap of
-    // section.rs. Measured −5.9 / −5.8 / −3.3 % at c = 0.4 / 0.5 / 0.6 (voxelised 0.391 / 0.512
-    // / 0.602); in sparser arrays (porosity 0.70 … 0.89) the cap takes it to −13 … −58 %
-    // (bench/archive/2026-12-18-wide-open-conduits.md), the open-pore-space limit validity.rs warns about.
+    // section.rs. Measured −5.9 / −5.6 / −3.1 % at c = 0.4 / 0.5 / 0.6 (voxelised 0.391 / 0.512
+    // / 0.602), and −3.0 … −3.2 % in the sparser arrays (porosity 0.70 … 0.89) that this test
+    // leaves out (bench/archive/2026-12-25-network-open-geometries.md).
     for c in [0.4, 0.5, 0.6] {
         let mask = cylinders(c);
         let cv = 1.0 - mask.fraction_true();
