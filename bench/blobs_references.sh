@@ -21,22 +21,10 @@ ref=${REF:-$here/../shared/reference/ref_pnm.py}
 for n in 128 256; do
   [ -f "$out/blobs$n.raw" ] || "$bin" -q generate blobs --dims $n,$n,$n --porosity 0.3 --seed 1 -o "$out/blobs$n.raw"
 done
-python3 - "$out" <<'PY'
-import json, sys
-out = sys.argv[1]
-def crop(src, n_src, z0, n, dst, note):
-    data = open(f"{out}/{src}.raw", "rb").read()
-    vol = bytearray()
-    for z in range(z0, z0 + n):
-        for y in range(z0, z0 + n):
-            i = (z * n_src + y) * n_src + z0
-            vol += data[i:i + n]
-    open(f"{out}/{dst}.raw", "wb").write(vol)
-    json.dump({"dims": [n, n, n], "dtype": "uint8", "voxel_size_m": 1e-6, "pore_value": 1, "crop": note},
-              open(f"{out}/{dst}.json", "w"))
-crop("blobs128", 128, 40, 48, "b128c48", "[40:88]^3 of generate blobs --dims 128,128,128 --porosity 0.3 --seed 1")
-crop("blobs256", 256, 96, 64, "b256c64", "[96:160]^3 of generate blobs --dims 256,256,256 --porosity 0.3 --seed 1")
-PY
+python3 "$here/bench/crop_cube.py" "$out/blobs128.raw" 128 40 48 "$out/b128c48" 1e-6 \
+  "[40:88]^3 of generate blobs --dims 128,128,128 --porosity 0.3 --seed 1"
+python3 "$here/bench/crop_cube.py" "$out/blobs256.raw" 256 96 64 "$out/b256c64" 1e-6 \
+  "[96:160]^3 of generate blobs --dims 256,256,256 --porosity 0.3 --seed 1"
 for s in b128c48 b256c64; do
   "$bin" -q network "$out/$s.raw" --axis all --json "$out/network_$s.json" > /dev/null
   if [ -x "$py" ] && [ -f "$ref" ]; then

@@ -20,22 +20,10 @@ bin="$here/target/release/poresph"
 py=${PYTHON:-$HOME/venv-pnm/bin/python}
 ref=${REF:-$here/../shared/reference/ref_pnm.py}
 gzip -dc "$here/datasets/ketton_mosser/ketton_256.raw.gz" > "$out/ketton_256.raw"
-python3 - "$here" "$out" <<'PY'
-import json, sys
-here, out = sys.argv[1], sys.argv[2]
-def crop(src, n_src, z0, n, dst, h, note):
-    data = open(src, "rb").read()
-    vol = bytearray()
-    for z in range(z0, z0 + n):
-        for y in range(z0, z0 + n):
-            i = (z * n_src + y) * n_src + z0
-            vol += data[i:i + n]
-    open(f"{out}/{dst}.raw", "wb").write(vol)
-    json.dump({"dims": [n, n, n], "dtype": "uint8", "voxel_size_m": h, "pore_value": 1, "crop": note},
-              open(f"{out}/{dst}.json", "w"))
-crop(f"{out}/ketton_256.raw", 256, 104, 48, "ketton48", 1e-5, "[104:152]^3 of ketton_256, voxel assumed 1e-5 m")
-crop(f"{here}/datasets/leopard_drp317/leopard_100.raw", 100, 0, 50, "leopard50", 2.25e-6, "[0:50]^3 of leopard_100")
-PY
+python3 "$here/bench/crop_cube.py" "$out/ketton_256.raw" 256 104 48 "$out/ketton48" 1e-5 \
+  "[104:152]^3 of ketton_256, voxel assumed 1e-5 m"
+python3 "$here/bench/crop_cube.py" "$here/datasets/leopard_drp317/leopard_100.raw" 100 0 50 "$out/leopard50" 2.25e-6 \
+  "[0:50]^3 of leopard_100"
 cp "$here/datasets/finney_pack/finney_40.raw" "$out/finney40.raw"
 cp "$here/datasets/finney_pack/finney_40.json" "$out/finney40.json"
 for s in ketton48 leopard50 finney40; do
