@@ -232,6 +232,7 @@ fn all_three_models_on_a_generated_duct_are_scored_against_its_analytic_k() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let md = dir.path().join("all.md");
+    let prefix = dir.path().join("all");
     let out = compare(&[
         raw.to_str().unwrap(),
         "--axis",
@@ -244,6 +245,8 @@ fn all_three_models_on_a_generated_duct_are_scored_against_its_analytic_k() {
         "-",
         "--report",
         md.to_str().unwrap(),
+        "--csv",
+        prefix.to_str().unwrap(),
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -266,6 +269,20 @@ fn all_three_models_on_a_generated_duct_are_scored_against_its_analytic_k() {
     assert_eq!(v["boundary"]["lateral"], "symmetry planes (free slip, no flow through the faces)");
     let page = std::fs::read_to_string(&md).unwrap();
     assert!(page.contains("| x | SPH | 2 |") && page.contains("all_x_error_vs_time.png"), "{page}");
+    // SPH's throat check is written as the lattice Boltzmann's is: a CSV per conduit and the
+    // conductance scatter plot, with the same conduits (the network's) in both tables.
+    let conduits = |m: &str| -> Vec<String> {
+        let table = std::fs::read_to_string(dir.path().join(format!("all_x_{m}_throats.csv"))).unwrap();
+        table.lines().skip(1).map(|l| l.split(',').next().unwrap().to_string()).collect()
+    };
+    let sph_rows = conduits("sph");
+    assert!(!sph_rows.is_empty());
+    assert_eq!(sph_rows, conduits("lbm"));
+    for png in ["all_x_sph_throat_conductance.png", "all_x_lbm_throat_conductance.png"] {
+        let bytes = std::fs::read(dir.path().join(png)).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG", "{png}");
+        assert!(page.contains(png), "{page}");
+    }
 }
 
 /// The sidecar's `default_crop` is the crop `compare` takes without `--crop` (named in the
