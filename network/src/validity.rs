@@ -32,7 +32,7 @@ pub const THIN_THROAT_RADIUS: f64 = 1.5;
 /// its limit). The share says how far the one-node solve is from a reference, not how far the
 /// network is: against the converged limits the network's k is ×0.95 … ×1.12 on those rock
 /// crops and a Finney 40³ crop (bench/archive/2026-12-25-network-body-layers.md), and against
-/// the extrapolated direct solve ×0.61 … ×1.02 on four crop-axes of generated blob crops that
+/// the extrapolated direct solve ×0.61 … ×1.11 on five crop-axes of generated blob crops that
 /// the caveat also reaches, 20–31 % of their throats thin
 /// (bench/archive/2026-12-25-network-blob-throats.md).
 pub const THIN_SHARE: f64 = 0.2;
@@ -59,8 +59,8 @@ fn thin_throat_caveat(throat_areas: &[f64]) -> Option<String> {
              lattice node per voxel overestimates their flux (by 50 % for a channel one voxel wide) and is not a \
              reference for this image; use `poresph lbm --refine 1,2,3` (or `compare --refine 1,2,3`) and read k \
              against the extrapolated value. Against such a reference the network's k was 0.95–1.12 times the \
-             direct solve's on rock crops (Ketton, Leopard, Finney) but 0.61–1.02 times on generated blob crops \
-             (porosity 0.3), whose wide narrowing throats it makes 0.5–0.7 times as conductive as the direct \
+             direct solve's on rock crops (Ketton, Leopard, Finney) but 0.61–1.11 times on generated blob crops \
+             (porosity 0.3), whose wide narrowing throats it makes 0.46–0.71 times as conductive as the direct \
              solve does",
             100.0 * share,
             2.0 * THIN_THROAT_RADIUS
