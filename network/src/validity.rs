@@ -32,7 +32,7 @@ pub const THIN_THROAT_RADIUS: f64 = 1.5;
 /// its limit). The share says how far the one-node solve is from a reference, not how far the
 /// network is: against the converged limits the network's k is ×0.95 … ×1.12 on those rock
 /// crops and a Finney 40³ crop (bench/archive/2026-12-25-network-body-layers.md), and against
-/// the extrapolated direct solve ×0.61 … ×1.11 on five crop-axes of generated blob crops that
+/// the extrapolated direct solve ×0.61 … ×1.11 on six crop-axes of generated blob crops that
 /// the caveat also reaches, 20–31 % of their throats thin
 /// (bench/archive/2026-12-25-network-blob-throats.md).
 pub const THIN_SHARE: f64 = 0.2;
