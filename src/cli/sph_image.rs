@@ -379,8 +379,11 @@ fn print_flow(r: &Report, o: &ImageRun) {
         let span = o.flow_span.map_or(String::new(), |s| {
             format!(" (flows over the last {} steps, mean travel {:.2} particle spacings)", s.steps, s.travel_spacings)
         });
+        let storage = m.max_storage.zip(m.mean_storage).map_or(String::new(), |(max, mean)| {
+            format!("; the fluid's compression (∂ρ/∂t) max {:.2} %, mean {:.2} %", max * 100.0, mean * 100.0)
+        });
         println!(
-            "  mass balance: {} pores, max |ΣQ| {:.2} % of throughput, mean {:.2} %, {} at or above 1 %{span}",
+            "  mass balance: {} pores, max |ΣQ| {:.2} % of throughput, mean {:.2} %, {} at or above 1 %{storage}{span}",
             m.pores,
             m.max_imbalance * 100.0,
             m.mean_imbalance * 100.0,

@@ -69,7 +69,7 @@ pub fn lbm_run(
         if let (Some(v), Some(p)) = (finest.result.field.take(), finest.result.pressure.take()) {
             let (v, p) = one_copy(pore, &image, n, axis, &v, &p);
             let fluxes = pair_fluxes(&net.regions.grid, net.network.pores.len(), &v, axis);
-            throats = Some(check(net, axis, fluxes, &p));
+            throats = Some(check(net, axis, fluxes, None, &p));
         }
     }
     Ok((ModelResult::from_levels(SizeUnit::FluidNodes, levels), throats, history))

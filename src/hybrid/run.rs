@@ -531,7 +531,9 @@ fn run_stage(
     let mut sampler =
         VoxelSampler::new(pore.dims(), axis, h, scene.spacing(), params.density, driving.gradient_pa_per_m);
     let indicators = RegionIndicators::new(&network.regions.grid, network.network.pores.len(), axis);
-    let mut fluxes = ParticleFluxes::new(&indicators, axis, pore.dims().extent(axis), h, scene.spacing());
+    let regions = &network.regions.grid;
+    let spacing = (h, scene.spacing(), params.density);
+    let mut fluxes = ParticleFluxes::new(regions, network.network.pores.len(), &indicators, axis, spacing);
     let mut stress = StressSamples::default();
     let every = ((window / dt) / 16.0).max(1.0) as u64;
     let (mut window_start, mut pending_clear) = (None::<f64>, false);
@@ -542,7 +544,7 @@ fn run_stage(
         let boundary = st.time - start >= window;
         // The flows are integrated over every step; the check takes the run's second half (the
         // balance of a pore is then its content's change over it, [`super::particle_flux`]).
-        fluxes.add(sim.fluid_positions(), sim.fluid_velocities(), st.dt);
+        fluxes.add(sim.fluid_positions(), sim.fluid_velocities(), sim.fluid_densities(), st.dt);
         if st.step % every == 0 || boundary {
             if pending_clear {
                 sampler.clear();
@@ -569,9 +571,10 @@ fn run_stage(
     };
     progress(Progress::Stage("checking against the network, throat by throat"));
     let voxel_field = sampler.field(params.viscosity);
-    let flows = fluxes.fluxes(params.viscosity, driving.gradient_pa_per_m);
-    let flow_span = flows.as_ref().map(|(_, span)| *span);
-    let throats = voxel_field.as_ref().zip(flows).map(|((_, p), (q, _))| check(&network, axis, q, p));
+    let flows =
+        fluxes.fluxes(params.viscosity, driving.gradient_pa_per_m, sim.fluid_positions(), sim.fluid_densities());
+    let flow_span = flows.as_ref().map(|f| f.span);
+    let throats = voxel_field.as_ref().zip(flows).map(|((_, p), f)| check(&network, axis, f.fluxes, f.storage, p));
     let total = (particles.fluid + particles.wall) as u64;
     let rate = total as f64 * summary.steps as f64 / wall_s.max(1e-12);
     let advice = advise(&network.flowing_conduits(), params.per_voxel, total, Some((summary.steps, rate)));

@@ -39,7 +39,8 @@ pub struct ThroatCheck {
     pub conduits: Vec<ConduitCheck>,
 }
 
-/// |Σ Q| over each pore's conduits, relative to the pore's throughput ½ Σ |Q|.
+/// |Σ Q| over each pore's conduits, relative to the pore's throughput ½ Σ |Q|, and the part
+/// of it the fluid's compression accounts for.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct MassBalance {
     /// Pores with at least one compared conduit.
@@ -50,13 +51,26 @@ pub struct MassBalance {
     pub mean_imbalance: f64,
     /// Pores whose imbalance is at or above 1 %.
     pub pores_above_1_percent: usize,
+    /// Largest |storage| / throughput over the same pores: the rate of the pore's compression
+    /// excess ([`super::particle_flux::SpanFlows::storage`]), the ∂ρ/∂t term a weakly
+    /// compressible flow's balance has. None when it was not measured.
+    pub max_storage: Option<f64>,
+    /// Throughput-weighted mean of |storage| / throughput.
+    pub mean_storage: Option<f64>,
 }
 
 /// Checks a resolved flow against the network's along `axis`: its flows between regions
 /// (`fluxes`, voxel³: the particles' [`super::particle_flux`], or a voxel field's
-/// [`poresph_network::weak_flux::pair_fluxes`]) and its pressure field (voxel per voxel of the
-/// image, [`super::voxel_field`] for particles).
-pub fn check(network: &NetworkFlow, axis: Axis, fluxes: PairFluxes, pressure: &[f32]) -> ThroatCheck {
+/// [`poresph_network::weak_flux::pair_fluxes`]), the pores' storage in the same units (per
+/// network pore; None: not measured) and its pressure field (voxel per voxel of the image,
+/// [`super::voxel_field`] for particles).
+pub fn check(
+    network: &NetworkFlow,
+    axis: Axis,
+    fluxes: PairFluxes,
+    storage: Option<Vec<f64>>,
+    pressure: &[f32],
+) -> ThroatCheck {
     let net = &network.network;
     let result = &network.result;
     let n = net.dims.extent(axis) as f64;
@@ -75,14 +89,14 @@ pub fn check(network: &NetworkFlow, axis: Axis, fluxes: PairFluxes, pressure: &[
         conductance_classes: summarise(&inner),
         face_class: summarise(&faces).pop(),
         flow_classes,
-        mass_balance: mass_balance(net.pores.len(), &all),
+        mass_balance: mass_balance(net.pores.len(), &all, storage.as_deref()),
         conduits: all,
     }
 }
 
 /// Per pore: out-flows positive through its throats and its outlet contacts, in-flows through
-/// its inlet contacts.
-fn mass_balance(pores: usize, conduits: &[ConduitCheck]) -> MassBalance {
+/// its inlet contacts; `storage` per pore beside it.
+fn mass_balance(pores: usize, conduits: &[ConduitCheck], storage: Option<&[f64]>) -> MassBalance {
     let mut net = vec![0.0f64; pores];
     let mut through = vec![0.0f64; pores];
     for c in conduits {
@@ -101,9 +115,16 @@ fn mass_balance(pores: usize, conduits: &[ConduitCheck]) -> MassBalance {
             }
         }
     }
-    let mut b = MassBalance { pores: 0, max_imbalance: 0.0, mean_imbalance: 0.0, pores_above_1_percent: 0 };
-    let (mut sum_w, mut sum) = (0.0, 0.0);
-    for (q, t) in net.iter().zip(&through) {
+    let mut b = MassBalance {
+        pores: 0,
+        max_imbalance: 0.0,
+        mean_imbalance: 0.0,
+        pores_above_1_percent: 0,
+        max_storage: storage.map(|_| 0.0),
+        mean_storage: None,
+    };
+    let (mut sum_w, mut sum, mut sum_s) = (0.0, 0.0, 0.0);
+    for (p, (q, t)) in net.iter().zip(&through).enumerate() {
         if *t <= 0.0 {
             continue;
         }
@@ -114,7 +135,13 @@ fn mass_balance(pores: usize, conduits: &[ConduitCheck]) -> MassBalance {
         b.pores_above_1_percent += (r >= 0.01) as usize;
         sum += throughput * r;
         sum_w += throughput;
+        if let (Some(s), Some(max)) = (storage, b.max_storage.as_mut()) {
+            *max = max.max(s[p].abs() / throughput);
+            sum_s += s[p].abs();
+        }
     }
-    b.mean_imbalance = if sum_w > 0.0 { sum / sum_w } else { 0.0 };
+    let mean = |s: f64| if sum_w > 0.0 { s / sum_w } else { 0.0 };
+    b.mean_imbalance = mean(sum);
+    b.mean_storage = storage.map(|_| mean(sum_s));
     b
 }
