@@ -532,8 +532,8 @@ fn run_stage(
         VoxelSampler::new(pore.dims(), axis, h, scene.spacing(), params.density, driving.gradient_pa_per_m);
     let indicators = RegionIndicators::new(&network.regions.grid, network.network.pores.len(), axis);
     let regions = &network.regions.grid;
-    let spacing = (h, scene.spacing(), params.density);
-    let mut fluxes = ParticleFluxes::new(regions, network.network.pores.len(), &indicators, axis, spacing);
+    let scales = (h, scene.spacing(), params.density);
+    let mut fluxes = ParticleFluxes::new(regions, network.network.pores.len(), &indicators, axis, scales);
     let mut stress = StressSamples::default();
     let every = ((window / dt) / 16.0).max(1.0) as u64;
     let (mut window_start, mut pending_clear) = (None::<f64>, false);
