@@ -86,6 +86,17 @@ fn nearest_in_row(row: &mut [f32]) {
     }
 }
 
+/// The lesser of two squared distances (never NaN: integers or +∞): one vector minimum per
+/// lane, where `f32::min`'s NaN handling costs a compare and a blend more.
+#[inline]
+fn nearer(a: f32, b: f32) -> f32 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
 /// Work arrays of the 1-D transforms, reused across lines: per parabola of the envelope
 /// (left to right) its site p, f(p) + p², and the left end of its interval as a fraction
 /// (numerator, denominator > 0; the first one's is −∞ and never read); the input of a block
@@ -128,14 +139,14 @@ impl Scratch {
                 let (out, ahead) =
                     (&mut block[q * width..(q + 1) * width], &before[(q + k) * width..(q + k + 1) * width]);
                 for (o, &v) in out.iter_mut().zip(ahead) {
-                    *o = o.min(v + k2);
+                    *o = nearer(*o, v + k2);
                 }
             }
             for q in k..n {
                 let (out, behind) =
                     (&mut block[q * width..(q + 1) * width], &before[(q - k) * width..(q - k + 1) * width]);
                 for (o, &v) in out.iter_mut().zip(behind) {
-                    *o = o.min(v + k2);
+                    *o = nearer(*o, v + k2);
                 }
             }
         }

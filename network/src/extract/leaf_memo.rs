@@ -31,12 +31,15 @@ pub(super) struct LeafUpdate {
     pub sum: f64,
 }
 
-/// The remembered updates, by leaf problem, and the key of the leaf at hand.
+/// The remembered updates, their index by leaf problem, and the key of the leaf at hand.
 #[derive(Default)]
 pub(super) struct LeafMemo {
     /// Keyed by a fast fixed-seed hash: the keys are our own bytes, so hash flooding is no
     /// concern, and SipHash over them cost more than the lookups it serves.
-    updates: HashMap<Box<[u8]>, LeafUpdate, foldhash::fast::FixedState>,
+    index: HashMap<Box<[u8]>, u32, foldhash::fast::FixedState>,
+    /// In the order remembered; an index, once given out, names its update for good (nothing
+    /// is removed), so an elimination may hold it instead of a copy of the values.
+    updates: Vec<LeafUpdate>,
     bytes: usize,
     key: Vec<u8>,
 }
@@ -79,7 +82,12 @@ impl LeafMemo {
     /// Makes the key of a leaf: its rectangle's `rows` × `cols`, the diagonal of each of its
     /// cells row by row (`diag`), and its boundary cells' positions relative to the
     /// rectangle's first cell, in front order. False (no key) when a diagonal is not an
-    /// integer in 0…255, as the sections' always are (1 per neighbour, 2 per wall edge).
+    /// integer in 0…255, as the sections' always are (1 per neighbour, 2 per wall edge), or a
+    /// side of the rectangle is 2¹⁴ cells or longer.
+    ///
+    /// A boundary cell lies just outside one side of the rectangle, beside a cell inside (never
+    /// at a corner): it is keyed as two bytes, its side (2 bits) and its offset along that side
+    /// (14 bits), which given `rows` and `cols` name one position each.
     pub(super) fn set_key(
         &mut self,
         rows: usize,
@@ -87,32 +95,48 @@ impl LeafMemo {
         diag: impl Iterator<Item = f64>,
         boundary: impl Iterator<Item = (isize, isize)>,
     ) -> bool {
+        if rows >= 1 << 14 || cols >= 1 << 14 {
+            return false;
+        }
         let key = &mut self.key;
         key.clear();
         key.extend_from_slice(&(rows as u32).to_le_bytes());
         key.extend_from_slice(&(cols as u32).to_le_bytes());
         for d in diag {
-            if !(d.fract() == 0.0 && (0.0..=255.0).contains(&d)) {
+            // `as u8` saturates (NaN to 0): the round trip is exact only for 0, 1, …, 255.
+            let byte = d as u8;
+            if f64::from(byte) != d {
                 return false;
             }
-            key.push(d as u8);
+            key.push(byte);
         }
         for (du, dv) in boundary {
-            key.extend_from_slice(&(du as i32).to_le_bytes());
-            key.extend_from_slice(&(dv as i32).to_le_bytes());
+            let (side, offset) = match (du, dv) {
+                (..0, _) => (0, dv),
+                (_, ..0) => (1, du),
+                _ if du >= rows as isize => (2, dv),
+                _ => (3, du),
+            };
+            debug_assert!((0..1 << 14).contains(&offset), "a boundary cell is beside a side: ({du}, {dv})");
+            key.extend_from_slice(&((offset as u16) << 2 | side).to_le_bytes());
         }
         true
     }
 
-    /// The update remembered for the key last set.
-    pub(super) fn get(&self) -> Option<&LeafUpdate> {
-        self.updates.get(self.key.as_slice())
+    /// The index of the update remembered for the key last set ([`LeafMemo::update`]).
+    pub(super) fn get(&self) -> Option<u32> {
+        self.index.get(self.key.as_slice()).copied()
+    }
+
+    /// The update of index `i` from [`LeafMemo::get`].
+    pub(super) fn update(&self, i: u32) -> &LeafUpdate {
+        &self.updates[i as usize]
     }
 
     /// The remembered updates, to tamper with in tests.
     #[cfg(test)]
     pub(super) fn updates_mut(&mut self) -> impl Iterator<Item = &mut LeafUpdate> {
-        self.updates.values_mut()
+        self.updates.iter_mut()
     }
 
     /// Remembers `update` for the key last set, while there is room.
@@ -120,7 +144,34 @@ impl LeafMemo {
         let bytes = self.key.len() + 8 * (update.schur.len() + update.rhs.len() + 1);
         if self.bytes + bytes <= BUDGET_BYTES {
             self.bytes += bytes;
-            self.updates.insert(self.key.as_slice().into(), update);
+            self.index.insert(self.key.as_slice().into(), self.updates.len() as u32);
+            self.updates.push(update);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn boundary_cells_on_different_sides_or_offsets_get_different_keys() {
+        // A 3 × 4 leaf: one boundary cell at offset 1 beside each side, then at offset 2
+        // beside the first; every key distinct, and the same cell gives the same key.
+        let key = |cell: (isize, isize)| {
+            let mut memo = LeafMemo::default();
+            assert!(memo.set_key(3, 4, [4.0; 12].into_iter(), [cell].into_iter()));
+            memo.key
+        };
+        let cells = [(-1, 1), (1, -1), (3, 1), (1, 4), (-1, 2)];
+        let keys: Vec<Vec<u8>> = cells.iter().map(|&c| key(c)).collect();
+        for (i, a) in keys.iter().enumerate() {
+            assert!(keys[i + 1..].iter().all(|b| b != a), "{:?} shares its key", cells[i]);
+        }
+        assert_eq!(key((3, 1)), key((3, 1)));
+        // No key for a diagonal that is no byte, or a side too long for the offsets.
+        let mut memo = LeafMemo::default();
+        assert!(!memo.set_key(1, 1, [2.5].into_iter(), std::iter::empty()));
+        assert!(!memo.set_key(1 << 14, 1, std::iter::empty(), std::iter::empty()));
     }
 }

@@ -67,7 +67,7 @@ impl FineGrid {
         b.pending_rhs.clear();
         let mut f = Frontal { grid: self, memo: &mut space.memo, b, sum: 0.0 };
         f.node(Rect { u0: 0, u1: self.nu, v0: 0, v1: self.nv }, 0);
-        debug_assert!(f.b.pending.iter().all(|&nb| nb == 0), "the root has no boundary");
+        debug_assert!(f.b.pending.iter().all(|&(nb, _)| nb == 0), "the root has no boundary");
         f.sum
     }
 
@@ -100,8 +100,9 @@ struct Frontal<'g> {
 /// Nodes finish in post-order, so the updates a node hands its parent (the Schur complement
 /// on its boundary cells, its lower triangle packed by columns, and the boundary part of the
 /// partially forward-substituted right-hand side) are kept on stacks: a parent pops its
-/// children's, which are on top. Everything else is scratch of the node being eliminated,
-/// reused from node to node.
+/// children's, which are on top. A leaf served by the memo pushes its boundary cells and the
+/// index of its remembered update, not a copy of the values. Everything else is scratch of
+/// the node being eliminated, reused from node to node.
 #[derive(Default)]
 pub(super) struct Buffers {
     /// Position of each grid cell in the current front; [`NONE`] for cells outside it.
@@ -117,9 +118,10 @@ pub(super) struct Buffers {
     rhs: Vec<f64>,
     /// Front positions of a child's boundary cells during its extend-add.
     at: Vec<usize>,
-    /// Boundary sizes of the pending updates, and their cells, Schur complements and
-    /// right-hand sides, stacked in that order.
-    pending: Vec<usize>,
+    /// Boundary sizes of the pending updates, each with the memo index of its values if they
+    /// are remembered ([`LeafMemo::update`]), and their cells, and the Schur complements and
+    /// right-hand sides of those not remembered, stacked in that order.
+    pending: Vec<(usize, Option<u32>)>,
     pending_idx: Vec<u32>,
     pending_schur: Vec<f64>,
     pending_rhs: Vec<f64>,
@@ -197,18 +199,19 @@ impl Frontal<'_> {
             self.memo.set_key(r.u1 - r.u0, r.v1 - r.v0, diag, boundary)
         };
         if let Some(hit) = if keyed { self.memo.get() } else { None } {
-            self.sum += hit.sum;
-            self.b.pending.push(n - own);
+            self.sum += self.memo.update(hit).sum;
+            self.b.pending.push((n - own, Some(hit)));
             self.b.pending_idx.extend_from_slice(&self.b.idx[own..]);
-            self.b.pending_schur.extend_from_slice(&hit.schur);
-            self.b.pending_rhs.extend_from_slice(&hit.rhs);
             return true;
         }
         for (k, &c) in self.b.idx.iter().enumerate() {
             self.b.pos[c as usize] = k as u32;
         }
-        // Only the lower triangle is read: zero just that.
-        self.b.front.resize(n * n, 0.0);
+        // Only the lower triangle is read: zero just that. (The buffer only grows: shrinking
+        // it would make the next larger front's resize write zeros over the whole first.)
+        if self.b.front.len() < n * n {
+            self.b.front.resize(n * n, 0.0);
+        }
         for j in 0..n {
             self.b.front[j * n + j..(j + 1) * n].fill(0.0);
         }
@@ -225,7 +228,7 @@ impl Frontal<'_> {
         }
         // Push the Schur complement on the boundary (front positions own..n).
         let nb = n - own;
-        self.b.pending.push(nb);
+        self.b.pending.push((nb, None));
         self.b.pending_idx.extend_from_slice(&self.b.idx[own..]);
         for j in own..n {
             self.b.pending_schur.extend_from_slice(&self.b.front[j * n + j..(j + 1) * n]);
@@ -245,16 +248,13 @@ impl Frontal<'_> {
         let mut count = 0;
         for u in r.u0..r.u1 {
             let row = &g.diag[u * g.nv + r.v0..u * g.nv + r.v1];
-            let n = row.iter().filter(|&&d| d != 0.0).count();
-            if n > 0 {
-                count += n;
-                b.u0 = b.u0.min(u);
-                b.u1 = u + 1;
-                let first = row.iter().position(|&d| d != 0.0).unwrap_or(0);
-                let last = row.iter().rposition(|&d| d != 0.0).unwrap_or(0);
-                b.v0 = b.v0.min(r.v0 + first);
-                b.v1 = b.v1.max(r.v0 + last + 1);
-            }
+            let Some(first) = row.iter().position(|&d| d != 0.0) else { continue };
+            let last = row.iter().rposition(|&d| d != 0.0).unwrap_or(first);
+            count += row[first..=last].iter().filter(|&&d| d != 0.0).count();
+            b.u0 = b.u0.min(u);
+            b.u1 = u + 1;
+            b.v0 = b.v0.min(r.v0 + first);
+            b.v1 = b.v1.max(r.v0 + last + 1);
         }
         (count > 0).then_some((b, count))
     }
@@ -316,26 +316,34 @@ impl Frontal<'_> {
     /// Pops the update on top of the stack and adds it into the front (extend-add). Every
     /// boundary cell of a child is an own or a boundary cell of its parent.
     fn extend_add_pending(&mut self) {
-        let n = self.b.rhs.len();
-        let nb = self.b.pending.pop().expect("a child pushed an update");
-        let idx_base = self.b.pending_idx.len() - nb;
-        let schur_base = self.b.pending_schur.len() - nb * (nb + 1) / 2;
-        let at = &mut self.b.at;
+        let Frontal { memo, b, .. } = self;
+        let n = b.rhs.len();
+        let (nb, remembered) = b.pending.pop().expect("a child pushed an update");
+        let idx_base = b.pending_idx.len() - nb;
+        let at = &mut b.at;
         at.clear();
-        at.extend(self.b.pending_idx[idx_base..].iter().map(|&c| self.b.pos[c as usize] as usize));
+        at.extend(b.pending_idx[idx_base..].iter().map(|&c| b.pos[c as usize] as usize));
         debug_assert!(at.iter().all(|&q| q < n), "child boundary inside the parent's front");
         debug_assert!(at.windows(2).all(|w| w[0] < w[1]), "fronts share one order (see `node`)");
-        let mut schur = self.b.pending_schur[schur_base..].iter();
+        // The update's values and where they start on the stacks (at their ends if remembered).
+        let (schur, rhs, schur_base, rhs_base) = match remembered {
+            Some(i) => (&memo.update(i).schur[..], &memo.update(i).rhs[..], b.pending_schur.len(), b.pending_rhs.len()),
+            None => {
+                let (s, r) = (b.pending_schur.len() - nb * (nb + 1) / 2, b.pending_rhs.len() - nb);
+                (&b.pending_schur[s..], &b.pending_rhs[r..], s, r)
+            }
+        };
+        let mut schur = schur.iter();
         for (j, &pj) in at.iter().enumerate() {
-            self.b.rhs[pj] += self.b.pending_rhs[idx_base + j];
-            let col = &mut self.b.front[pj * n..(pj + 1) * n];
+            b.rhs[pj] += rhs[j];
+            let col = &mut b.front[pj * n..(pj + 1) * n];
             for (&pi, &s) in at[j..].iter().zip(schur.by_ref()) {
                 col[pi] += s;
             }
         }
-        self.b.pending_idx.truncate(idx_base);
-        self.b.pending_rhs.truncate(idx_base);
-        self.b.pending_schur.truncate(schur_base);
+        b.pending_idx.truncate(idx_base);
+        b.pending_rhs.truncate(rhs_base);
+        b.pending_schur.truncate(schur_base);
     }
 }
 
