@@ -18,17 +18,18 @@
 //! it may reach its other voxels through neighbouring regions only, which flow also does.)
 
 use crate::grid::Grid;
-use crate::labeling::{label_runs, Connectivity, RunLabels};
+use crate::labeling::RunLabels;
 use crate::watershed::Regions;
 use rayon::prelude::*;
 
-/// `regions` of `mask` with every region split along the 6-connected components of `mask`;
-/// `dt` is the distance map the regions were flooded on (see the module docs). The components
-/// are kept as x-runs ([`label_runs`]), not as a second voxel grid beside the regions.
-pub fn split_face_disconnected(mut regions: Regions, mask: &Grid<bool>, dt: &Grid<f32>) -> Regions {
-    let faces = label_runs(mask, Connectivity::Six);
-    let main = deepest_voxel_component(&regions, dt, &faces);
-    let d = mask.dims();
+/// `regions` of a mask with every region split along the mask's 6-connected components,
+/// `faces` = [`label_runs`](crate::labeling::label_runs)`(mask, Connectivity::Six)` (x-runs, not a second voxel grid
+/// beside the regions; they need the mask only, so the pipeline labels them beside the flood);
+/// `dt` is the distance map the regions were flooded on (see the module docs).
+pub fn split_face_disconnected(mut regions: Regions, faces: &RunLabels, dt: &Grid<f32>) -> Regions {
+    assert_eq!(faces.dims(), regions.grid.dims(), "components of the regions' image");
+    let main = deepest_voxel_component(&regions, dt, faces);
+    let d = faces.dims();
     let (nx, ny) = (d.nx, d.ny);
     let reg = regions.grid.as_slice();
     let mut pieces: Vec<(u32, u32)> = (0..d.nz)
@@ -108,6 +109,7 @@ fn deepest_voxel_component(regions: &Regions, dt: &Grid<f32>, faces: &RunLabels)
 mod tests {
     use super::*;
     use crate::grid::Dims;
+    use crate::labeling::{label_runs, Connectivity};
 
     fn regions_of(grid: Grid<u32>) -> Regions {
         let count = grid.as_slice().iter().copied().max().unwrap_or(0);
@@ -139,7 +141,7 @@ mod tests {
                 0.0
             }
         });
-        let split = split_face_disconnected(regions_of(grid), &mask, &dt);
+        let split = split_face_disconnected(regions_of(grid), &label_runs(&mask, Connectivity::Six), &dt);
         assert_eq!(split.count, 3);
         assert_eq!(*split.grid.get(2, 2, 2), 1, "the block holds the deepest voxel");
         assert_eq!(*split.grid.get(2, 4, 4), 3, "the edge-joined voxel is a new region");
@@ -161,7 +163,7 @@ mod tests {
         });
         let dt = mask.map(|&p| if p { 1.0 } else { 0.0 });
         let before = grid.clone();
-        let split = split_face_disconnected(regions_of(grid), &mask, &dt);
+        let split = split_face_disconnected(regions_of(grid), &label_runs(&mask, Connectivity::Six), &dt);
         assert_eq!(split.count, 2);
         assert_eq!(split.grid.as_slice(), before.as_slice());
     }

@@ -1,8 +1,9 @@
 //! One call from a pore mask to a network, timing each stage:
 //! labels → distance transform → watershed (its regions then split along the face-connected
 //! components, [`face_split`](crate::face_split)) → extraction → the layer resistances, when
-//! asked (the solid phase's distance map they need is computed beside the watershed's
-//! one-thread flood).
+//! asked. Beside the watershed's one-thread flood run the parts of later stages that need the
+//! mask only: the face-connected components of the split and the solid phase's distance map
+//! the layer resistances need.
 
 use crate::conductance::{series_conductances, ConductanceModel};
 use crate::distance_transform::distance_transform;
@@ -10,7 +11,7 @@ use crate::error::NetworkError;
 use crate::extract::{add_layer_resistances, extract_with, Network, SectionWorkspaces, SolidDistance};
 use crate::face_split::split_face_disconnected;
 use crate::grid::Grid;
-use crate::labeling::{label, Connectivity};
+use crate::labeling::{label_runs, Connectivity};
 use crate::watershed::{watershed_beside, Regions, WatershedParams};
 use serde::Serialize;
 use std::time::Instant;
@@ -108,15 +109,18 @@ pub fn extract_network_and_regions(
         t = Instant::now();
         s
     };
-    // Only the count is kept: the watershed needs no labels (see its step 5), and a label
-    // grid alive beside its filters would be the pipeline's largest buffer.
-    let components = label(mask, Connectivity::TwentySix).count;
+    // Only the count is kept, from the runs: the watershed needs no labels (see its step 5),
+    // and a label grid would be written only to be dropped.
+    let components = label_runs(mask, Connectivity::TwentySix).count;
     timing_s.labels = lap();
     let dt = distance_transform(mask);
     timing_s.distance_transform = lap();
-    let (regions, solid) =
-        watershed_beside(mask, &dt, params, || (layers == LayerResistances::Add).then(|| SolidDistance::of(mask)));
-    let regions = split_face_disconnected(regions, mask, &dt);
+    let (regions, (faces, solid)) = watershed_beside(mask, &dt, params, || {
+        let faces = label_runs(mask, Connectivity::Six);
+        (faces, (layers == LayerResistances::Add).then(|| SolidDistance::of(mask)))
+    });
+    let regions = split_face_disconnected(regions, &faces, &dt);
+    drop(faces);
     timing_s.watershed = lap();
     // One set of section-solve workspaces for the extraction and the layer stage: their
     // sections repeat each other's leaf problems.
@@ -130,4 +134,44 @@ pub fn extract_network_and_regions(
         timing_s.layer_resistances = Some(lap());
     }
     Ok((Extraction { network, components, timing_s }, regions))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Dims;
+
+    #[test]
+    fn the_network_does_not_depend_on_the_thread_count() {
+        // Overlapping pseudo-random spheres in a non-cubic box: several pores, throats and face
+        // contacts, so that the work beside the flood (the face-connected components, the solid
+        // distance map) and the parallel stages all run; one thread against two and three.
+        let d = Dims::new(26, 30, 34).unwrap();
+        let mut state = 2024u64;
+        let mut rnd = |n: usize| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 33) as usize) % n
+        };
+        let spheres: Vec<[f64; 4]> =
+            (0..30).map(|_| [rnd(26) as f64, rnd(30) as f64, rnd(34) as f64, 2.5 + rnd(30) as f64 / 10.0]).collect();
+        let mask = Grid::from_fn(d, |z, y, x| {
+            spheres.iter().any(|s| {
+                (z as f64 - s[0]).powi(2) + (y as f64 - s[1]).powi(2) + (x as f64 - s[2]).powi(2) < s[3] * s[3]
+            })
+        });
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let (e, regions) = pool
+                .install(|| extract_network_and_regions(&mask, &WatershedParams::default(), LayerResistances::Add))
+                .unwrap();
+            (format!("{:?} {:?}", e.network, e.components), regions.grid.as_slice().to_vec())
+        };
+        let one = run(1);
+        assert!(one.0.len() > 1000 && one.1.iter().any(|&r| r > 3), "a network of several pores");
+        for threads in [2, 3] {
+            let other = run(threads);
+            assert!(one.0 == other.0, "the network at {threads} threads differs from one thread's");
+            assert_eq!(one.1, other.1, "regions at {threads} threads");
+        }
+    }
 }

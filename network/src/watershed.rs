@@ -25,7 +25,7 @@ use crate::gaussian::{gaussian_filter, gaussian_radius};
 use crate::grid::{Dims, Grid};
 use crate::huge_pages::with_huge_capacity;
 use crate::labeling::{label_runs, Connectivity};
-use crate::lines::for_each_line_position;
+use crate::lines::for_each_zx_block;
 use rayon::prelude::*;
 use std::borrow::Cow;
 use std::collections::VecDeque;
@@ -88,35 +88,65 @@ fn clamp_infinite(dt: &Grid<f32>) -> Cow<'_, Grid<f32>> {
     Cow::Owned(dt.map(|&v| if v.is_finite() { v } else { cap }))
 }
 
-/// Cubic maximum filter of half-width r in place (separable 1-D maxima), window by window:
-/// each of the 2r + 1 positions of the window is one vector maximum along x (on the line
-/// padded with −∞ along x, over whole rows along y and z). A maximum does not depend on its
-/// order, so this is the cube maximum exactly.
+/// Cubic maximum filter of half-width r in place: separable 1-D maxima over 2r + 1 positions
+/// ([`RunningMax`]), over whole rows of lines so that they run as vector maxima along x: the
+/// rows themselves along x, a slice's rows along y, a y row's block of z lines
+/// ([`for_each_zx_block`]) along z. A maximum does not depend on the order of its arguments,
+/// so this is the cube maximum exactly.
 fn max_filter(g: &mut Grid<f32>, r: usize) {
     let d = g.dims();
-    g.as_mut_slice().par_chunks_mut(d.nx).for_each_init(Vec::new, |padded: &mut Vec<f32>, line: &mut [f32]| {
-        padded.clear();
-        padded.resize(r, f32::NEG_INFINITY);
-        padded.extend_from_slice(line);
-        padded.resize(line.len() + 2 * r, f32::NEG_INFINITY);
-        line.copy_from_slice(&padded[..line.len()]);
-        for k in 1..=2 * r {
-            for (o, &v) in line.iter_mut().zip(&padded[k..]) {
-                *o = o.max(v);
-            }
+    let [_, ny, nx] = d.zyx();
+    let data = g.as_mut_slice();
+    data.par_chunks_mut(nx).for_each_init(RunningMax::default, |m, line| m.apply(line, 1, r));
+    data.par_chunks_mut(ny * nx).for_each_init(RunningMax::default, |m, slice| m.apply(slice, nx, r));
+    for_each_zx_block(data, d, RunningMax::default, |m, block| m.apply(block, nx, r));
+}
+
+/// Work buffers of [`RunningMax::apply`], reused across blocks.
+#[derive(Default)]
+struct RunningMax {
+    spans: Vec<f32>,
+    doubled: Vec<f32>,
+}
+
+impl RunningMax {
+    /// Replaces position q of each of the `width` lines of `block` (row p = position p of
+    /// every line, contiguous) by the maximum over positions q − r ..= q + r of its line (those
+    /// inside it). By doubling: on the lines padded with r values −∞ at either end, the maxima
+    /// over spans of s = 2, 4, … positions from each (while s ≤ 2r + 1), each from two of the
+    /// previous spans; then a window's maximum is that of the span at its start and the span
+    /// ending at its end (they overlap, which a maximum does not mind): ⌈log₂(2r + 1)⌉ vector
+    /// maxima per value where one per position of the window took 2r. The values are finite or
+    /// −∞, never NaN, so any maximum's rule gives the same result.
+    fn apply(&mut self, block: &mut [f32], width: usize, r: usize) {
+        let window = 2 * r + 1;
+        let (spans, doubled) = (&mut self.spans, &mut self.doubled);
+        spans.clear();
+        spans.resize(r * width, f32::NEG_INFINITY);
+        spans.extend_from_slice(block);
+        spans.resize(block.len() + 2 * r * width, f32::NEG_INFINITY);
+        let mut s = 1;
+        while 2 * s <= window {
+            doubled.clear();
+            doubled.extend(spans.iter().zip(&spans[s * width..]).map(|(&a, &b)| larger(a, b)));
+            std::mem::swap(spans, doubled);
+            s *= 2;
         }
-    });
-    let mut before = Vec::new();
-    for axis in 1..3 {
-        for_each_line_position(g.as_mut_slice(), d, axis, &mut before, |rows, q, out| {
-            let (lo, hi) = (q.saturating_sub(r), (q + r).min(rows.len() - 1));
-            out.copy_from_slice(rows.row(lo));
-            for p in lo + 1..=hi {
-                for (o, &v) in out.iter_mut().zip(rows.row(p)) {
-                    *o = o.max(v);
-                }
-            }
-        });
+        // spans[p] is the maximum over padded positions p .. p + s, for every p ≤ n + 2r − s.
+        let end = &spans[(window - s) * width..];
+        for (o, (&a, &b)) in block.iter_mut().zip(spans.iter().zip(end)) {
+            *o = larger(a, b);
+        }
+    }
+}
+
+/// The larger of two values that are never NaN: one vector maximum per lane.
+#[inline]
+fn larger(a: f32, b: f32) -> f32 {
+    if b > a {
+        b
+    } else {
+        a
     }
 }
 

@@ -60,7 +60,7 @@ pub(super) fn cuts(
     for (c, contact) in contacts.iter().enumerate() {
         by_pore[contact.pore as usize].push(Side::Contact(c));
     }
-    let per_pore: Vec<Vec<(Side, Vec<Cut>)>> = by_pore
+    let per_pore: Vec<Vec<SideCuts>> = by_pore
         .par_iter()
         .enumerate()
         .map(|(p, sides)| {
@@ -71,35 +71,33 @@ pub(super) fn cuts(
             let mut level = vec![u32::MAX; b.len()];
             sides
                 .iter()
-                .map(|&side| {
-                    let (l, seeds) = match side {
-                        Side::Throat(t, k) => (
-                            throats.conduit_lengths[t][2 * k],
-                            seeds[t][k].iter().filter_map(|&i| b.local(i)).collect::<Vec<u32>>(),
-                        ),
-                        Side::Contact(c) => ((contacts[c].length - 0.5).max(0.0), b.face_layer(contacts[c].face)),
-                    };
-                    (side, b.cuts(&seeds, l.ceil() as u32, &mut level))
+                .map(|&side| match side {
+                    Side::Throat(t, k) => {
+                        let seeds: Vec<u32> = seeds[t][k].iter().filter_map(|&i| b.local(i)).collect();
+                        (side, b.cuts(&seeds, throats.conduit_lengths[t][2 * k].ceil() as u32, &mut level), None)
+                    }
+                    Side::Contact(c) => {
+                        let layer = b.face_layer(contacts[c].face);
+                        let k = contacts[c].face.axis.xyz_index();
+                        let perimeter: usize = layer.iter().map(|&i| b.walls_at(i as usize, k)).sum();
+                        let window = Cut { area: layer.len() as f64, perimeter: perimeter as f64 };
+                        let n = (contacts[c].length - 0.5).max(0.0).ceil() as u32;
+                        (side, b.cuts(&layer, n, &mut level), Some(window))
+                    }
                 })
                 .collect()
         })
         .collect();
     let mut at_throats = vec![[Vec::new(), Vec::new()]; throats.len()];
     let mut at_contacts = vec![Vec::new(); contacts.len()];
-    let contact_windows = contacts
-        .iter()
-        .map(|c| {
-            let b = PoreBox::new(mask, regions, pores, c.pore as usize);
-            let k = c.face.axis.xyz_index();
-            let layer = b.face_layer(c.face);
-            let perimeter: usize = layer.iter().map(|&i| walls_beside(mask, b.global(i as usize), k)).sum();
-            Cut { area: layer.len() as f64, perimeter: perimeter as f64 }
-        })
-        .collect();
-    for (side, f) in per_pore.into_iter().flatten() {
+    let mut contact_windows = vec![Cut { area: 0.0, perimeter: 0.0 }; contacts.len()];
+    for (side, f, window) in per_pore.into_iter().flatten() {
         match side {
             Side::Throat(t, k) => at_throats[t][k] = f,
-            Side::Contact(c) => at_contacts[c] = f,
+            Side::Contact(c) => {
+                at_contacts[c] = f;
+                contact_windows[c] = window.expect("a contact side carries its window");
+            }
         }
     }
     Approaches { throats: at_throats, throat_windows: windows, contacts: at_contacts, contact_windows }
@@ -117,6 +115,9 @@ pub(super) struct Approaches {
     /// them, whole edges (the voxel beyond the face is outside the image).
     pub contact_windows: Vec<Cut>,
 }
+
+/// A conduit side's cuts, and for a face contact its window too (from the same face layer).
+type SideCuts = (Side, Vec<Cut>, Option<Cut>);
 
 /// A conduit side: a throat's (throat, 0 | 1 for its first or second pore) or a face contact's.
 #[derive(Clone, Copy)]
@@ -186,12 +187,19 @@ fn walls_beside(mask: &Grid<bool>, at: [i64; 3], axis: usize) -> usize {
     count
 }
 
-/// A pore's bounding box with its region's voxels marked.
+/// A pore's bounding box, padded by one voxel on every side, with its region's voxels marked
+/// (never the padding's): every box voxel's six neighbours lie at fixed offsets inside the
+/// padded box, so a search needs neither a voxel's coordinates nor bounds checks. Local
+/// indices are C order in the padded box.
 struct PoreBox<'a> {
     mask: &'a Grid<bool>,
+    /// Image coordinates `[x, y, z]` of the (unpadded) box's lowest voxel.
     lower: [usize; 3],
+    /// Extent `[x, y, z]` of the unpadded box.
     ext: [usize; 3],
     grid_dims: [usize; 3],
+    /// Local index steps `[x, y, z]` of the padded box.
+    step: [usize; 3],
     inside: Vec<bool>,
     /// [`walls_beside`] of each box voxel per axis, filled on first use (`u8::MAX` until
     /// then): the searches of a pore's sides cross the same faces again and again.
@@ -202,20 +210,27 @@ impl<'a> PoreBox<'a> {
     fn new(mask: &'a Grid<bool>, regions: &Regions, pores: &Pores, p: usize) -> Self {
         let lower = pores.lower[p];
         let ext = pores.extent[p].map(|e| e as usize);
+        let step = [1, ext[0] + 2, (ext[0] + 2) * (ext[1] + 2)];
         let d = regions.grid.dims();
         let reg = regions.grid.as_slice();
-        let mut inside = vec![false; ext[0] * ext[1] * ext[2]];
+        let mut inside = vec![false; step[2] * (ext[2] + 2)];
         for z in 0..ext[2] {
             for y in 0..ext[1] {
                 let row = d.index(lower[2] + z, lower[1] + y, lower[0]);
-                for x in 0..ext[0] {
-                    inside[(z * ext[1] + y) * ext[0] + x] = reg[row + x] == p as u32 + 1;
+                let out = (z + 1) * step[2] + (y + 1) * step[1] + 1;
+                for (o, &r) in inside[out..out + ext[0]].iter_mut().zip(&reg[row..row + ext[0]]) {
+                    *o = r == p as u32 + 1;
                 }
             }
         }
         let [nz, ny, nx] = d.zyx();
         let walls = vec![[u8::MAX; 3]; inside.len()];
-        PoreBox { mask, lower, ext, grid_dims: [nx, ny, nz], inside, walls }
+        PoreBox { mask, lower, ext, grid_dims: [nx, ny, nz], step, inside, walls }
+    }
+
+    /// Local index of the voxel at unpadded box coordinates `c` (`[x, y, z]`).
+    fn at(&self, c: [usize; 3]) -> usize {
+        (c[2] + 1) * self.step[2] + (c[1] + 1) * self.step[1] + c[0] + 1
     }
 
     /// [`walls_beside`] of local voxel `i` normal to `axis`, remembered.
@@ -230,11 +245,10 @@ impl<'a> PoreBox<'a> {
         self.inside.len()
     }
 
-    /// Image coordinates [x, y, z] of local voxel `i`.
+    /// Image coordinates [x, y, z] of local voxel `i` (inside the unpadded box).
     fn global(&self, i: usize) -> [i64; 3] {
-        let [ex, ey, _] = self.ext;
-        let c = [i % ex, (i / ex) % ey, i / (ex * ey)];
-        [0, 1, 2].map(|k| (self.lower[k] + c[k]) as i64)
+        let c = [i % self.step[1], (i % self.step[2]) / self.step[1], i / self.step[2]];
+        [0, 1, 2].map(|k| (self.lower[k] + c[k] - 1) as i64)
     }
 
     /// Local index of global voxel `i`, if it lies in the box.
@@ -245,7 +259,7 @@ impl<'a> PoreBox<'a> {
         for k in 0..3 {
             l[k] = c[k].checked_sub(self.lower[k]).filter(|&v| v < self.ext[k])?;
         }
-        Some(((l[2] * self.ext[1] + l[1]) * self.ext[0] + l[0]) as u32)
+        Some(self.at(l) as u32)
     }
 
     /// Local indices of the box's region voxels in the image's face layer `face`.
@@ -259,8 +273,9 @@ impl<'a> PoreBox<'a> {
         (0..ez)
             .flat_map(|z| (0..ey).flat_map(move |y| (0..ex).map(move |x| [x, y, z])))
             .filter(|c| c[k] == local)
-            .map(|[x, y, z]| ((z * ey + y) * ex + x) as u32)
-            .filter(|&i| self.inside[i as usize])
+            .map(|c| self.at(c))
+            .filter(|&i| self.inside[i])
+            .map(|i| i as u32)
             .collect()
     }
 
@@ -268,8 +283,7 @@ impl<'a> PoreBox<'a> {
     /// module docs; fewer where the region ends. `level` (all `u32::MAX`, box-sized) is a
     /// workspace, left as found.
     fn cuts(&mut self, seeds: &[u32], n: u32, level: &mut [u32]) -> Vec<Cut> {
-        let [ex, ey, ez] = self.ext;
-        let step = [1usize, ex, ex * ey];
+        let step = self.step;
         let mut visited: Vec<u32> = Vec::new();
         let mut front: Vec<u32> = Vec::new();
         for &s in seeds {
@@ -285,13 +299,9 @@ impl<'a> PoreBox<'a> {
             let (mut faces, mut walls) = (0usize, 0usize);
             for &i in &front {
                 let i = i as usize;
-                let c = [i % ex, (i / ex) % ey, i / (ex * ey)];
                 for axis in 0..3 {
-                    let len = [ex, ey, ez][axis];
-                    for q in [(c[axis] > 0).then(|| i - step[axis]), (c[axis] + 1 < len).then(|| i + step[axis])]
-                        .into_iter()
-                        .flatten()
-                    {
+                    // The padding keeps both neighbours in the box, and outside the region.
+                    for q in [i - step[axis], i + step[axis]] {
                         if !self.inside[q] {
                             continue;
                         }
