@@ -115,3 +115,22 @@ fn pore_voxels_meeting_only_at_edges_or_corners_carry_no_flow() {
         assert!(r.reason.unwrap().to_string().contains("edge or a corner"), "{name}: {:?}", r.reason);
     }
 }
+
+#[test]
+fn the_network_and_its_layer_resistances_do_not_depend_on_the_thread_count() {
+    // The layer stage solves its pores' layers in parallel, the costliest pores first, and
+    // the section solves remember leaves and sections per worker thread: neither the order
+    // nor which thread solved what may change a value. The whole network (every field, by
+    // its Debug text, which round-trips each f64 to the bit) of 1 and 3 threads.
+    let m = blobs(20, 24, 28);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| extract_network(&m, &Default::default(), LayerResistances::Add).unwrap().network)
+    };
+    let (one, three) = (run(1), run(3));
+    // The sample exercises the stage: some conduits open (their layers solved converged) and
+    // some narrowing (their pore bodies charged by their layers).
+    assert!(one.throats.open_lubrication.iter().any(|&o| o > 0.0), "no open conduit");
+    assert!(one.throats.body_inverse_section.iter().flatten().any(|&b| b > 0.0), "no pore body");
+    assert_eq!(format!("{one:?}"), format!("{three:?}"));
+}

@@ -303,8 +303,12 @@ pub(super) fn conduit_resistances(
         let this = Need { first, last, widest: widest(sd, false), body: Some((first, last)) };
         *n = Some(n.map_or(this, |n| n.union(this)));
     }
-    let mut stacks: Vec<[Option<LayerStack>; 3]> =
-        need.par_iter().enumerate().map(|(p, needs)| bounded_layers(mask, regions, pores, p, needs, ws)).collect();
+    let mut stacks: Vec<[Option<LayerStack>; 3]> = need
+        .par_iter()
+        .with_max_len(1)
+        .enumerate()
+        .map(|(p, needs)| bounded_layers(mask, regions, pores, p, needs, ws))
+        .collect();
     let side_layers = |sd: &Side, stacks: &[[Option<LayerStack>; 3]], inverse: fn(&LayerStack) -> &[f64]| -> f64 {
         let (s, a, b) = sd.in_stack(pores, stacks);
         s.resistance(a, b, widest(sd, false), inverse(s))
@@ -362,10 +366,14 @@ pub(super) fn conduit_resistances(
             }
         }
     }
-    stacks
-        .par_iter_mut()
-        .zip(&wanted)
-        .enumerate()
+    // The pores with layers to solve, the costliest first and each its own task, so that
+    // no core waits at the end on a run of pores another holds (the values do not depend
+    // on the order).
+    let cost: Vec<f64> = stacks.iter().zip(&wanted).map(|(stack, wanted)| solve_cost(stack, wanted)).collect();
+    let mut jobs: Vec<_> = stacks.iter_mut().zip(&wanted).enumerate().filter(|(p, _)| cost[*p] > 0.0).collect();
+    jobs.sort_by(|(a, _), (b, _)| cost[*b].total_cmp(&cost[*a]));
+    jobs.into_par_iter()
+        .with_max_len(1)
         .for_each(|(p, (stack, wanted))| solve_wanted(mask, regions, pores, p, (stack, wanted), ws));
     // An open side's lubrication, each layer capped at the pore's mean section.
     let open_side = |sd: &Side| -> f64 {
@@ -494,6 +502,18 @@ fn bounded_layers(
             body,
         })
     })
+}
+
+/// An estimate of what solving the `wanted` layers of a pore's `stacks` costs, in voxel³
+/// (0: nothing wanted): a layer of area A costs ∝ A^1.5 (a nested-dissection solve), a
+/// converged one about 9 × a one-level one ([`CONVERGED`]).
+fn solve_cost(stacks: &[Option<LayerStack>; 3], wanted: &[Vec<u8>; 3]) -> f64 {
+    let layer = |(&a, &w): (&f64, &u8)| match w {
+        0 => 0.0,
+        w if w & FOR_OPEN_CONVERGED != 0 => 9.0 * a.max(1.0).powf(1.5),
+        _ => a.max(1.0).powf(1.5),
+    };
+    stacks.iter().zip(wanted).filter_map(|(s, w)| Some(s.as_ref()?.area.iter().zip(w).map(layer).sum::<f64>())).sum()
 }
 
 /// Solves the `wanted` layers of pore `p`'s stacks (per axis, flags [`FOR_FLOOR`],

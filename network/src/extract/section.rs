@@ -93,7 +93,7 @@ impl Section {
         if walls > 0 {
             walls as f64
         } else {
-            self.outline_edges() as f64
+            self.outline_edges(&CellMap::new(&self.cells)) as f64
         }
     }
 
@@ -101,8 +101,8 @@ impl Section {
         self.walls.iter().map(|w| w.iter().filter(|&&b| b).count()).sum()
     }
 
-    fn outline_edges(&self) -> usize {
-        let map = CellMap::new(&self.cells);
+    /// Edges of the outline (no cell across), `map` the section's [`CellMap`].
+    fn outline_edges(&self, map: &CellMap) -> usize {
         self.cells
             .iter()
             .map(|&(u, v)| {
@@ -130,8 +130,9 @@ impl Section {
             // No wall: the open-edge solve has no finite Q, the bound is the value.
             return bound;
         }
-        let q = self.stokes_unbounded_at(THROAT_CELLS_ACROSS, ws);
-        if self.outline_edges() == self.wall_edges() {
+        let map = CellMap::new(&self.cells);
+        let q = self.stokes_unbounded_at(&map, THROAT_CELLS_ACROSS, ws);
+        if self.outline_edges(&map) == self.wall_edges() {
             return q;
         }
         let v = q.min(bound);
@@ -163,21 +164,28 @@ impl Section {
         m * self.area() * self.area() / (8.0 * std::f64::consts::PI)
     }
 
-    /// ∫ w dA with open edges free-slip: two levels, the coarser m = ⌈`across`/√A⌉ (1 … 8),
-    /// Richardson-extrapolated; one voxel-resolution solve above 1024 voxel².
-    fn stokes_unbounded_at(&self, across: f64, ws: &SectionWorkspaces) -> f64 {
-        if self.has_wall_free_piece() {
+    /// ∫ w dA with open edges free-slip ([`Section::extrapolated`]); +∞ when a piece has no
+    /// wall. `map` is the section's [`CellMap`].
+    fn stokes_unbounded_at(&self, map: &CellMap, across: f64, ws: &SectionWorkspaces) -> f64 {
+        if self.has_wall_free_piece(map) {
             // Pure-Neumann piece: w is unbounded, so is Q (the caller's circle bound applies).
             return f64::INFINITY;
         }
+        self.extrapolated(map, across, ws)
+    }
+
+    /// ∫ w dA with open edges free-slip of a section whose every piece has a wall: two
+    /// levels, the coarser m = ⌈`across`/√A⌉ (1 … 8), Richardson-extrapolated; one
+    /// voxel-resolution solve above 1024 voxel². `map` is the section's [`CellMap`].
+    fn extrapolated(&self, map: &CellMap, across: f64, ws: &SectionWorkspaces) -> f64 {
         let a = self.cells.len();
         if a > 1024 {
             // ≥ 32 voxels across: the voxel-resolution solve is within ~0.5 % already.
-            return self.solve_refined(1, ws);
+            return self.solve_refined(map, 1, ws);
         }
         let m = ((across / (a as f64).sqrt()).ceil() as usize).clamp(1, 8);
-        let q1 = self.solve_refined(m, ws);
-        let q2 = self.solve_refined(2 * m, ws);
+        let q1 = self.solve_refined(map, m, ws);
+        let q2 = self.solve_refined(map, 2 * m, ws);
         ((4.0 * q2 - q1) / 3.0).max(0.0)
     }
 
@@ -192,10 +200,11 @@ impl Section {
 
     /// [`Section::layer_conductance_converged`] with the caller's workspaces (the same value).
     pub fn layer_conductance_converged_in(&self, ws: &SectionWorkspaces) -> f64 {
-        if self.steps_to_walls().is_none() {
+        let map = CellMap::new(&self.cells);
+        if self.steps_to_walls(&map).is_none() {
             return f64::INFINITY;
         }
-        self.stokes_unbounded_at(CONVERGED_LAYER_CELLS_ACROSS, ws)
+        self.extrapolated(&map, CONVERGED_LAYER_CELLS_ACROSS, ws)
     }
 
     /// ∫ w dA (voxel⁴) of the section as one slice of a lubrication bound
@@ -213,12 +222,13 @@ impl Section {
 
     /// [`Section::layer_conductance`] with the caller's workspaces (the same value).
     pub fn layer_conductance_in(&self, ws: &SectionWorkspaces) -> f64 {
-        let Some(d) = self.steps_to_walls() else {
+        let map = CellMap::new(&self.cells);
+        let Some(d) = self.steps_to_walls(&map) else {
             return f64::INFINITY;
         };
         let across = 2.0 * (d as f64 + 1.0);
         let m = (LAYER_CELLS_ACROSS / across.min(self.area().sqrt())).ceil() as usize;
-        self.solve_refined(m.clamp(1, 8), ws)
+        self.solve_refined(&map, m.clamp(1, 8), ws)
     }
 
     /// A lower bound on the exact ∫ w dA of the section with free-slip open edges (the value
@@ -276,9 +286,9 @@ impl Section {
     }
 
     /// The most 4-connected steps any cell lies from a cell with a wall edge; `None` when
-    /// the section is empty, has no wall, or has a piece without one.
-    fn steps_to_walls(&self) -> Option<u32> {
-        let map = CellMap::new(&self.cells);
+    /// the section is empty, has no wall, or has a piece without one. `map` is the section's
+    /// [`CellMap`].
+    fn steps_to_walls(&self, map: &CellMap) -> Option<u32> {
         let mut dist = vec![u32::MAX; self.cells.len()];
         let mut queue: Vec<usize> = (0..self.cells.len()).filter(|&k| self.walls[k].iter().any(|&w| w)).collect();
         for &k in &queue {
@@ -302,19 +312,19 @@ impl Section {
     }
 
     /// True when some 4-connected piece of the section has no wall edge (and the section has
-    /// walls at all: a section without any is walled all round, see the module docs).
-    fn has_wall_free_piece(&self) -> bool {
-        self.walls.iter().any(|w| w.iter().any(|&b| b)) && self.steps_to_walls().is_none()
+    /// walls at all: a section without any is walled all round, see the module docs). `map`
+    /// is the section's [`CellMap`].
+    fn has_wall_free_piece(&self, map: &CellMap) -> bool {
+        self.walls.iter().any(|w| w.iter().any(|&b| b)) && self.steps_to_walls(map).is_none()
     }
 
     /// ∫ w dA on the m × m refined grid: A w = h² (h = 1/m) with A the positive 5-point
     /// operator, so ∫ w dA = h² Σ w = h⁴ 1ᵀ A⁻¹ 1, computed exactly (up to round-off, so Q
     /// does not depend on a solver tolerance) by [`super::section_solve`]. Requires every
     /// 4-connected piece to carry a wall (Dirichlet edge): then A is irreducibly diagonally
-    /// dominant, hence SPD.
-    fn solve_refined(&self, m: usize, ws: &SectionWorkspaces) -> f64 {
+    /// dominant, hence SPD. `map` is the section's [`CellMap`].
+    fn solve_refined(&self, map: &CellMap, m: usize, ws: &SectionWorkspaces) -> f64 {
         let walls_everywhere = !self.walls.iter().any(|w| w.iter().any(|&b| b));
-        let map = CellMap::new(&self.cells);
         let (nu, nv) = (map.nu * m, map.nv * m);
         let h2 = 1.0 / (m * m) as f64;
         let q = ws.with(|space| {
@@ -451,7 +461,7 @@ mod tests {
     impl Section {
         /// The throat solve without the open-edge bound.
         fn unbounded(&self) -> f64 {
-            self.stokes_unbounded_at(THROAT_CELLS_ACROSS, &SectionWorkspaces::new())
+            self.stokes_unbounded_at(&CellMap::new(&self.cells), THROAT_CELLS_ACROSS, &SectionWorkspaces::new())
         }
     }
 
