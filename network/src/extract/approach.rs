@@ -23,6 +23,7 @@
 //! Cost: one search per conduit side over the pore's bounding box, out to the side's length;
 //! pores in parallel.
 
+use super::throats::FacePair;
 use super::{FaceContact, Pores, Throats};
 use crate::grid::Grid;
 use crate::watershed::Regions;
@@ -42,15 +43,17 @@ pub struct Cut {
 /// levels k and k + 1 for k = 0, 1, … while k < the side's length, shorter where the region
 /// ends nearer. `throats`: `[pore1 side, pore2 side]` per throat (lengths
 /// `conduit_lengths[t][0 | 2]`); `contacts`: one per face contact (length to the face layer,
-/// [`FaceContact::length`] − ½).
+/// [`FaceContact::length`] − ½). `pairs` are the regions' sorted interface faces, those
+/// `throats` were measured from ([`face_pairs`](super::throats::face_pairs)).
 pub(super) fn cuts(
     mask: &Grid<bool>,
     regions: &Regions,
+    pairs: &[FacePair],
     pores: &Pores,
     throats: &Throats,
     contacts: &[FaceContact],
 ) -> Approaches {
-    let (seeds, windows) = interface_voxels(mask, regions, throats);
+    let (seeds, windows) = interface_voxels(mask, regions, pairs, throats);
     // Each pore's conduit sides.
     let mut by_pore: Vec<Vec<Side>> = vec![Vec::new(); pores.len()];
     for (t, [p1, p2]) in throats.conns.iter().enumerate() {
@@ -128,43 +131,46 @@ enum Side {
 
 /// The voxels (global linear index) of each throat's pores across its interface faces,
 /// `[pore1's, pore2's]`, sorted and deduplicated, and the interface itself as a cut (its
-/// faces, their wetted perimeter as [`Cut::perimeter`] counts it).
-fn interface_voxels(mask: &Grid<bool>, regions: &Regions, throats: &Throats) -> (Vec<[Vec<usize>; 2]>, Vec<Cut>) {
+/// faces, their wetted perimeter as [`Cut::perimeter`] counts it), from the sorted `pairs`,
+/// one run of them per throat. (The window's sums are of halves of small integers, exact in
+/// any order.)
+fn interface_voxels(
+    mask: &Grid<bool>,
+    regions: &Regions,
+    pairs: &[FacePair],
+    throats: &Throats,
+) -> (Vec<[Vec<usize>; 2]>, Vec<Cut>) {
     let d = regions.grid.dims();
     let [_, ny, nx] = d.zyx();
     let reg = regions.grid.as_slice();
     let stride = [1usize, nx, nx * ny];
-    let pairs: Vec<(u64, usize, usize, usize)> = super::throats::face_pairs(regions)
-        .into_par_iter()
-        .map(|f| {
-            let (k, i) = (f.axis as usize, f.i);
-            let j = i + stride[k];
-            let (vlo, vhi) = if reg[i] < reg[j] { (i, j) } else { (j, i) };
-            let (z, y, x) = d.coords(i);
-            let at = [x as i64, y as i64, z as i64];
-            let mut next_to = at;
-            next_to[k] += 1;
-            (f.key, vlo, vhi, walls_beside(mask, at, k) + walls_beside(mask, next_to, k))
+    let groups: Vec<&[FacePair]> = pairs.chunk_by(|a, b| a.key == b.key).collect();
+    assert_eq!(groups.len(), throats.len(), "one run of interface faces per throat");
+    groups
+        .par_iter()
+        .map(|g| {
+            let (mut lo, mut hi) = (Vec::with_capacity(g.len()), Vec::with_capacity(g.len()));
+            let mut window = Cut { area: 0.0, perimeter: 0.0 };
+            for f in g.iter() {
+                let (k, i) = (f.axis as usize, f.i);
+                let j = i + stride[k];
+                let (vlo, vhi) = if reg[i] < reg[j] { (i, j) } else { (j, i) };
+                let (z, y, x) = d.coords(i);
+                let at = [x as i64, y as i64, z as i64];
+                let mut next_to = at;
+                next_to[k] += 1;
+                lo.push(vlo);
+                hi.push(vhi);
+                window.area += 1.0;
+                window.perimeter += (walls_beside(mask, at, k) + walls_beside(mask, next_to, k)) as f64 / 2.0;
+            }
+            for s in [&mut lo, &mut hi] {
+                s.sort_unstable();
+                s.dedup();
+            }
+            ([lo, hi], window)
         })
-        .collect();
-    let mut out = vec![[Vec::new(), Vec::new()]; throats.len()];
-    let mut windows = vec![Cut { area: 0.0, perimeter: 0.0 }; throats.len()];
-    for (key, vlo, vhi, walls) in pairs {
-        let conn = [(key >> 32) as u32, (key & 0xffff_ffff) as u32];
-        if let Ok(t) = throats.conns.binary_search(&conn) {
-            out[t][0].push(vlo);
-            out[t][1].push(vhi);
-            windows[t].area += 1.0;
-            windows[t].perimeter += walls as f64 / 2.0;
-        }
-    }
-    out.par_iter_mut().for_each(|sides: &mut [Vec<usize>; 2]| {
-        for s in sides.iter_mut() {
-            s.sort_unstable();
-            s.dedup();
-        }
-    });
-    (out, windows)
+        .unzip()
 }
 
 /// Solid voxels among the four in-plane neighbours of voxel `at` ([x, y, z], image
@@ -398,7 +404,7 @@ mod tests {
         };
         let t = Throats { conns: vec![[0, 1]], conduit_lengths: vec![[10.0, 1.0, 0.0]], ..Default::default() };
         let mask = Grid::from_fn(d, |_, _, _| true);
-        let found = cuts(&mask, &regions, &p, &t, &[]);
+        let found = cuts(&mask, &regions, &super::super::throats::face_pairs(&regions), &p, &t, &[]);
         let f: Vec<f64> = found.throats[0][0].iter().map(|c| c.area).collect();
         assert_eq!(f.len(), 10);
         assert_eq!(f[0], 5.0, "the seed's five faces into the pore");

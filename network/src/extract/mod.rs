@@ -248,8 +248,9 @@ pub fn extract(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions) -> Network 
 pub fn extract_with(mask: &Grid<bool>, dt: &Grid<f32>, regions: &Regions, ws: &SectionWorkspaces) -> Network {
     let pores = pores::measure(mask, dt, regions);
     let mut contacts = pores::face_contacts(mask, regions, &pores, ws);
-    let mut throats = throats::measure(mask, dt, regions, &pores, ws);
-    let found = approach::cuts(mask, regions, &pores, &throats, &contacts);
+    let pairs = throats::face_pairs(regions);
+    let mut throats = throats::measure(mask, dt, &pairs, &pores, ws);
+    let found = approach::cuts(mask, regions, &pairs, &pores, &throats, &contacts);
     throats.approach = found.throats;
     throats.window = found.throat_windows;
     for (c, (a, w)) in contacts.iter_mut().zip(found.contacts.into_iter().zip(found.contact_windows)) {

@@ -17,8 +17,16 @@ pub(super) struct FacePair {
     pub axis: u8,
 }
 
-/// Every face between two regions of `regions` (unsorted).
+/// Every face between two regions of `regions`, sorted (so by pore pair first: the faces of
+/// each throat of [`measure`] together, in its order).
 pub(super) fn face_pairs(regions: &Regions) -> Vec<FacePair> {
+    let mut pairs = unsorted_face_pairs(regions);
+    pairs.par_sort_unstable();
+    pairs
+}
+
+/// The faces of [`face_pairs`], unsorted.
+fn unsorted_face_pairs(regions: &Regions) -> Vec<FacePair> {
     let d = regions.grid.dims();
     let [nz, ny, nx] = d.zyx();
     let reg = regions.grid.as_slice();
@@ -52,19 +60,18 @@ pub(super) fn face_pairs(regions: &Regions) -> Vec<FacePair> {
         .collect()
 }
 
-/// All throats of `regions`, ordered by (pore1, pore2).
+/// All throats of the regions whose [`face_pairs`] are `pairs`, ordered by (pore1, pore2):
+/// one per pore pair of `pairs`.
 pub(super) fn measure(
     mask: &Grid<bool>,
     dt: &Grid<f32>,
-    regions: &Regions,
+    pairs: &[FacePair],
     pores: &Pores,
     ws: &SectionWorkspaces,
 ) -> Throats {
     let d = mask.dims();
     let [_, ny, nx] = d.zyx();
     let stride = [1usize, nx, nx * ny];
-    let mut pairs = face_pairs(regions);
-    pairs.par_sort_unstable();
     let groups: Vec<&[FacePair]> = pairs.chunk_by(|a, b| a.key == b.key).collect();
     let dtv = dt.as_slice();
     let rows: Vec<Row> = groups
