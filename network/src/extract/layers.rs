@@ -420,7 +420,26 @@ fn pore_layers(
     let id = p as u32 + 1;
     let (sy, sz) = (nx, nx * ny);
     let solid_at = |inside: bool, j: usize| inside && !m[j];
-    let mut layers = ranges.map(|r| r.map_or(Vec::new(), |(first, last)| vec![Vec::new(); last + 1 - first]));
+    // The voxels per layer first, so that each layer's list is made at its size (grown
+    // push by push, the lists' reallocations cost more than this count).
+    let mut counts = ranges.map(|r| r.map_or(Vec::new(), |(first, last)| vec![0usize; last + 1 - first]));
+    for z in lo[2]..lo[2] + ext[2] {
+        for y in lo[1]..lo[1] + ext[1] {
+            for x in lo[0]..lo[0] + ext[0] {
+                if reg[d.index(z, y, x)] == id {
+                    for (k, range) in ranges.iter().enumerate() {
+                        if let Some((first, last)) = *range {
+                            let c = [x, y, z][k];
+                            if (first..=last).contains(&c) {
+                                counts[k][c - first] += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut layers = counts.map(|c| c.iter().map(|&n| Vec::with_capacity(n)).collect::<Vec<_>>());
     for z in lo[2]..lo[2] + ext[2] {
         for y in lo[1]..lo[1] + ext[1] {
             for x in lo[0]..lo[0] + ext[0] {
