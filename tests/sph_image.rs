@@ -9,11 +9,15 @@
 //! 20 particles across a slit (sph/tests/poiseuille.rs); the duct is 16 particles across, the
 //! staircase tube 32.
 
+use poresph::hybrid::driving::COMPRESSIBILITY_EXCESS;
 use poresph::hybrid::fluid::DeadEnds;
 use poresph::hybrid::{run_image, ImageRunError, ImageRunParams, Seed};
+use poresph::io::{read_volume, ReadOptions};
 use poresph_analytic::voxel_section::{disc, section_flux};
 use poresph_analytic::SQUARE_DUCT_Q_COEFF;
 use poresph_network::grid::{Axis, Dims, Grid};
+use poresph_sph::sound_speed::Limit;
+use std::path::Path;
 
 const H: f64 = 1e-6;
 
@@ -143,6 +147,35 @@ fn the_ladder_seed_cuts_the_fine_steps_on_a_voxelised_channel() {
     assert_eq!((coarse.per_voxel, coarse.seed, c.run.seed, rest.seed), (1, Seed::Network, Seed::Ladder, Seed::Rest));
     assert!(c.k_difference.unwrap().abs() < 5e-3, "{:?}", c.k_difference);
     assert!(rest.steps >= 2 * r.steps, "rest {} vs ladder fine stage {}", rest.steps, r.steps);
+}
+
+#[test]
+fn the_sound_speed_floor_acts_where_the_drop_across_the_crop_is_large() {
+    // The floor c² = 2·7·G·L/(ρ0 ε) against the automatic c (viscous-free at Re 0.01): on the
+    // Leopard 20³ crop (L = 20 voxels, G·L = 1.3 Pa) it is 4.8x the automatic c and sets it; on
+    // the 8 x 8 duct two voxels long G·L is 4e-3 of that and the automatic c stays; at Re 1
+    // (the solute stage, ended by the drift test after a transit) no floor. One step each: the
+    // choice is made before the first.
+    let params = |reynolds| ImageRunParams { per_voxel: 1, max_steps: 1, reynolds, ..ImageRunParams::default() };
+    let one_step = |pore: &Grid<bool>, h, reynolds| run_image(pore, h, &params(reynolds), &mut |_| {}).unwrap().report;
+    let vol = read_volume(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("datasets/leopard_drp317/leopard_100.raw"),
+        &ReadOptions::default(),
+    )
+    .unwrap();
+    let (h, mask) = (vol.voxel_size_m.unwrap(), vol.pore_mask().unwrap());
+    let crop = Grid::from_fn(Dims::new(20, 20, 20).unwrap(), |z, y, x| *mask.get(z + 40, y + 40, x + 60));
+    let r = one_step(&crop, h, 0.01);
+    let drop = r.driving.gradient_pa_per_m * 20.0 * h;
+    let floor = (2.0 * COMPRESSIBILITY_EXCESS * drop / (r.density_kg_per_m3 * 1e-3)).sqrt();
+    eprintln!("crop x: G L = {drop:.4} Pa, floor {floor:.4} m/s, c {:?}", r.sound_speed);
+    assert_eq!(r.sound_speed.limit, Limit::PressureDrop);
+    assert!((r.sound_speed.m_per_s / floor - 1.0).abs() < 1e-12, "{:?} against {floor}", r.sound_speed);
+    let fast = one_step(&crop, h, 1.0);
+    assert_eq!(fast.sound_speed.limit, Limit::Morris, "{:?}", fast.sound_speed);
+    let duct = one_step(&channel(&square(10, 8), Axis::X, 2), H, 0.01);
+    eprintln!("duct: {:?}", duct.sound_speed);
+    assert_eq!(duct.sound_speed.limit, Limit::ViscousFree);
 }
 
 #[test]

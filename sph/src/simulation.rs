@@ -217,7 +217,8 @@ impl<const D: usize> Simulation<D> {
         let speed = |v: &[[f64; D]]| v.iter().map(|x| x.iter().map(|a| a * a).sum::<f64>().sqrt()).fold(0.0, f64::max);
         let max_speed =
             speed(&fluid_velocities).max(walls.as_ref().and_then(|w| w.velocities.as_deref()).map_or(0.0, speed));
-        let (c, reference_length) = sound_speed::choose(&config, extent, max_speed, kernel.width())?;
+        let (choice, reference_length) = sound_speed::choose(&config, extent, max_speed, kernel.width())?;
+        let c = choice.m_per_s;
 
         // Mass ρ0/σ0 puts a perfect lattice of spacing Δx exactly at ρ0 (see
         // `Kernel::lattice_number_density`); otherwise the lattice sum's ~1 % bias would sit in

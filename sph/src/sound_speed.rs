@@ -12,10 +12,60 @@
 //! the viscous limit C_v·w²/ν still sets dt — so the automatic choice is
 //! max(c_Morris, c_free). (PySPH's reference runs call the same value "c0 = 2ν/h: dt
 //! unchanged".)
+//!
+//! A caller that knows the pressure drop the fluid must carry across its domain can raise c
+//! further with [`pressure_drop_sound_speed`] ([`Choice::at_least`]): the same bound as Morris's
+//! force term, Δp/(ρ0 c²) ≤ δ, with Δp over the domain's length instead of a pore's.
 
 use crate::config::{SimConfig, SoundSpeed};
 use crate::error::SphError;
 use crate::problem::ConfigProblem;
+use serde::Serialize;
+
+/// Which bound set the sound speed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Limit {
+    /// Morris's three bounds ([`morris_sound_speed`]).
+    Morris,
+    /// The largest c that leaves the step viscous-limited ([`free_sound_speed`]).
+    ViscousFree,
+    /// The caller's pressure-drop floor ([`pressure_drop_sound_speed`]).
+    PressureDrop,
+    /// A fixed value from the configuration.
+    Fixed,
+}
+
+impl std::fmt::Display for Limit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Limit::Morris => "Morris's bounds",
+            Limit::ViscousFree => "viscous-free",
+            Limit::PressureDrop => "pressure-drop floor",
+            Limit::Fixed => "fixed",
+        })
+    }
+}
+
+/// A sound speed and the bound that set it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Choice {
+    /// c (m/s).
+    pub m_per_s: f64,
+    /// The bound that set it.
+    pub limit: Limit,
+}
+
+impl Choice {
+    /// This choice raised to `floor` (m/s) where the floor is larger, then set by `limit`.
+    pub fn at_least(self, floor: f64, limit: Limit) -> Choice {
+        if floor > self.m_per_s {
+            Choice { m_per_s: floor, limit }
+        } else {
+            self
+        }
+    }
+}
 
 /// The scales the automatic sound speed is derived from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,17 +93,23 @@ pub fn free_sound_speed(cfg: &SimConfig, width: f64) -> f64 {
     cfg.cfl.acoustic / cfg.cfl.viscous * cfg.kinematic_viscosity() / width
 }
 
+/// The sound speed (m/s) at which a pressure drop `drop` (Pa) compresses fluid of density
+/// `density` (kg/m³) by the fraction `delta`: c² = Δp/(ρ0 δ).
+pub fn pressure_drop_sound_speed(drop: f64, density: f64, delta: f64) -> f64 {
+    (drop / (density * delta)).sqrt()
+}
+
 /// The sound speed for `cfg`, with `extent` the smallest extent of the domain (or fluid) box
 /// (m), `max_speed` the largest initial fluid or wall speed (m/s) and `width` the kernel width
-/// (m). Returns (c, L). [`crate::Simulation`] takes its sound speed from here, so a caller that
+/// (m). Returns c with the bound that set it, and L. [`crate::Simulation`] takes its sound speed from here, so a caller that
 /// needs c before the set-up (a scene seeding a pressure into the particles) gets the same value.
-pub fn choose(cfg: &SimConfig, extent: f64, max_speed: f64, width: f64) -> Result<(f64, f64), SphError> {
+pub fn choose(cfg: &SimConfig, extent: f64, max_speed: f64, width: f64) -> Result<(Choice, f64), SphError> {
     let nu = cfg.kinematic_viscosity();
     let force = cfg.body_force.as_ref().map_or(0.0, |f| f.iter().fold(0.0, |n: f64, &x| n.hypot(x)));
     let (length, velocity, raise) = match cfg.sound_speed {
         SoundSpeed::Auto { reference_length, reference_velocity } => (reference_length, reference_velocity, true),
         SoundSpeed::Morris { reference_length, reference_velocity } => (reference_length, reference_velocity, false),
-        SoundSpeed::Fixed(c) => return Ok((c, extent)),
+        SoundSpeed::Fixed(c) => return Ok((Choice { m_per_s: c, limit: Limit::Fixed }, extent)),
     };
     let length = length.unwrap_or(extent);
     let velocity = velocity.unwrap_or_else(|| (force * length * length / (8.0 * nu)).max(max_speed));
@@ -70,8 +126,9 @@ pub fn choose(cfg: &SimConfig, extent: f64, max_speed: f64, width: f64) -> Resul
     if c <= 0.0 {
         return Err(SphError::config("sound_speed", ConfigProblem::NoFlowScale));
     }
+    let morris = Choice { m_per_s: c, limit: Limit::Morris };
     let free = if raise { free_sound_speed(cfg, width) } else { 0.0 };
-    Ok((c.max(free), length))
+    Ok((morris.at_least(free, Limit::ViscousFree), length))
 }
 
 #[cfg(test)]
@@ -108,8 +165,8 @@ mod tests {
         };
         let (ca, _) = choose(&auto, 1.0, 0.0, 5e-5).unwrap();
         let (cm, _) = choose(&morris, 1.0, 0.0, 5e-5).unwrap();
-        assert!((ca - 0.04).abs() < 1e-12, "{ca}");
-        assert!((cm - 1e-5f64.sqrt()).abs() < 1e-12, "{cm}");
+        assert!((ca.m_per_s - 0.04).abs() < 1e-12 && ca.limit == Limit::ViscousFree, "{ca:?}");
+        assert!((cm.m_per_s - 1e-5f64.sqrt()).abs() < 1e-12 && cm.limit == Limit::Morris, "{cm:?}");
     }
 
     #[test]

@@ -341,13 +341,14 @@ fn print_flow(r: &Report, o: &ImageRun) {
         d.reynolds
     );
     println!(
-        "  {} steps to t = {:.4e} s ({}; seed {}), dt {:.4e} s, sound speed {:.4e} m/s, max density deviation {:.2e}",
+        "  {} steps to t = {:.4e} s ({}; seed {}), dt {:.4e} s, sound speed {:.4e} m/s ({}), max density deviation {:.2e}",
         o.steps,
         o.t_final_s,
         SteadyCriterion::ending(o.steady_by),
         o.seed,
         o.dt_s,
-        o.sound_speed_m_per_s,
+        o.sound_speed.m_per_s,
+        o.sound_speed.limit,
         o.max_density_deviation
     );
     print_scatter(o);

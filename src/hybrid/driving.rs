@@ -15,9 +15,27 @@
 //!
 //! The solver's automatic sound speed then takes U and L (Morris's three bounds, raised to the
 //! value that keeps the step viscous-limited), and the steady window is 0.05 L²/ν.
+//!
+//! - Sound-speed floor ([`Driving::sound_speed_floor`]): the body force stands for a pressure
+//!   drop G·L_axis across the crop, and the fluid builds the pressure field that balances it by
+//!   compressing, by up to δ = G·L_axis/(ρ0 c²). While that field builds, ū overshoots its
+//!   steady value and creeps back; measured on a Leopard crop, the part of ū still to relax is
+//!   ≈ [`COMPRESSIBILITY_EXCESS`] δ (sitting 2026-12-25-sph-image-sound-speed). The floor keeps
+//!   it below half the steady tolerance ε: c² ≥ 2·7·G·L_axis/(ρ0 ε). The stop then waits
+//!   only for the viscous modes. Only in creeping flow (Re ≤ [`TARGET_REYNOLDS`]), where the
+//!   relative-change test ends the run: faster drivings (a solute stage, Re ≈ 1) end by the
+//!   drift test after a transit of the box, a fixed simulated time, so their steps would grow
+//!   as c (17× on the crop at Re 1).
 
 use super::network_flow::NetworkFlow;
+use poresph_sph::sound_speed::pressure_drop_sound_speed;
 use serde::Serialize;
+
+/// ū's excess over its steady value while the pressure field builds, per unit density
+/// deviation G·L_axis/(ρ0 c²): on the Leopard 20³ crop along x at K = 1, k at the automatic c
+/// (0.89 m/s) and at twice it stopped +0.81 / +0.34 % above k at 8× (4.9 / 8.2 δ); 7 δ against
+/// the largest density deviation the runs saw.
+pub const COMPRESSIBILITY_EXCESS: f64 = 7.0;
 
 /// Peak Reynolds number the driving aims at by default.
 pub const TARGET_REYNOLDS: f64 = 0.01;
@@ -40,6 +58,18 @@ pub struct Driving {
 }
 
 impl Driving {
+    /// The smallest sound speed (m/s) at which the compressibility excess
+    /// [`COMPRESSIBILITY_EXCESS`]·G·L/(ρ0 c²) is at most half the steady tolerance `tolerance`,
+    /// for a crop `length` m long along the axis and fluid of density `rho` kg/m³.
+    /// Zero above the creeping Reynolds number [`TARGET_REYNOLDS`].
+    pub fn sound_speed_floor(&self, length: f64, rho: f64, tolerance: f64) -> f64 {
+        if self.reynolds > TARGET_REYNOLDS {
+            return 0.0;
+        }
+        let delta = tolerance / (2.0 * COMPRESSIBILITY_EXCESS);
+        pressure_drop_sound_speed(self.gradient_pa_per_m * length, rho, delta)
+    }
+
     /// The same scales driven by the gradient `gradient` (Pa/m) instead: in creeping flow the
     /// velocity, the Reynolds number and the flow rate scale with G (fluid density `rho` kg/m³).
     pub fn at_gradient(self, gradient: f64, rho: f64) -> Driving {

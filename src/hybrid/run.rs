@@ -25,7 +25,7 @@ use poresph_network::weak_flux::RegionIndicators;
 use poresph_sph::scene::bench::process_cpu_seconds;
 use poresph_sph::scene::SeedError;
 use poresph_sph::solid::SolidModel;
-use poresph_sph::sound_speed;
+use poresph_sph::sound_speed::{self, Limit};
 use poresph_sph::wall_surface::WallSurface;
 use poresph_sph::{
     Kernel, Scatter, SimConfig, Simulation, SoundSpeed, SphError, StatisticalRule, SteadyCriterion, SteadyRule,
@@ -243,8 +243,9 @@ pub struct ImageRun {
     pub pressure_drop_pa: Option<f64>,
     /// Driving and scales from the network (at the given pressure drop, when there is one).
     pub driving: Driving,
-    /// Sound speed (m/s).
-    pub sound_speed_m_per_s: f64,
+    /// Sound speed and the bound that set it: the solver's automatic choice (Morris's bounds or
+    /// the viscous-free value) or the driving's floor ([`Driving::sound_speed_floor`]).
+    pub sound_speed: sound_speed::Choice,
     /// First time step (s).
     pub dt_s: f64,
     /// Steps taken.
@@ -463,15 +464,19 @@ fn run_stage(
         },
         ..Default::default()
     };
+    // The solver's automatic choice, raised to the driving's floor and then fixed, so that the
+    // density seed below and the solver use the same c.
+    let kernel = Kernel::new(config.kernel, config.h_over_dx * config.dx, 3).map_err(SphError::from)?;
+    let extent = (0..3).map(|d| scene.domain.max[d] - scene.domain.min[d]).fold(f64::INFINITY, f64::min);
+    let fastest = velocities.iter().map(|v| v.iter().map(|c| c * c).sum::<f64>().sqrt()).fold(0.0, f64::max);
+    let floor = driving.sound_speed_floor(length, params.density, params.steady_tolerance);
+    let sound = sound_speed::choose(&config, extent, fastest, kernel.width())?.0.at_least(floor, Limit::PressureDrop);
+    let config = SimConfig { sound_speed: SoundSpeed::Fixed(sound.m_per_s), ..config };
     // The network seed also moves the particles so that their density carries the voxel graph's
-    // pressure, at the sound speed the solver will choose from this configuration.
+    // pressure.
     let positions = match &network_field {
         Some((lattice, faces)) => {
-            let kernel = Kernel::new(config.kernel, config.h_over_dx * config.dx, 3).map_err(SphError::from)?;
-            let extent = (0..3).map(|d| scene.domain.max[d] - scene.domain.min[d]).fold(f64::INFINITY, f64::min);
-            let fastest = velocities.iter().map(|v| v.iter().map(|c| c * c).sum::<f64>().sqrt()).fold(0.0, f64::max);
-            let (c, _) = sound_speed::choose(&config, extent, fastest, kernel.width())?;
-            let drop_over_rho_c2 = driving.gradient_pa_per_m * length / (params.density * c * c);
+            let drop_over_rho_c2 = driving.gradient_pa_per_m * length / (params.density * sound.m_per_s.powi(2));
             seed_positions(&scene.seeding.fluid, lattice, faces, &kernel, drop_over_rho_c2)?
         }
         None => scene.seeding.fluid.clone(),
@@ -602,7 +607,7 @@ fn run_stage(
         particles,
         pressure_drop_pa: params.pressure_drop,
         driving,
-        sound_speed_m_per_s: summary.sound_speed,
+        sound_speed: sound,
         dt_s: dt,
         steps: summary.steps,
         t_final_s: summary.time,
