@@ -9,7 +9,7 @@
 //! 20 particles across a slit (sph/tests/poiseuille.rs); the duct is 16 particles across, the
 //! staircase tube 32.
 
-use poresph::hybrid::driving::COMPRESSIBILITY_EXCESS;
+use poresph::hybrid::driving::{COMPRESSIBILITY_EXCESS, LINEAR_PRESSURE};
 use poresph::hybrid::fluid::DeadEnds;
 use poresph::hybrid::{run_image, ImageRunError, ImageRunParams, Seed};
 use poresph::io::{read_volume, ReadOptions};
@@ -150,12 +150,13 @@ fn the_ladder_seed_cuts_the_fine_steps_on_a_voxelised_channel() {
 }
 
 #[test]
-fn the_sound_speed_floor_acts_where_the_drop_across_the_crop_is_large() {
+fn the_sound_speed_floor_acts_where_the_flow_holds_pressure_differences() {
     // The floor c² = 2·7·G·L/(ρ0 ε) against the automatic c (viscous-free at Re 0.01): on the
-    // Leopard 20³ crop (L = 20 voxels, G·L = 1.3 Pa) it is 4.8x the automatic c and sets it; on
-    // the 8 x 8 duct two voxels long G·L is 4e-3 of that and the automatic c stays; at Re 1
-    // (the solute stage, ended by the drift test after a transit) no floor. One step each: the
-    // choice is made before the first.
+    // Leopard 20³ crop (L = 20 voxels, G·L = 1.3 Pa, the voxel graph's pressure off a linear
+    // fall by D = 0.32 of it) the floor is 4.8× the automatic c and sets it; in a straight duct
+    // the graph's pressure falls linearly (D = 0 to round-off: nothing to compress) and the
+    // automatic c stays; at Re 1 (the solute stage, ended by the drift test after a transit)
+    // no floor. One step each: the choice is made before the first.
     let params = |reynolds| ImageRunParams { per_voxel: 1, max_steps: 1, reynolds, ..ImageRunParams::default() };
     let one_step = |pore: &Grid<bool>, h, reynolds| run_image(pore, h, &params(reynolds), &mut |_| {}).unwrap().report;
     let vol = read_volume(
@@ -168,13 +169,18 @@ fn the_sound_speed_floor_acts_where_the_drop_across_the_crop_is_large() {
     let r = one_step(&crop, h, 0.01);
     let drop = r.driving.gradient_pa_per_m * 20.0 * h;
     let floor = (2.0 * COMPRESSIBILITY_EXCESS * drop / (r.density_kg_per_m3 * 1e-3)).sqrt();
-    eprintln!("crop x: G L = {drop:.4} Pa, floor {floor:.4} m/s, c {:?}", r.sound_speed);
+    eprintln!(
+        "crop x: D = {:.4}, G L = {drop:.4} Pa, floor {floor:.4} m/s, c {:?}",
+        r.pressure_deviation, r.sound_speed
+    );
+    assert!(r.pressure_deviation > LINEAR_PRESSURE && r.pressure_deviation <= 1.0, "{}", r.pressure_deviation);
     assert_eq!(r.sound_speed.limit, Limit::PressureDrop);
     assert!((r.sound_speed.m_per_s / floor - 1.0).abs() < 1e-12, "{:?} against {floor}", r.sound_speed);
     let fast = one_step(&crop, h, 1.0);
     assert_eq!(fast.sound_speed.limit, Limit::Morris, "{:?}", fast.sound_speed);
-    let duct = one_step(&channel(&square(10, 8), Axis::X, 2), H, 0.01);
-    eprintln!("duct: {:?}", duct.sound_speed);
+    let duct = one_step(&channel(&square(10, 8), Axis::X, 4), H, 0.01);
+    eprintln!("duct: D = {:.3e}, c {:?}", duct.pressure_deviation, duct.sound_speed);
+    assert!(duct.pressure_deviation <= LINEAR_PRESSURE, "{}", duct.pressure_deviation);
     assert_eq!(duct.sound_speed.limit, Limit::ViscousFree);
 }
 
@@ -220,7 +226,10 @@ fn one_voxel_paths_and_throats_run_stably_and_the_advisor_warns() {
         let stub = z == 4 && y == 5 && x == 0;
         (room && x != 4) || (throat && x == 4) || stub
     });
-    let params = ImageRunParams { per_voxel: 2, dead_ends: DeadEnds::Keep, ..ImageRunParams::default() };
+    // Steady at 1e-2, not the default 1e-3: this checks stability and the advisor, not k, and
+    // the sound-speed floor at 1e-3 (8× the automatic c here, G L = 73 Pa) takes 4 921 steps.
+    let params =
+        ImageRunParams { per_voxel: 2, dead_ends: DeadEnds::Keep, steady_tolerance: 1e-2, ..ImageRunParams::default() };
     let out = run_image(&chambers, H, &params, &mut |_| {}).unwrap().report;
     assert!(out.steady && out.permeability.m2 > 0.0 && out.permeability.m2.is_finite());
     assert!(out.max_density_deviation < 0.01);

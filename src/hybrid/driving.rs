@@ -16,26 +16,36 @@
 //! The solver's automatic sound speed then takes U and L (Morris's three bounds, raised to the
 //! value that keeps the step viscous-limited), and the steady window is 0.05 L²/ν.
 //!
-//! - Sound-speed floor ([`Driving::sound_speed_floor`]): the body force stands for a pressure
-//!   drop G·L_axis across the crop, and the fluid builds the pressure field that balances it by
-//!   compressing, by up to δ = G·L_axis/(ρ0 c²). While that field builds, ū overshoots its
-//!   steady value and creeps back; measured on a Leopard crop, the part of ū still to relax is
-//!   ≈ [`COMPRESSIBILITY_EXCESS`] δ (sitting 2026-12-25-sph-image-sound-speed). The floor keeps
-//!   it below half the steady tolerance ε: c² ≥ 2·7·G·L_axis/(ρ0 ε). The stop then waits
-//!   only for the viscous modes. Only in creeping flow (Re ≤ [`TARGET_REYNOLDS`]), where the
-//!   relative-change test ends the run: faster drivings (a solute stage, Re ≈ 1) end by the
-//!   drift test after a transit of the box, a fixed simulated time, so their steps would grow
-//!   as c (17× on the crop at Re 1).
+//! - Sound-speed floor ([`Driving::sound_speed_floor`]): the body force stands for a drop
+//!   G·L_axis across the crop. Where the pore space is not a prismatic channel the steady flow
+//!   holds part of it as pressure differences in the body-force frame, and the fluid builds them
+//!   by compressing, by up to δ ≈ G·L_axis/(ρ0 c²) (the largest density deviation measured on
+//!   the Leopard 20³ crop: 0.75 / 1.4 × that on x / y). While they build, ū overshoots its
+//!   steady value and creeps back; the part still to relax is ≈ [`COMPRESSIBILITY_EXCESS`] δ
+//!   (sitting 2026-12-25-sph-image-sound-speed). The floor keeps it below half the steady
+//!   tolerance ε: c² ≥ 2·7·G·L_axis/(ρ0 ε), so that the stop waits only for the viscous modes.
+//!   Not where the voxel graph's pressure falls linearly (a prismatic channel, largest
+//!   deviation D ≤ [`LINEAR_PRESSURE`] of the drop): there is nothing to build, and the floor
+//!   would only add steps. The graph's D does not give the magnitude: 0.32 / 0.81 on that
+//!   crop's x / y, below the particles' deviation by 2.3 / 1.7×. Only in creeping flow
+//!   (Re ≤ [`TARGET_REYNOLDS`]), where the relative-change test ends the run: faster drivings
+//!   (a solute stage, Re ≈ 1) end by the drift test after a transit of the box, a fixed
+//!   simulated time, so their steps would grow as c.
 
 use super::network_flow::NetworkFlow;
 use poresph_sph::sound_speed::pressure_drop_sound_speed;
 use serde::Serialize;
 
-/// ū's excess over its steady value while the pressure field builds, per unit density
-/// deviation G·L_axis/(ρ0 c²): on the Leopard 20³ crop along x at K = 1, k at the automatic c
-/// (0.89 m/s) and at twice it stopped +0.81 / +0.34 % above k at 8× (4.9 / 8.2 δ); 7 δ against
-/// the largest density deviation the runs saw.
+/// ū's excess over its steady value while the pressure field builds, per unit of the run's
+/// largest density deviation: on the Leopard 20³ crop along x at K = 1, k at the automatic c
+/// (0.89 m/s) and at twice it stopped +0.81 / +0.34 % above k at 8×, with largest density
+/// deviations 1.23e-3 / 3.98e-4 (6.6 / 8.5 δ).
 pub const COMPRESSIBILITY_EXCESS: f64 = 7.0;
+
+/// The largest deviation of the voxel graph's pressure from a linear fall, as a fraction of the
+/// drop, below which the graph is a prismatic channel: the graph is solved to a relative
+/// residual of 1e-8 ([`super::initial_field`]), 1e-16 by the direct solve on the tests' ducts.
+pub const LINEAR_PRESSURE: f64 = 1e-6;
 
 /// Peak Reynolds number the driving aims at by default.
 pub const TARGET_REYNOLDS: f64 = 0.01;
@@ -60,10 +70,12 @@ pub struct Driving {
 impl Driving {
     /// The smallest sound speed (m/s) at which the compressibility excess
     /// [`COMPRESSIBILITY_EXCESS`]·G·L/(ρ0 c²) is at most half the steady tolerance `tolerance`,
-    /// for a crop `length` m long along the axis and fluid of density `rho` kg/m³.
-    /// Zero above the creeping Reynolds number [`TARGET_REYNOLDS`].
-    pub fn sound_speed_floor(&self, length: f64, rho: f64, tolerance: f64) -> f64 {
-        if self.reynolds > TARGET_REYNOLDS {
+    /// for a crop `length` m long along the axis, in fluid of density `rho` kg/m³. Zero where
+    /// the steady pressure deviates from the linear drop by at most [`LINEAR_PRESSURE`] of it
+    /// (`deviation`, [`super::initial_density::largest_pressure_deviation`]) and above the
+    /// creeping Reynolds number [`TARGET_REYNOLDS`].
+    pub fn sound_speed_floor(&self, length: f64, deviation: f64, rho: f64, tolerance: f64) -> f64 {
+        if self.reynolds > TARGET_REYNOLDS || deviation <= LINEAR_PRESSURE {
             return 0.0;
         }
         let delta = tolerance / (2.0 * COMPRESSIBILITY_EXCESS);

@@ -136,6 +136,14 @@ pub fn pressure_target(
         .collect()
 }
 
+/// The largest |δp| / (G L) of the module docs over the cells of `dims` (flow along `axis`)
+/// that carry flow, from the voxel graph's unit pressure `unit_pressure`: the fraction of the
+/// drop across the image the steady flow holds as pressure differences in the body-force frame
+/// (0 in a straight channel, where the graph's pressure falls linearly).
+pub fn largest_pressure_deviation(dims: Dims, axis: Axis, unit_pressure: &[Option<f64>]) -> f64 {
+    pressure_target(dims, axis, unit_pressure, 1.0).into_iter().flatten().fold(0.0, |m, d| m.max(d.abs()))
+}
+
 /// The particles' displacement field (m) on `lattice` (the particle lattice, cell edge `dx` m,
 /// flow along `axis`) that raises the density of every cell by `target` (δρ/ρ0; `None`: the
 /// cell does not move), given the fluid fractions `fraction` of [`fluid_fraction`].

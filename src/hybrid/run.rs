@@ -6,7 +6,7 @@ use super::advisor::{advise, Advice};
 use super::deformation_k::FrozenRuns;
 use super::driving::{choose, Driving};
 use super::fluid::{select_fluid, DeadEnds, FluidCounts};
-use super::initial_density::seed_positions;
+use super::initial_density::{largest_pressure_deviation, seed_positions};
 use super::initial_field::{FaceFluxes, FieldError};
 use super::ladder::CoarseField;
 use super::network_flow::NetworkFlow;
@@ -243,6 +243,10 @@ pub struct ImageRun {
     pub pressure_drop_pa: Option<f64>,
     /// Driving and scales from the network (at the given pressure drop, when there is one).
     pub driving: Driving,
+    /// The largest deviation of the voxel graph's steady pressure from the linear drop, as a
+    /// fraction of the drop G L ([`super::initial_density::largest_pressure_deviation`]): what
+    /// the sound-speed floor weighs.
+    pub pressure_deviation: f64,
     /// Sound speed and the bound that set it: the solver's automatic choice (Morris's bounds or
     /// the viscous-free value) or the driving's floor ([`Driving::sound_speed_floor`]).
     pub sound_speed: sound_speed::Choice,
@@ -469,7 +473,9 @@ fn run_stage(
     let kernel = Kernel::new(config.kernel, config.h_over_dx * config.dx, 3).map_err(SphError::from)?;
     let extent = (0..3).map(|d| scene.domain.max[d] - scene.domain.min[d]).fold(f64::INFINITY, f64::min);
     let fastest = velocities.iter().map(|v| v.iter().map(|c| c * c).sum::<f64>().sqrt()).fold(0.0, f64::max);
-    let floor = driving.sound_speed_floor(length, params.density, params.steady_tolerance);
+    let voxel_graph = FaceFluxes::new(&scene.fluid, axis, h, 1.0)?;
+    let deviation = largest_pressure_deviation(scene.fluid.dims(), axis, voxel_graph.unit_pressure());
+    let floor = driving.sound_speed_floor(length, deviation, params.density, params.steady_tolerance);
     let sound = sound_speed::choose(&config, extent, fastest, kernel.width())?.0.at_least(floor, Limit::PressureDrop);
     let config = SimConfig { sound_speed: SoundSpeed::Fixed(sound.m_per_s), ..config };
     // The network seed also moves the particles so that their density carries the voxel graph's
@@ -607,6 +613,7 @@ fn run_stage(
         particles,
         pressure_drop_pa: params.pressure_drop,
         driving,
+        pressure_deviation: deviation,
         sound_speed: sound,
         dt_s: dt,
         steps: summary.steps,
