@@ -420,8 +420,8 @@ fn pore_layers(
     let id = p as u32 + 1;
     let (sy, sz) = (nx, nx * ny);
     let solid_at = |inside: bool, j: usize| inside && !m[j];
-    // The voxels per layer first, so that each layer's list is made at its size (grown
-    // push by push, the lists' reallocations cost more than this count).
+    // The voxels per layer first, so that each layer's list is made at its size (this count
+    // costs about what growing the lists push by push does: instruction-neutral on blobs 128³).
     let mut counts = ranges.map(|r| r.map_or(Vec::new(), |(first, last)| vec![0usize; last + 1 - first]));
     for z in lo[2]..lo[2] + ext[2] {
         for y in lo[1]..lo[1] + ext[1] {
