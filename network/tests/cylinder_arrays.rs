@@ -57,6 +57,24 @@ fn lubrication_bound_across(mask: &Grid<bool>) -> f64 {
     d.nx as f64 / (resistance * d.ny as f64)
 }
 
+/// Asserts the network's k along `axis` of the array at each nominal fraction in `fractions`
+/// within `tolerance` (relative) of `table` (k / L² of the solid fraction) at the voxelised
+/// fraction, printing each error.
+fn within_of_table(fractions: &[f64], axis: Axis, table: fn(f64) -> Option<f64>, source: &str, tolerance: f64) {
+    for &c in fractions {
+        let mask = cylinders(c);
+        let cv = 1.0 - mask.fraction_true();
+        let exact = (L * L) as f64 * table(cv).expect("in the table");
+        let k = k_voxel(&mask, axis, ConductanceModel::default()).m2;
+        let error = k / exact - 1.0;
+        eprintln!(
+            "cylinders, {axis:?}, c = {c} (voxelised {cv:.4}): k = {k:.4} voxel², {source} {exact:.4}, error {:+.1} %",
+            100.0 * error
+        );
+        assert!(error.abs() < tolerance, "c = {c}: {k} vs {exact}");
+    }
+}
+
 #[test]
 fn flow_along_dense_arrays_within_10_percent_of_sparrow_loeffler() {
     // 10 %, the tolerance for a network on a periodic array. The pores are prisms
@@ -64,14 +82,7 @@ fn flow_along_dense_arrays_within_10_percent_of_sparrow_loeffler() {
     // section.rs. Measured −5.9 / −5.6 / −3.1 % at c = 0.4 / 0.5 / 0.6 (voxelised 0.391 / 0.512
     // / 0.602), and −3.0 … −3.2 % in the sparser arrays (porosity 0.70 … 0.89) that this test
     // leaves out (bench/archive/2026-12-25-network-open-geometries.md).
-    for c in [0.4, 0.5, 0.6] {
-        let mask = cylinders(c);
-        let cv = 1.0 - mask.fraction_true();
-        let exact = (L * L) as f64 * analytic::square_cylinders_parallel_k_over_l2(cv).expect("in the table");
-        let k = k_voxel(&mask, Axis::Z, ConductanceModel::default()).m2;
-        eprintln!("cylinders along, c = {c} (voxelised {cv:.4}): k = {k:.4} voxel², Sparrow–Loeffler {exact:.4}, error {:+.1} %", 100.0 * (k / exact - 1.0));
-        assert!((k / exact - 1.0).abs() < 0.10, "c = {c}: {k} vs {exact}");
-    }
+    within_of_table(&[0.4, 0.5, 0.6], Axis::Z, analytic::square_cylinders_parallel_k_over_l2, "Sparrow–Loeffler", 0.10);
 }
 
 #[test]
@@ -109,14 +120,7 @@ fn flow_across_open_arrays_within_25_percent_of_sangani_acrivos() {
     // flow. 25 %, the floor for any crop-axis. Measured +13.3 / +5.4 %; charged as a
     // duct walled round the face section, those face contacts took k to −43.8 / −33.0 %
     // (bench/archive/2026-12-25-network-wall-free-contacts.md).
-    for c in [0.1, 0.2] {
-        let mask = cylinders(c);
-        let cv = 1.0 - mask.fraction_true();
-        let exact = (L * L) as f64 * analytic::square_cylinders_transverse_k_over_l2(cv).expect("in the table");
-        let k = k_voxel(&mask, Axis::X, ConductanceModel::default()).m2;
-        eprintln!("cylinders across, c = {c} (voxelised {cv:.4}): k = {k:.4} voxel², Sangani–Acrivos {exact:.4}, error {:+.1} %", 100.0 * (k / exact - 1.0));
-        assert!((k / exact - 1.0).abs() < 0.25, "c = {c}: {k} vs {exact}");
-    }
+    within_of_table(&[0.1, 0.2], Axis::X, analytic::square_cylinders_transverse_k_over_l2, "Sangani–Acrivos", 0.25);
 }
 
 #[test]
