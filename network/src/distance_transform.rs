@@ -62,6 +62,10 @@ pub fn phase_distance_transform(mask: &Grid<bool>, phase: bool) -> Grid<f32> {
 /// no envelope at all.
 const WINDOW: usize = 16;
 
+/// Columns [`Scratch::transform_columns`] settles at a time: 32 lanes are 8 SSE registers of
+/// minima, enough independent chains to hide a minimum's latency.
+const LANES: usize = 32;
+
 /// First pass of the transform on a row of 0 (solid) and +∞ (pore): the squared distance to
 /// the nearest 0 of the row, +∞ where the row has none (the envelope's result on such input).
 fn nearest_in_row(row: &mut [f32]) {
@@ -124,30 +128,23 @@ impl Scratch {
     /// The 1-D squared-distance transform of each of the `width` columns of `block` (`n` rows
     /// of `width`, row-major): out[q] = min_p ((q − p)² + f[p]) down every column.
     ///
-    /// First out[q] = min over |q − p| ≤ [`WINDOW`] by whole-row vector minima (the values are
-    /// integers < 2²⁴, exact in f32, so is every sum and minimum). A column whose results all
-    /// stay ≤ (`WINDOW` + 1)² is then exact: any site farther off adds more. The others are
+    /// First out[q] = min over |q − p| ≤ [`WINDOW`] by vector minima (the values are integers
+    /// < 2²⁴, exact in f32, so is every sum and minimum), [`LANES`] columns at a time with the
+    /// minima held in registers ([`Scratch::window_minima`]). A column whose results all stay
+    /// ≤ (`WINDOW` + 1)² is then exact: any site farther off adds more. The others are
     /// restored and transformed by the exact lower envelope ([`Scratch::transform_strided`]).
     fn transform_columns(&mut self, block: &mut [f32], n: usize, width: usize) {
         debug_assert_eq!(block.len(), n * width);
         self.before.clear();
         self.before.extend_from_slice(block);
         let before = &self.before;
-        for k in 1..=WINDOW.min(n.saturating_sub(1)) {
-            let k2 = (k * k) as f32;
-            for q in 0..n - k {
-                let (out, ahead) =
-                    (&mut block[q * width..(q + 1) * width], &before[(q + k) * width..(q + k + 1) * width]);
-                for (o, &v) in out.iter_mut().zip(ahead) {
-                    *o = nearer(*o, v + k2);
-                }
+        let full = width - width % LANES;
+        for (q, out) in block.chunks_mut(width).enumerate() {
+            for (c, lanes) in out[..full].chunks_exact_mut(LANES).enumerate() {
+                lanes.copy_from_slice(&Self::window_minima::<LANES>(before, n, width, q, c * LANES));
             }
-            for q in k..n {
-                let (out, behind) =
-                    (&mut block[q * width..(q + 1) * width], &before[(q - k) * width..(q - k + 1) * width]);
-                for (o, &v) in out.iter_mut().zip(behind) {
-                    *o = nearer(*o, v + k2);
-                }
+            for (c, v) in out[full..].iter_mut().enumerate() {
+                *v = Self::window_minima::<1>(before, n, width, q, full + c)[0];
             }
         }
         if n <= WINDOW + 1 {
@@ -170,6 +167,30 @@ impl Scratch {
             }
             self.transform_strided(block, c, width, n);
         }
+    }
+
+    /// min over |q − p| ≤ [`WINDOW`] of `before[p][c + l]` + (q − p)², for the `L` columns
+    /// `c + l` of the `n` rows of `width` in `before`: the minima of row q accumulate in `L`
+    /// lanes (registers, for the sizes used) over the rows in reach, so each value is read
+    /// once per row in reach and written once.
+    #[inline(always)]
+    fn window_minima<const L: usize>(before: &[f32], n: usize, width: usize, q: usize, c: usize) -> [f32; L] {
+        let row = |p: usize| -> &[f32; L] { before[p * width + c..][..L].try_into().expect("L lanes") };
+        let mut acc = *row(q);
+        for k in 1..=WINDOW {
+            let k2 = (k * k) as f32;
+            if q + k < n {
+                for (a, &v) in acc.iter_mut().zip(row(q + k)) {
+                    *a = nearer(*a, v + k2);
+                }
+            }
+            if k <= q {
+                for (a, &v) in acc.iter_mut().zip(row(q - k)) {
+                    *a = nearer(*a, v + k2);
+                }
+            }
+        }
+        acc
     }
 
     /// In-place 1-D squared-distance transform of `data[start + k*stride]`, k < n:
