@@ -73,7 +73,9 @@ pub fn watershed_beside<R: Send>(
     let peaks = find_peaks(mask, &finite_dt, params.sigma, params.r_max);
     let mut markers = trim_nearby_peaks(mask.dims(), &peaks, &finite_dt);
     markers.sort_unstable();
-    let (flooded, result) = rayon::join(|| flood(mask, &finite_dt, &markers), beside);
+    // The flood's grids are built on every core first; only its serial loop runs beside.
+    let start = FloodStart::new(mask, &finite_dt, &markers);
+    let (flooded, result) = rayon::join(|| start.run(), beside);
     (fill_markerless_components(flooded, mask, &finite_dt, &markers), result)
 }
 
@@ -334,12 +336,55 @@ fn fill_markerless_components(mut regions: Regions, mask: &Grid<bool>, dt: &Grid
 ///
 /// The queues hold `u32` indices when the padded grid has at most 2³² voxels (about 1600³),
 /// `usize` beyond: the front is most of the flood's memory after its state grid.
-fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
-    let d = mask.dims();
-    if (d.nz + 2) * (d.ny + 2) * (d.nx + 2) <= u32::MAX as usize + 1 {
-        flood_with::<u32>(mask, dt, markers)
-    } else {
-        flood_with::<usize>(mask, dt, markers)
+///
+/// What the loop starts from is built in parallel before it ([`FloodStart::new`]): the
+/// padded state grid with the markers labelled, the bitset of the still unlabelled pore
+/// voxels, and the markers' padded indices and bucket keys (region `k + 1` from `seeds[k]`).
+/// Only the loop itself ([`FloodStart::run`]) runs beside other work.
+struct FloodStart {
+    dims: Dims,
+    state: Vec<u32>,
+    open: Vec<u64>,
+    top: u32,
+    seeds: Vec<(usize, usize)>,
+}
+
+impl FloodStart {
+    /// The flood's start from `markers` (sorted voxel indices) on `mask` and `dt`.
+    fn new(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Self {
+        let d = mask.dims();
+        let (px, py) = (d.nx + 2, d.ny + 2);
+        let (mut state, top) = padded_state(mask, dt);
+        let seeds: Vec<(usize, usize)> = markers
+            .iter()
+            .map(|&i| {
+                let (z, y, x) = d.coords(i);
+                (((z + 1) * py + y + 1) * px + x + 1, bucket_key(dt.as_slice()[i]) as usize)
+            })
+            .collect();
+        for (k, &(p, _)) in seeds.iter().enumerate() {
+            state[p] = k as u32 + 1;
+        }
+        // One bit per padded voxel: set while it is an unlabelled pore voxel (one spare word
+        // at the end, so three bits can always be read from two words).
+        let mut open: Vec<u64> = with_huge_capacity(state.len().div_ceil(64) + 1);
+        open.par_extend(
+            state
+                .par_chunks(64)
+                .map(|c| c.iter().enumerate().fold(0u64, |w, (b, &s)| w | ((unlabelled_key(s).is_some() as u64) << b))),
+        );
+        open.push(0);
+        FloodStart { dims: d, state, open, top, seeds }
+    }
+
+    /// The flood's serial loop and the unpadded regions.
+    fn run(self) -> Regions {
+        let d = self.dims;
+        if (d.nz + 2) * (d.ny + 2) * (d.nx + 2) <= u32::MAX as usize + 1 {
+            flood_with::<u32>(self)
+        } else {
+            flood_with::<usize>(self)
+        }
     }
 }
 
@@ -371,43 +416,33 @@ impl QueueIndex for usize {
     }
 }
 
-/// [`flood`] with queue entries of type `I` (which must hold every padded index).
-fn flood_with<I: QueueIndex>(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
-    let d = mask.dims();
-    let (px, py) = (d.nx + 2, d.ny + 2);
-    let (sy, sz) = (px, px * py);
-    let padded = |i: usize| {
-        let (z, y, x) = d.coords(i);
-        ((z + 1) * py + y + 1) * px + x + 1
-    };
-    let (mut state, top) = padded_state(mask, dt);
+/// The flood in one call (for tests).
+#[cfg(test)]
+fn flood(mask: &Grid<bool>, dt: &Grid<f32>, markers: &[usize]) -> Regions {
+    FloodStart::new(mask, dt, markers).run()
+}
+
+/// [`FloodStart::run`] with queue entries of type `I` (which must hold every padded
+/// index).
+fn flood_with<I: QueueIndex>(start: FloodStart) -> Regions {
+    let FloodStart { dims: d, mut state, mut open, top, seeds } = start;
+    let (sy, sz) = (d.nx + 2, (d.nx + 2) * (d.ny + 2));
     // One FIFO per key; popped entries free their slot, so the queues hold only the front.
     let mut buckets: Vec<VecDeque<I>> = vec![VecDeque::new(); top as usize + 1];
     let mut cur = 0usize;
-    for (k, &i) in markers.iter().enumerate() {
-        let (p, q) = (padded(i), bucket_key(dt.as_slice()[i]) as usize);
-        state[p] = k as u32 + 1;
+    for &(p, q) in &seeds {
         buckets[q].push_back(I::from_index(p));
         cur = cur.max(q);
     }
-    // One bit per padded voxel: set while it is an unlabelled pore voxel (one spare word
-    // at the end, so three bits can always be read from two words).
-    let mut open: Vec<u64> = with_huge_capacity(state.len().div_ceil(64) + 1);
-    open.par_extend(
-        state
-            .par_chunks(64)
-            .map(|c| c.iter().enumerate().fold(0u64, |w, (b, &s)| w | ((unlabelled_key(s).is_some() as u64) << b))),
-    );
-    open.push(0);
     // Offsets of the first voxel of the neighbourhood's 9 rows (x − 1), in (z, y) order.
-    let rows: Vec<isize> =
-        (-1..=1isize).flat_map(|dz| (-1..=1isize).map(move |dy| dz * sz as isize + dy * sy as isize - 1)).collect();
+    let rows: [isize; 9] =
+        std::array::from_fn(|k| (k as isize / 3 - 1) * sz as isize + (k as isize % 3 - 1) * sy as isize - 1);
     loop {
         let i = loop {
             match buckets[cur].pop_front() {
                 Some(i) => break i.index(),
                 None if cur == 0 => {
-                    return Regions { grid: unpad_regions(state, d), count: markers.len() as u32 };
+                    return Regions { grid: unpad_regions(state, d), count: seeds.len() as u32 };
                 }
                 None => cur -= 1,
             }
@@ -707,7 +742,11 @@ mod tests {
         assert!(comps.count > 1 && markers.len() > 20, "{} components, {} markers", comps.count, markers.len());
         let expected = reference_flood(&mask, &dt, &markers);
         assert_eq!(flood(&mask, &dt, &markers).grid.as_slice(), expected.as_slice(), "u32 queues");
-        assert_eq!(flood_with::<usize>(&mask, &dt, &markers).grid.as_slice(), expected.as_slice(), "usize queues");
+        assert_eq!(
+            flood_with::<usize>(FloodStart::new(&mask, &dt, &markers)).grid.as_slice(),
+            expected.as_slice(),
+            "usize queues"
+        );
     }
 
     #[test]
