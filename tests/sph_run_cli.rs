@@ -47,7 +47,7 @@ fn report_has_the_documented_keys() {
         "steady",
         "wall_s",
         "setup_s",
-        "sound_speed_m_per_s",
+        "sound_speed",
         "max_density_deviation",
         "mean_velocity_m_per_s",
         "superficial_velocity_m_per_s",
@@ -65,6 +65,11 @@ fn report_has_the_documented_keys() {
     assert_eq!(j["fluid_particles"], 64);
     assert_eq!(j["snapshots"], 0);
     assert_eq!(j["mean_velocity_m_per_s"].as_array().unwrap().len(), 2);
+    // One spelling with `sph image`: c and the bound that set it.
+    let c = &j["sound_speed"];
+    assert_eq!(c.as_object().unwrap().len(), 2, "{c}");
+    assert!(c["m_per_s"].as_f64().unwrap() > 0.0, "{c}");
+    assert!(["morris", "viscous-free", "pressure-drop", "fixed"].contains(&c["limit"].as_str().unwrap()), "{c}");
     let (k, md) = (j["permeability_m2"].as_f64().unwrap(), j["permeability_mD"].as_f64().unwrap());
     // 1 mD = 9.869233e-16 m².
     assert!((k / (md * 9.869_233e-16) - 1.0).abs() < 1e-6, "{k} m² vs {md} mD");

@@ -77,8 +77,8 @@ pub struct RunSummary<const D: usize> {
     pub max_density_deviation: f64,
     /// Number of steps whose density deviation exceeded the warning threshold.
     pub density_warning_steps: u64,
-    /// Sound speed used (m/s).
-    pub sound_speed: f64,
+    /// Sound speed used and the bound that set it.
+    pub sound_speed: crate::sound_speed::Choice,
 }
 
 /// Per-chunk partial reduction over the fluid.

@@ -104,7 +104,7 @@ pub struct Simulation<const D: usize> {
     space: Space<D>,
     eos: Eos,
     forces: ForceParams<D>,
-    sound_speed: f64,
+    sound_speed: sound_speed::Choice,
     reference_length: f64,
     mass: f64,
     /// Reference particle volume Δx^D (m^D).
@@ -268,7 +268,7 @@ impl<const D: usize> Simulation<D> {
             space,
             eos,
             forces,
-            sound_speed: c,
+            sound_speed: choice,
             reference_length,
             mass,
             vol0: sim_vol0,
@@ -461,7 +461,7 @@ impl<const D: usize> Simulation<D> {
         let lim = TimeStepLimits::new(
             &self.config.cfl,
             w,
-            self.sound_speed,
+            self.sound_speed.m_per_s,
             self.totals.vmax2.sqrt(),
             self.nu,
             self.totals.amax2.sqrt(),
@@ -563,7 +563,7 @@ impl<const D: usize> Simulation<D> {
         }
         self.solid_end_step(dt);
         self.totals = fluid_totals(&self.fluid, self.mass, self.config.density, self.vol0, &mut self.totals_buf);
-        check(&self.totals, &self.fluid, self.steps, self.time, self.config.density_error, self.sound_speed)?;
+        check(&self.totals, &self.fluid, self.steps, self.time, self.config.density_error, self.sound_speed.m_per_s)?;
         let t = &self.totals;
         let max_speed = t.vmax2.sqrt();
         Ok(StepStats {
@@ -576,7 +576,7 @@ impl<const D: usize> Simulation<D> {
             max_speed,
             max_density_deviation: t.dev,
             max_deviation_particle: self.fluid.id[t.dev_slot] as usize,
-            mach: max_speed / self.sound_speed,
+            mach: max_speed / self.sound_speed.m_per_s,
             density_warning: t.dev > self.config.density_warning,
         })
     }
@@ -646,7 +646,7 @@ impl<const D: usize> Simulation<D> {
     }
     /// Sound speed c (m/s), chosen automatically unless fixed in the config.
     pub fn sound_speed(&self) -> f64 {
-        self.sound_speed
+        self.sound_speed.m_per_s
     }
     /// Reference length L used for the sound speed and the steady window (m).
     pub fn reference_length(&self) -> f64 {

@@ -59,7 +59,7 @@ fn cylinder_array_permeability_and_density_with_auto_sound_speed() {
         (k / 0.0194073 - 1.0) * 100.0,
         s.steady,
         s.steps,
-        s.sound_speed,
+        s.sound_speed.m_per_s,
         s.max_density_deviation
     );
     assert!(s.steady);

@@ -126,7 +126,7 @@ fn body_force_times_1e6_is_stable() {
         .fold(f64::INFINITY, f64::min);
     eprintln!(
         "f×1e6: c = {:.3e} m/s, {} steps, centre u/(f t) = {:.5}, max Δρ/ρ0 {:.1e}",
-        s.sound_speed,
+        s.sound_speed.m_per_s,
         s.steps,
         centre / (f * t),
         s.max_density_deviation

@@ -272,7 +272,10 @@ fn print_run(r: &RunReport) {
         r.wall_s,
         r.particle_steps_per_s
     );
-    println!("  sound speed {:.4e} m/s, max density deviation {:.3e}", o.sound_speed_m_per_s, o.max_density_deviation);
+    println!(
+        "  sound speed {:.4e} m/s ({}), max density deviation {:.3e}",
+        o.sound_speed.m_per_s, o.sound_speed.limit, o.max_density_deviation
+    );
     if let (Some(k), Some(md)) = (o.permeability_m2, r.permeability_md) {
         println!("  permeability k = {k:.6e} m² ({md:.6e} mD)");
     }

@@ -3,6 +3,7 @@
 //! carry it (serialised flat into theirs, so the JSON keys are these field names).
 
 use super::layout::Layout;
+use crate::sound_speed::Choice;
 use crate::RunSummary;
 use serde::Serialize;
 
@@ -21,8 +22,9 @@ pub struct RunOutcome {
     pub t_final_s: f64,
     /// Whether the steady-state rule fired (else a step or time limit ended the run).
     pub steady: bool,
-    /// Sound speed used (m/s).
-    pub sound_speed_m_per_s: f64,
+    /// Sound speed used and the bound that set it (JSON `sound_speed` {`m_per_s`, `limit`}, as
+    /// in `sph image`).
+    pub sound_speed: Choice,
     /// Largest |ρ − ρ0|/ρ0 during the run.
     pub max_density_deviation: f64,
     /// SPH permeability k = μ q/(ρ0 f) along x (m²); `None` without a body force.
@@ -47,7 +49,7 @@ impl RunOutcome {
             steps: summary.steps,
             t_final_s: summary.time,
             steady: summary.steady,
-            sound_speed_m_per_s: summary.sound_speed,
+            sound_speed: summary.sound_speed,
             max_density_deviation: summary.max_density_deviation,
             permeability_m2: summary.permeability,
             reference_m2: reference.map(|r| r.permeability_m2),
