@@ -155,8 +155,8 @@ fn the_sound_speed_floor_acts_where_the_flow_holds_pressure_differences() {
     // Leopard 20³ crop (L = 20 voxels, G·L = 1.3 Pa, the voxel graph's pressure off a linear
     // fall by D = 0.32 of it) the floor is 4.8× the automatic c and sets it; in a straight duct
     // the graph's pressure falls linearly (D = 0 to round-off: nothing to compress) and the
-    // automatic c stays; at Re 1 (the solute stage, ended by the drift test after a transit)
-    // no floor. One step each: the choice is made before the first.
+    // automatic c stays; at Re 0.001 the c of Re 0.01; at Re 1 (the solute stage, ended by the
+    // drift test after a transit) no floor. One step each: the choice is made before the first.
     let params = |reynolds| ImageRunParams { per_voxel: 1, max_steps: 1, reynolds, ..ImageRunParams::default() };
     let one_step = |pore: &Grid<bool>, h, reynolds| run_image(pore, h, &params(reynolds), &mut |_| {}).unwrap().report;
     let vol = read_volume(
@@ -176,6 +176,9 @@ fn the_sound_speed_floor_acts_where_the_flow_holds_pressure_differences() {
     assert!(r.pressure_deviation > LINEAR_PRESSURE && r.pressure_deviation <= 1.0, "{}", r.pressure_deviation);
     assert_eq!(r.sound_speed.limit, Limit::PressureDrop);
     assert!((r.sound_speed.m_per_s / floor - 1.0).abs() < 1e-12, "{:?} against {floor}", r.sound_speed);
+    // Creeping flow is linear in G: a weaker driving keeps the c of Re 0.01.
+    let slow = one_step(&crop, h, 0.001);
+    assert!((slow.sound_speed.m_per_s / floor - 1.0).abs() < 1e-12, "{:?} against {floor}", slow.sound_speed);
     let fast = one_step(&crop, h, 1.0);
     assert_eq!(fast.sound_speed.limit, Limit::Morris, "{:?}", fast.sound_speed);
     let duct = one_step(&channel(&square(10, 8), Axis::X, 4), H, 0.01);

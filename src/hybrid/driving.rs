@@ -30,7 +30,11 @@
 //!   crop's x / y, below the particles' deviation by 2.3 / 1.7×. Only in creeping flow
 //!   (Re ≤ [`TARGET_REYNOLDS`]), where the relative-change test ends the run: faster drivings
 //!   (a solute stage, Re ≈ 1) end by the drift test after a transit of the box, a fixed
-//!   simulated time, so their steps would grow as c.
+//!   simulated time, so their steps would grow as c. Below [`TARGET_REYNOLDS`] G is taken at
+//!   it: the flow is linear in G, so at one c a weaker driving takes the same steps to the same
+//!   k (Leopard 20³ x at 4.27 m/s: 463 steps, 1409.27 / 1409.26 mD at Re 0.01 / 0.001), while
+//!   the floor at the run's own G (1.35 m/s at Re 0.001) took 1 728 (sitting
+//!   2026-12-25-sph-image-sound-speed-floor).
 
 use super::network_flow::NetworkFlow;
 use poresph_sph::sound_speed::pressure_drop_sound_speed;
@@ -70,16 +74,19 @@ pub struct Driving {
 impl Driving {
     /// The smallest sound speed (m/s) at which the compressibility excess
     /// [`COMPRESSIBILITY_EXCESS`]·G·L/(ρ0 c²) is at most half the steady tolerance `tolerance`,
-    /// for a crop `length` m long along the axis, in fluid of density `rho` kg/m³. Zero where
-    /// the steady pressure deviates from the linear drop by at most [`LINEAR_PRESSURE`] of it
-    /// (`deviation`, [`super::initial_density::largest_pressure_deviation`]) and above the
-    /// creeping Reynolds number [`TARGET_REYNOLDS`].
+    /// for a crop `length` m long along the axis, in fluid of density `rho` kg/m³, with G the
+    /// gradient at [`TARGET_REYNOLDS`] when the run's Reynolds number is below it (creeping flow
+    /// is linear in G: at one c the run takes the same steps to the same k at any G, so a
+    /// weaker driving gets the same c). Zero where the steady pressure deviates from the linear
+    /// drop by at most [`LINEAR_PRESSURE`] of it (`deviation`,
+    /// [`super::initial_density::largest_pressure_deviation`]) and above [`TARGET_REYNOLDS`].
     pub fn sound_speed_floor(&self, length: f64, deviation: f64, rho: f64, tolerance: f64) -> f64 {
         if self.reynolds > TARGET_REYNOLDS || deviation <= LINEAR_PRESSURE {
             return 0.0;
         }
         let delta = tolerance / (2.0 * COMPRESSIBILITY_EXCESS);
-        pressure_drop_sound_speed(self.gradient_pa_per_m * length, rho, delta)
+        let creeping = self.gradient_pa_per_m * TARGET_REYNOLDS / self.reynolds;
+        pressure_drop_sound_speed(creeping * length, rho, delta)
     }
 
     /// The same scales driven by the gradient `gradient` (Pa/m) instead: in creeping flow the
