@@ -23,19 +23,35 @@
 //! analysis, sorting or sparse-matrix assembly, which dominated a general sparse Cholesky on
 //! these small systems (n ≈ 10²…10⁴).
 
+use std::mem::MaybeUninit;
+
+use faer::dyn_stack::MemStack;
+use faer::linalg::cholesky::llt;
+use faer::linalg::matmul::triangular::{matmul, BlockStructure};
+use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
+use faer::prelude::{Reborrow, ReborrowMut};
+use faer::{Accum, MatMut, Par};
+
 use super::leaf_memo::{LeafMemo, LeafUpdate};
 
 /// Largest number of cells a node eliminates without splitting further: a leaf's front is
 /// dense, so small leaves keep its zeros few, large ones its nodes few. With the blocked
-/// kernel ([`partial_cholesky`]) 16 is 5–10 % faster than 8 on square grids of 16² … 64²
+/// kernel ([`blocked_partial_cholesky`]) 16 is 5–10 % faster than 8 on square grids of 16² … 64²
 /// cells, and 32 slower than both.
 const LEAF: usize = 16;
 
 /// Position marker of a cell that is not in the current front.
 const NONE: u32 = u32::MAX;
 
-/// Columns a block of the dense partial Cholesky holds ([`partial_cholesky`]).
+/// Columns a block of the blocked partial Cholesky holds ([`blocked_partial_cholesky`]).
 const BLOCK: usize = 4;
+
+/// Own cells from which a front is eliminated by faer's dense kernels rather than the blocked
+/// loop ([`partial_cholesky`]). Timed on this project's EPYC guest (AVX2, FMA), dense random
+/// SPD fronts of n = 2…4 × own cells: at 16 own cells faer is as fast as the loop at
+/// n = 2 × own and 15–25 % faster at n = 3–4 × own, at 12 it loses at n = 2 × own, at 8 and
+/// below it loses at every n (its per-call set-up); from 32 on it is 1.6–1.9 × faster.
+const DENSE_FROM: usize = 16;
 
 /// The refined section on its bounding rectangle, row-major (`u * nv + v`).
 pub(super) struct FineGrid {
@@ -125,6 +141,8 @@ pub(super) struct Buffers {
     pending_idx: Vec<u32>,
     pending_schur: Vec<f64>,
     pending_rhs: Vec<f64>,
+    /// faer's scratch for a dense own block's Cholesky ([`dense_partial_cholesky`]).
+    scratch: Vec<MaybeUninit<u8>>,
 }
 
 /// What one thread's section solves reuse: the remembered leaves and whole refined solves
@@ -221,7 +239,7 @@ impl Frontal<'_> {
         for _ in 0..children {
             self.extend_add_pending();
         }
-        let sum = partial_cholesky(&mut self.b.front, &mut self.b.rhs, n, own);
+        let sum = partial_cholesky(&mut self.b.front, &mut self.b.rhs, n, own, &mut self.b.scratch);
         self.sum += sum;
         for &c in &self.b.idx {
             self.b.pos[c as usize] = NONE;
@@ -349,12 +367,93 @@ impl Frontal<'_> {
 
 /// Partial Cholesky of `front` (n × n, column-major, lower triangle) over its first `own`
 /// columns, with the forward substitution of `rhs` alongside; returns Σ y² over the own rows
-/// of y = L⁻¹ b and leaves the Schur complement in the trailing block.
-///
-/// Right-looking in blocks of [`BLOCK`] columns: a block is factored, then every later
-/// column j gets the block's whole update A[j.., j] −= L[j.., block] L[j, block]ᵀ in one
-/// pass, so it is loaded and stored once per block, not once per pivot.
-fn partial_cholesky(front: &mut [f64], rhs: &mut [f64], n: usize, own: usize) -> f64 {
+/// of y = L⁻¹ b and leaves the Schur complement in the trailing block. From [`DENSE_FROM`]
+/// own cells on, faer's dense kernels ([`dense_partial_cholesky`]), below it the blocked loop
+/// ([`blocked_partial_cholesky`]). The two round differently in the last bits; either is
+/// deterministic for a given front on a given machine.
+fn partial_cholesky(
+    front: &mut [f64],
+    rhs: &mut [f64],
+    n: usize,
+    own: usize,
+    scratch: &mut Vec<MaybeUninit<u8>>,
+) -> f64 {
+    if own >= DENSE_FROM {
+        dense_partial_cholesky(front, rhs, n, own, scratch)
+    } else {
+        blocked_partial_cholesky(front, rhs, n, own)
+    }
+}
+
+/// [`partial_cholesky`] by faer, whose kernels use the widest vector instructions of the
+/// machine (AVX2 and FMA where present, chosen at run time): the own block's Cholesky
+/// L₁₁ L₁₁ᵀ = A₁₁, L₂₁ = A₂₁ L₁₁⁻ᵀ by a triangular solve, the Schur update
+/// A₂₂ −= L₂₁ L₂₁ᵀ on the lower triangle only, y₁ = L₁₁⁻¹ b₁ and b₂ −= L₂₁ y₁. `scratch`
+/// grows to what the Cholesky needs. A pivot that is not positive (A not SPD, which
+/// [`FineGrid::quadratic_form_of_ones`] requires) gives NaN, as in the blocked loop.
+fn dense_partial_cholesky(
+    front: &mut [f64],
+    rhs: &mut [f64],
+    n: usize,
+    own: usize,
+    scratch: &mut Vec<MaybeUninit<u8>>,
+) -> f64 {
+    let need =
+        llt::factor::cholesky_in_place_scratch::<f64>(own, Par::Seq, Default::default()).unaligned_bytes_required();
+    if scratch.len() < need {
+        scratch.resize(need, MaybeUninit::uninit());
+    }
+    let a = MatMut::from_column_major_slice_mut(&mut front[..n * n], n, n);
+    let (mut a11, _, mut a21, a22) = a.split_at_mut(own, own);
+    let factored = llt::factor::cholesky_in_place(
+        a11.rb_mut(),
+        Default::default(),
+        Par::Seq,
+        MemStack::new(scratch),
+        Default::default(),
+    );
+    debug_assert!(factored.is_ok(), "A is SPD: {factored:?}");
+    if factored.is_err() {
+        return f64::NAN;
+    }
+    let a11 = a11.rb();
+    // L₂₁ = A₂₁ L₁₁⁻ᵀ, i.e. L₁₁ L₂₁ᵀ = A₂₁ᵀ.
+    solve_lower_triangular_in_place(a11, a21.rb_mut().transpose_mut(), Par::Seq);
+    let l21 = a21.rb();
+    matmul(
+        a22,
+        BlockStructure::TriangularLower,
+        Accum::Add,
+        l21,
+        BlockStructure::Rectangular,
+        l21.transpose(),
+        BlockStructure::Rectangular,
+        -1.0,
+        Par::Seq,
+    );
+    let (b1, b2) = rhs[..n].split_at_mut(own);
+    let mut y = MatMut::from_column_major_slice_mut(b1, own, 1);
+    solve_lower_triangular_in_place(a11, y.rb_mut(), Par::Seq);
+    let b2 = MatMut::from_column_major_slice_mut(b2, n - own, 1);
+    matmul(
+        b2,
+        BlockStructure::Rectangular,
+        Accum::Add,
+        l21,
+        BlockStructure::Rectangular,
+        y.rb(),
+        BlockStructure::Rectangular,
+        -1.0,
+        Par::Seq,
+    );
+    b1.iter().map(|y| y * y).sum()
+}
+
+/// [`partial_cholesky`] for small fronts, right-looking in blocks of [`BLOCK`] columns: a
+/// block is factored, then every later column j gets the block's whole update
+/// A[j.., j] −= L[j.., block] L[j, block]ᵀ in one pass, so it is loaded and stored once per
+/// block, not once per pivot.
+fn blocked_partial_cholesky(front: &mut [f64], rhs: &mut [f64], n: usize, own: usize) -> f64 {
     let mut sum = 0.0;
     for kb in (0..own).step_by(BLOCK) {
         let ke = (kb + BLOCK).min(own);
@@ -532,6 +631,47 @@ mod tests {
         space.memo.updates_mut().for_each(|u| u.sum += 1.0);
         let raised = square.quadratic_form_of_ones(&mut space) - first;
         assert!(raised >= 32.0 && raised.fract() < 1e-9, "raised by {raised}");
+    }
+
+    #[test]
+    fn faer_kernels_and_the_blocked_loop_agree_on_a_front() {
+        // A diagonally dominant front (condition number < 3) of 20 own and 50 boundary cells,
+        // eliminated by both kernels: the Schur complement's lower triangle, the updated
+        // right-hand side and Σ y² agree to round-off (both are backward-stable; 1e-12 is
+        // 10⁴ ulps, well above what 70-term sums of well-scaled terms accumulate).
+        let (n, own) = (70, 20);
+        let mut s = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut noise = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut front = vec![0.0; n * n];
+        for j in 0..n {
+            front[j * n + j] = n as f64;
+            for i in j + 1..n {
+                front[j * n + i] = noise();
+            }
+        }
+        let rhs: Vec<f64> = (0..n).map(|_| 1.0 + noise()).collect();
+        let (mut fb, mut rb) = (front.clone(), rhs.clone());
+        let blocked = blocked_partial_cholesky(&mut fb, &mut rb, n, own);
+        let (mut fd, mut rd) = (front, rhs);
+        let dense = dense_partial_cholesky(&mut fd, &mut rd, n, own, &mut Vec::new());
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+        assert!(close(blocked, dense), "Σ y² {blocked} vs {dense}");
+        for j in own..n {
+            assert!(close(rb[j], rd[j]), "rhs {j}: {} vs {}", rb[j], rd[j]);
+            for i in j..n {
+                assert!(
+                    close(fb[j * n + i], fd[j * n + i]),
+                    "Schur ({i}, {j}): {} vs {}",
+                    fb[j * n + i],
+                    fd[j * n + i]
+                );
+            }
+        }
     }
 
     #[test]
