@@ -344,7 +344,7 @@ fn fill_markerless_components(mut regions: Regions, mask: &Grid<bool>, dt: &Grid
 struct FloodStart {
     dims: Dims,
     state: Vec<u32>,
-    open: Vec<u64>,
+    open: Vec<u8>,
     top: u32,
     seeds: Vec<(usize, usize)>,
 }
@@ -365,13 +365,14 @@ impl FloodStart {
         for (k, &(p, _)) in seeds.iter().enumerate() {
             state[p] = k as u32 + 1;
         }
-        // One bit per padded voxel: set while it is an unlabelled pore voxel (one spare word
-        // at the end, so three bits can always be read from two words).
-        let mut open: Vec<u64> = with_huge_capacity(state.len().div_ceil(64) + 1);
+        // One bit per padded voxel, bit `i % 8` of byte `i / 8`: set while it is an unlabelled
+        // pore voxel (one spare byte at the end, so three bits can always be read from two
+        // bytes).
+        let mut open: Vec<u8> = with_huge_capacity(state.len().div_ceil(8) + 1);
         open.par_extend(
             state
-                .par_chunks(64)
-                .map(|c| c.iter().enumerate().fold(0u64, |w, (b, &s)| w | ((unlabelled_key(s).is_some() as u64) << b))),
+                .par_chunks(8)
+                .map(|c| c.iter().enumerate().fold(0u8, |w, (b, &s)| w | ((unlabelled_key(s).is_some() as u8) << b))),
         );
         open.push(0);
         FloodStart { dims: d, state, open, top, seeds }
@@ -467,7 +468,7 @@ fn flood_with<I: QueueIndex>(start: FloodStart) -> Regions {
             while bits != 0 {
                 let j = j0 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                open[j >> 6] &= !(1u64 << (j & 63));
+                open[j >> 3] &= !(1u8 << (j & 7));
                 let q = (state[j] & !UNLABELLED) as usize;
                 state[j] = l;
                 buckets[q].push_back(I::from_index(j));
@@ -570,21 +571,23 @@ const LOOKAHEAD: usize = 8;
 /// 16, 24, 32 or 48; 16 was the fastest (bench/archive/2026-12-24-network-speed-flood.md).
 const OPEN_LOOKAHEAD: usize = 16;
 
-/// The bits of the open bitset for the three voxels `j0`, `j0 + 1`, `j0 + 2` (bit 0 = `j0`).
+/// The bits of the open bitset for the three voxels `j0`, `j0 + 1`, `j0 + 2` (bit 0 = `j0`):
+/// one 16-bit read of the two bytes that hold them.
 #[inline(always)]
-fn open_row(open: &[u64], j0: usize) -> u64 {
-    let (w, b) = (j0 >> 6, j0 & 63);
-    ((((open[w] as u128) | ((open[w + 1] as u128) << 64)) >> b) as u64) & 7
+fn open_row(open: &[u8], j0: usize) -> u64 {
+    let b = j0 >> 3;
+    let two: [u8; 2] = open[b..b + 2].try_into().expect("two bytes");
+    ((u16::from_le_bytes(two) >> (j0 & 7)) & 7) as u64
 }
 
 /// Prefetches the bitset lines that hold padded voxel `i`'s 3 × 3 × 3 neighbourhood: the
-/// word of the first voxel of each of its nine rows (the padding keeps them inside the
-/// bitset; a row's bits spill into the next word, and rarely the next line, at most).
+/// byte of the first voxel of each of its nine rows (the padding keeps them inside the
+/// bitset; a row's bits spill into the next byte, and rarely the next line, at most).
 #[inline(always)]
-fn prefetch_open(open: &[u64], i: usize, sy: usize, sz: usize) {
+fn prefetch_open(open: &[u8], i: usize, sy: usize, sz: usize) {
     for row in [i - sz, i, i + sz] {
         for r in [row - sy, row, row + sy] {
-            prefetch(&open[(r - 1) >> 6]);
+            prefetch(&open[(r - 1) >> 3]);
         }
     }
 }
