@@ -32,8 +32,8 @@
 //!   (a solute stage, Re ≈ 1) end by the drift test after a transit of the box, a fixed
 //!   simulated time, so their steps would grow as c. Below [`TARGET_REYNOLDS`] G is taken at
 //!   it: the flow is linear in G, so at one c a weaker driving takes the same steps to the same
-//!   k (Leopard 20³ x at 4.27 m/s: 463 steps, 1409.27 / 1409.26 mD at Re 0.01 / 0.001), while
-//!   the floor at the run's own G (1.35 m/s at Re 0.001) took 1 728 (sitting
+//!   k (Leopard 20³ x at 4.27 m/s: 463 steps, 1409.27 / 1409.26 mD at Re 0.01 / 0.001), where
+//!   a floor at the run's own G (1.35 m/s at Re 0.001) takes 1 728 (sitting
 //!   2026-12-25-sph-image-sound-speed-floor).
 
 use super::network_flow::NetworkFlow;
